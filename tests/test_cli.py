@@ -123,12 +123,23 @@ def test_cylinder_endstops_example_reports_hits_and_plots_a_snatch(tmp_path):
 
 
 def test_integration_failure_is_one_line_naming_time_and_state(tmp_path):
+    """A quadratic PTO of 1e9 N (s/m)^2 passes the linear checks and runs away: one line."""
     cfg = _short(tmp_path)
     proc = subprocess.run([sys.executable, "-m", "moorfat.cli", "simulate", str(cfg), "--out", str(tmp_path / "o"),
-                           "--set", "simulation.dt=3.0"], capture_output=True, text=True)
+                           "--set", "device.pto_exponent=2", "--set", "device.pto_damping=1e9"],
+                          capture_output=True, text=True)
     assert proc.returncode == 2
     line = proc.stderr.strip()
     assert len(line.splitlines()) == 1 and "t = " in line and "heave = " in line
+    assert not (tmp_path / "o").exists()
+
+
+def test_time_step_too_long_is_refused_before_the_run(tmp_path, capsys):
+    """dt = 3 s (the step that used to run away) is refused by the time-step rule, before any BEM."""
+    cfg = _short(tmp_path)
+    assert main(["simulate", str(cfg), "--out", str(tmp_path / "o"), "--set", "simulation.dt=3.0"]) == 2
+    line = capsys.readouterr().err.strip()
+    assert len(line.splitlines()) == 1 and "simulation.dt = 3.0" in line and "allowed dt <= 0.2618 s" in line
     assert not (tmp_path / "o").exists()
 
 

@@ -156,7 +156,7 @@ class RunConfig:
 def parse_override(text: str) -> tuple[str, Any]:
     """Parse ``section.key=value`` (value as a TOML literal, else a string)."""
     if "=" not in text:
-        raise InputError("an override must look like section.key=value", source="--set", value=text)
+        raise InputError("an override must look like section.key=value", source="--set", value=text, rule="type")
     key, raw = text.split("=", 1)
     key = key.strip()
     try:
@@ -173,45 +173,26 @@ def apply_overrides(data: dict, overrides: list[str], *, source: str) -> dict:
         key, value = parse_override(text)
         parts = key.split(".")
         if len(parts) != 2:
-            raise InputError("override keys have the form section.key", source="--set", key=key, value=value)
+            raise InputError("override keys have the form section.key", source="--set", key=key, value=value,
+                             rule="type")
         section, name = parts
+        from .validation import suggest
+
         if section not in SCHEMA:
-            raise InputError(f"unknown section; allowed: {', '.join(SCHEMA)}", source="--set", key=key)
+            raise InputError(f"unknown section{suggest(section, SCHEMA)}; allowed: {', '.join(SCHEMA)}",
+                             source="--set", key=key, rule="unknown-key")
         if name not in SCHEMA[section]:
-            raise InputError(f"unknown key; allowed: {', '.join(SCHEMA[section])}", source="--set", key=key)
+            raise InputError(f"unknown key{suggest(name, SCHEMA[section])}; allowed: {', '.join(SCHEMA[section])}",
+                             source="--set", key=key, rule="unknown-key")
         out.setdefault(section, {})[name] = value
     return out
 
 
 def _check_types(data: dict, source: str) -> None:
-    for section in data:
-        if section not in SCHEMA:
-            raise InputError(f"unknown section; allowed: {', '.join(SCHEMA)}", source=source, key=section)
-        if not isinstance(data[section], dict):
-            raise InputError("must be a table", source=source, key=section)
-        for key, value in data[section].items():
-            spec = SCHEMA[section].get(key)
-            if spec is None:
-                raise InputError(
-                    f"unknown key; allowed: {', '.join(SCHEMA[section])}", source=source, key=f"{section}.{key}", value=value
-                )
-            types, _, allowed = spec
-            ok = isinstance(value, types) and not (types is not bool and isinstance(value, bool))
-            if ok and isinstance(value, float) and not math.isfinite(value):
-                ok = False
-            if not ok:
-                raise InputError(f"must be {allowed}", source=source, key=f"{section}.{key}", value=value)
-    for i, item in enumerate(data.get("fatigue", {}).get("components", [])):
-        if not isinstance(item, dict):
-            raise InputError("must be a table ([[fatigue.components]])", source=source, key=f"fatigue.components[{i}]",
-                             value=item)
-    for section in REQUIRED_SECTIONS:
-        if section not in data:
-            raise InputError("missing section", source=source, key=f"[{section}]")
-    for section, spec in SCHEMA.items():
-        for key, (_, required, allowed) in spec.items():
-            if required and key not in data.get(section, {}):
-                raise InputError(f"missing required key ({allowed})", source=source, key=f"{section}.{key}")
+    """Schema of the whole file (:func:`moorfat.validation.check_config_data`): raise the first problem."""
+    from .validation import check_config_data, raise_problems
+
+    raise_problems(check_config_data(data, source=source))
 
 
 def build_device(section: dict, *, source: str = "<config>"):
@@ -239,6 +220,11 @@ def build_device(section: dict, *, source: str = "<config>"):
 
 def _as_input_error(exc: ValueError, section: str, values: dict, source: str) -> InputError:
     """Turn a ``"key = value: reason"`` ValueError of a dataclass into an InputError."""
+    if isinstance(exc, InputError) and exc.key and not exc.source:
+        key = exc.key.rsplit(".", 1)[-1]
+        if key in SCHEMA[section]:
+            return InputError(exc.reason, source=source, key=f"{section}.{key}", value=values.get(key, exc.value),
+                              rule=exc.rule)
     text = str(exc)
     head, _, reason = text.partition(": ")
     key = head.split(" = ", 1)[0].strip()
@@ -252,13 +238,13 @@ def build_waves(section: dict, *, duration: float, source: str = "<config>"):
     from .spectra import spectral_density
     from .waves import irregular_wave, regular_wave
 
+    from .validation import check_waves, raise_problems
+
+    raise_problems(check_waves(section, source=source))
     kind = section["kind"]
     if kind == "calm":
         return None
     if kind == "regular":
-        for key in ("amplitude", "period"):
-            if key not in section:
-                raise InputError("required for regular waves", source=source, key=f"waves.{key}")
         if section["period"] <= 0:
             raise InputError("must be a positive period [s]", source=source, key="waves.period", value=section["period"])
         if section["amplitude"] < 0:
@@ -297,12 +283,9 @@ def build_waves(section: dict, *, duration: float, source: str = "<config>"):
     if kind == "record":
         from .waves import read_wave_record
 
-        if "file" not in section:
-            raise InputError("required for a measured record", source=source, key="waves.file")
-        path = Path(section["file"])
-        if not path.is_absolute() and source not in ("<config>", ""):
-            path = Path(source).parent / path
-        return read_wave_record(path)
+        from .validation import record_path
+
+        return read_wave_record(record_path(section, source))
     raise InputError("allowed: calm, regular, irregular, record", source=source, key="waves.kind", value=kind)
 
 
@@ -334,16 +317,26 @@ def validate(data: dict, *, source: str = "<config>") -> RunConfig:
     except ValueError as exc:
         raise _as_input_error(exc, "simulation", sim, source) from exc
     hydro = {**HYDRO_DEFAULTS, **data.get("hydrodynamics", {})}
-    if not (0 < hydro["omega_min"] < hydro["omega_max"]):
-        raise InputError("need 0 < omega_min < omega_max [rad/s]", source=source, key="hydrodynamics.omega_min",
-                         value=hydro["omega_min"])
-    if hydro["n_omega"] < 8:
-        raise InputError("must be an integer >= 8", source=source, key="hydrodynamics.n_omega", value=hydro["n_omega"])
     waves = dict(data["waves"])
-    build_waves(waves, duration=settings.n_steps * settings.dt, source=source)  # validate now
+    check_inputs(device, settings, waves, hydro, source=source)  # rules and memory, nothing built
     fatigue, fatigue_options = build_fatigue(data.get("fatigue"), source=source)
     return RunConfig(source=source, data=data, device=device, waves=waves, settings=settings, hydrodynamics=hydro,
                      fatigue=fatigue, fatigue_options=fatigue_options)
+
+
+def check_inputs(device, settings, waves: dict, hydrodynamics: dict, *, source: str = "<config>", hydro=None,
+                 max_memory: int | None = None, workers: int = 1) -> None:
+    """Cross-field rules and the memory budget of one record (:mod:`moorfat.validation`).
+
+    Builds nothing (no wave synthesis, no BEM). Raises the first problem as an
+    :class:`~moorfat.errors.InputError`.
+    """
+    from .validation import check_budget, check_run, estimate_run, raise_problems
+
+    raise_problems(check_run(device, settings, waves, hydrodynamics, source=source, hydro=hydro))
+    record, bem = estimate_run(device, settings, waves, hydrodynamics)
+    raise_problems(check_budget(record, None if hydro is not None else bem, max_memory=max_memory, workers=workers,
+                                source=source))
 
 
 def build_fatigue(section: dict | None, *, source: str = "<config>") -> tuple[tuple, dict]:
@@ -395,9 +388,13 @@ def load(path: str | Path, overrides: list[str] | None = None) -> RunConfig:
     if not path.is_file():
         raise InputError("configuration file not found", source=str(path))
     try:
-        data = tomllib.loads(path.read_text())
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"not valid TOML ({exc})", source=str(path)) from exc
+        raise InputError(f"not valid TOML ({exc})", source=str(path), rule="syntax") from exc
+    except UnicodeDecodeError:
+        raise InputError("not a UTF-8 text file", source=str(path), rule="syntax") from None
+    except OSError as exc:
+        raise InputError(f"cannot be read ({exc.strerror})", source=str(path), rule="file") from None
     data = apply_overrides(data, overrides or [], source=str(path))
     return validate(data, source=str(path))
 
@@ -442,5 +439,15 @@ def run(config: RunConfig, *, hydro=None):
     from .simulation import simulate
 
     hydro = hydro if hydro is not None else hydro_for(config.device, config.hydrodynamics)
-    waves = build_waves(config.waves, duration=config.settings.n_steps * config.settings.dt, source=config.source)
-    return simulate(config.device, hydro, waves, config.settings)
+    check_inputs(config.device, config.settings, config.waves, config.hydrodynamics, source=config.source, hydro=hydro)
+    try:
+        waves = build_waves(config.waves, duration=config.settings.n_steps * config.settings.dt, source=config.source)
+        return simulate(config.device, hydro, waves, config.settings)
+    except MemoryError:
+        from .budget import format_bytes
+        from .validation import estimate_run
+
+        need = estimate_run(config.device, config.settings, config.waves, config.hydrodynamics)[0].bytes
+        raise InputError(f"out of memory while simulating the record (estimated {format_bytes(need)}); shorten "
+                         "simulation.duration or lengthen simulation.dt", source=config.source,
+                         key="simulation.duration", value=config.settings.duration, rule="out-of-memory") from None

@@ -397,7 +397,7 @@ def load_curve_file(path: str | Path) -> dict[str, SNCurve]:
     """
     path = Path(path)
     if not path.is_file():
-        raise FileNotFoundError(f"curve file {str(path)!r} not found")
+        raise InputError("curve file not found", source=str(path), rule="file")
     if path.suffix.lower() == ".toml":
         return _read_toml(path)
     if path.suffix.lower() == ".csv":

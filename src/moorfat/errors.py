@@ -1,10 +1,34 @@
-"""Exceptions raised for bad input.
+"""The one exception type of bad input, and the exit statuses of the command line.
 
-:class:`InputError` carries where the bad value came from (file, key), the value and what
-is allowed, so the CLI can print one line and exit with status 2.
+Contract
+--------
+Every problem with what a user gave (a file, a key of it, a command-line option, a value
+passed to a public function) raises :class:`InputError`, which carries where the value
+came from (``source``: file or option), the dotted ``key``, the ``value`` and the
+``rule`` it broke, with a message saying what is allowed. The command line prints its
+one line and exits with :data:`EXIT_INPUT` (2).
+
+:class:`SimulationError` (the time integration ran away) is an :class:`InputError` too:
+the inputs asked for a record the integrator cannot follow; its message names the time,
+the state and the key to change.
+
+Any other exception escaping the library is a bug in moorfat, never the user's mistake:
+the command line says so ("internal error ... please report it") and exits with
+:data:`EXIT_BUG` (3); ``moorfat --debug`` shows the traceback.
 """
 
 from __future__ import annotations
+
+#: Exit status of a run that finished.
+EXIT_OK = 0
+#: Exit status when a run finished but some of its records failed (``site-fatigue``).
+EXIT_FAILED_RECORDS = 1
+#: Exit status of bad input: one line on stderr naming the file, key, value and rule.
+EXIT_INPUT = 2
+#: Exit status of an internal error (a bug in moorfat): please report it.
+EXIT_BUG = 3
+#: Exit status after Ctrl-C (128 + SIGINT).
+EXIT_INTERRUPTED = 130
 
 
 class InputError(ValueError):
@@ -15,20 +39,43 @@ class InputError(ValueError):
     message : str
         What is wrong and what is allowed.
     source : str, optional
-        File (or other origin) the value came from.
+        File (or other origin, e.g. ``"--set"``, ``"command line"``) the value came from.
     key : str, optional
-        Dotted key or field name of the value.
+        Dotted key or field name of the value (``"simulation.dt"``, ``"--max-memory"``).
     value : object, optional
         The offending value.
+    rule : str, optional
+        Name of the rule broken (``"type"``, ``"range"``, ``"unknown-key"``,
+        ``"memory-budget"``, ``"spectrum-band"`` ...; see :mod:`moorfat.validation`).
+
+    Attributes
+    ----------
+    source, key, value, rule : as above
+    reason : str
+        ``message`` alone (without the source, key and value).
     """
 
-    def __init__(self, message: str, *, source: str | None = None, key: str | None = None, value=None):
-        self.source, self.key, self.value, self.reason = source, key, value, message
+    def __init__(self, message: str, *, source: str | None = None, key: str | None = None, value=None,
+                 rule: str | None = None):
+        self.source, self.key, self.value, self.reason, self.rule = source, key, value, message, rule
         where = ": ".join(p for p in (source, key) if p)
-        shown = "" if value is None else f" = {value!r}"
+        shown = "" if value is None else f" = {_short(value)}"
         text = f"{where}{shown}: {message}" if where else message
-        super().__init__(text)
+        super().__init__(" ".join(text.split()))  # always one line
 
 
-class SimulationError(RuntimeError):
-    """The time integration failed (non-finite or runaway state); names the time and state."""
+def _short(value, limit: int = 200) -> str:
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 5] + " ...)"
+
+
+class SimulationError(InputError, RuntimeError):
+    """The time integration failed (non-finite or runaway state); names the time and state.
+
+    An :class:`InputError` (rule ``"integration"``): the record asked for cannot be
+    followed with the given time step and device.
+    """
+
+    def __init__(self, message: str, *, source: str | None = None, key: str | None = "simulation.dt", value=None,
+                 rule: str | None = "integration"):
+        super().__init__(message, source=source, key=key, value=value, rule=rule)

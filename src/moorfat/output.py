@@ -14,22 +14,61 @@ from pathlib import Path
 
 
 def _atomic_write(path: Path, write) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".part")
-    os.close(fd)
+    """Write through ``write(tmp)`` to a temporary file beside ``path``, then rename.
+
+    Raises
+    ------
+    moorfat.errors.InputError
+        If the file cannot be written (a path under a file, no permission, disk full):
+        names the path; nothing is left behind.
+    """
+    from .errors import InputError
+
+    tmp = None
     try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".part")
+        os.close(fd)
         write(tmp)
         os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
+    except BaseException as exc:
+        if tmp is not None and os.path.exists(tmp):
             os.unlink(tmp)
+        if isinstance(exc, OSError):
+            reason = exc.strerror or type(exc).__name__
+            raise InputError(f"cannot write this output file ({reason})", key=str(path), rule="output-path") from None
         raise
 
 
-def write_json(path: str | Path, data: dict) -> Path:
-    """Write ``data`` as indented JSON, atomically; returns the path."""
+def write_json(path: str | Path, data: dict, *, default=None) -> Path:
+    """Write ``data`` as indented JSON, atomically; returns the path.
+
+    ``default`` is passed to :func:`json.dumps` (e.g. ``str`` for non-JSON values).
+    """
     path = Path(path)
-    _atomic_write(path, lambda tmp: Path(tmp).write_text(json.dumps(data, indent=2, sort_keys=False) + "\n"))
+    text = json.dumps(data, indent=2, sort_keys=False, default=default) + "\n"
+    _atomic_write(path, lambda tmp: Path(tmp).write_text(text))
+    return path
+
+
+def write_figure(path: str | Path, fig, *, dpi: int = 110) -> Path:
+    """Save a matplotlib figure atomically, the format from the file's extension.
+
+    Raises
+    ------
+    moorfat.errors.InputError
+        For an image format matplotlib cannot write (names the allowed ones) or a path
+        that cannot be written.
+    """
+    from .errors import InputError
+
+    path = Path(path)
+    fmt = path.suffix.lower().lstrip(".") or "png"
+    supported = fig.canvas.get_supported_filetypes()
+    if fmt not in supported:
+        raise InputError(f"unknown image format {fmt!r}; allowed extensions: {', '.join(sorted(supported))}",
+                         key=str(path), rule="output-path")
+    _atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt))
     return path
 
 

@@ -50,14 +50,19 @@ def plot_record(ds, *, variables=("eta", "heave", "surge", "stroke", "tension_fa
 
 
 def save_figure(fig, path) -> None:
-    """Save a figure to ``path`` (directories created) and close it."""
-    from pathlib import Path
+    """Save a figure to ``path`` atomically (directories created) and close it.
 
+    Raises :class:`moorfat.errors.InputError` for an unknown image format or a path that
+    cannot be written (see :func:`moorfat.output.write_figure`).
+    """
     import matplotlib.pyplot as plt
 
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    from .output import write_figure
+
+    try:
+        write_figure(path, fig, dpi=110)
+    finally:
+        plt.close(fig)
 
 
 def plot_site_damage(damage, *, component: str | None = None, ax=None):

@@ -59,7 +59,7 @@ OUTPUT_VARIABLES = {
 }
 
 
-from .errors import SimulationError  # noqa: E402  (re-exported: moorfat.simulation.SimulationError)
+from .errors import InputError, SimulationError  # noqa: E402  (re-exported: moorfat.simulation.SimulationError)
 
 
 @dataclass(frozen=True)
@@ -98,15 +98,17 @@ class SimulationSettings:
 
     def __post_init__(self) -> None:
         if not (self.duration > 0 and math.isfinite(self.duration)):
-            raise ValueError(f"duration = {self.duration!r}: must be a positive time [s]")
+            raise InputError("must be a positive finite time [s]", key="duration", value=self.duration, rule="range")
         if not (self.dt > 0 and self.dt <= self.duration):
-            raise ValueError(f"dt = {self.dt!r}: must be a positive time step [s] no longer than the duration")
+            raise InputError("must be a positive time step [s] no longer than the duration", key="dt", value=self.dt,
+                             rule="range")
         if self.radiation not in RADIATION_METHODS:
-            raise ValueError(f"radiation = {self.radiation!r}: allowed {', '.join(RADIATION_METHODS)}")
+            raise InputError(f"allowed {', '.join(RADIATION_METHODS)}", key="radiation", value=self.radiation, rule="choice")
         if self.output_step is not None:
             ratio = self.output_step / self.dt
             if self.output_step <= 0 or abs(ratio - round(ratio)) > 1e-9 * max(ratio, 1):
-                raise ValueError(f"output_step = {self.output_step!r}: must be a positive multiple of dt = {self.dt}")
+                raise InputError(f"must be a positive multiple of dt = {self.dt}", key="output_step", value=self.output_step,
+                                 rule="range")
 
     @property
     def n_steps(self) -> int:
@@ -198,7 +200,8 @@ def _contact_parameters(p: np.ndarray, device: Device, settings: SimulationSetti
     if k_t > 0.0:
         # elastic tether: the massless translator relaxes with rate (EA/L + K [+ k_c]) / C
         if device.pto_damping <= 0:
-            raise ValueError("tether_stiffness = ...: an elastic tether needs pto_damping > 0 (massless translator)")
+            raise InputError("an elastic tether needs pto_damping > 0 (massless translator)", key="tether_stiffness",
+                             value=device.tether_stiffness, rule="elastic-tether-damping")
         rates.append(4.0 * (k_t + device.spring_stiffness) / device.pto_damping)
         if law == 2.0:
             rates.append(4.0 * (k_t + device.spring_stiffness + k_c) / (device.pto_damping + c_c))
@@ -363,7 +366,8 @@ def simulate(
                                       lock, events)
     else:
         if device.end_stop_law != "none" or device.control != "none":
-            raise ValueError("radiation = 'convolution' (the reference) supports neither end stops nor latching")
+            raise InputError("the convolution reference supports neither end stops nor latching", key="radiation",
+                             value=settings.radiation, rule="convolution-contact")
         kernel = integrator.kernel_on_grid(hydro, 0.5 * dt, n_steps)
         status = integrator.integrate_convolution(n_steps, dt, fex, y0[:4], p, kernel, vol, out, out_every, stats)
     if status >= 0:

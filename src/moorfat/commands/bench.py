@@ -29,8 +29,9 @@ def run(args: argparse.Namespace) -> int:
     print(f"\n{m['cpu_model']}, {m['cores']} cores, commit {m.get('git_commit')}, {m['date_utc']}, "
           f"{result['mode']} run in {result['elapsed_seconds']:.0f} s")
     if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(result, fh, indent=1, default=str)
+        from ..output import write_json
+
+        write_json(args.json, result, default=str)
         print(f"wrote {args.json}")
     if args.write_report:
         path = write_report(result, args.report)

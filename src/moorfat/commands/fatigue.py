@@ -60,7 +60,8 @@ def _read(path: str | Path, *, signal: str) -> tuple[np.ndarray, np.ndarray, flo
     if p.is_dir():
         p = p / "timeseries.nc"
     if not p.exists():
-        raise FileNotFoundError(f"{str(p)!r} not found (expected a run directory with timeseries.nc, or a .nc/.csv)")
+        raise InputError("not found (expected a run directory with timeseries.nc, or a .nc/.csv file)", source=str(p),
+                         rule="file")
     if p.suffix.lower() == ".csv":
         import pandas as pd
 
@@ -162,13 +163,17 @@ def run(args: argparse.Namespace) -> int:
             **meta,
         }
     if args.json:
-        Path(args.json).write_text(json.dumps(out, indent=2) + "\n")
+        from ..output import write_json
+
+        write_json(args.json, out)
         logger.info("wrote %s", args.json)
     return 0
 
 
 def register(subparsers) -> None:
     """Add the ``fatigue`` sub-command to the CLI."""
+    from ..validation import number_option
+
     p = subparsers.add_parser(
         "fatigue",
         help="rainflow fatigue damage and DEL of one tension record",
@@ -179,15 +184,15 @@ def register(subparsers) -> None:
                    help="run directory with timeseries.nc, or a .nc/.csv file; several (e.g. one per seed of a sea "
                         "state) give the mean and spread of the damage")
     p.add_argument("--curve", required=True, help="curve short name (e.g. dnv-studless-chain) or .toml/.csv file[#key]")
-    p.add_argument("--diameter", type=float, required=True, help="nominal diameter [m]")
+    p.add_argument("--diameter", type=number_option(low=0.0, high=10.0, low_open=True, what="a positive diameter [m]"), required=True, help="nominal diameter [m]")
     p.add_argument("--grade", default=None, help="chain grade (R3, R3S, R4, R4S, R5): MBS from the grade formula")
-    p.add_argument("--mbs", type=float, default=None, help="minimum breaking strength [N] (checked against --grade)")
+    p.add_argument("--mbs", type=number_option(low=0.0, high=1e10, low_open=True, what="a positive breaking strength [N]"), default=None, help="minimum breaking strength [N] (checked against --grade)")
     p.add_argument("--signal", default="tension_fairlead", help="variable to assess (default tension_fairlead)")
-    p.add_argument("--skip", type=float, default=None,
+    p.add_argument("--skip", type=number_option(low=0.0, high=None, what="a time >= 0 [s]"), default=None,
                    help="seconds discarded at the start (default: the simulator's ramp, summary_start_s, else 0)")
-    p.add_argument("--corrosion-allowance", type=float, default=0.0, help="diameter corrosion allowance [m]")
-    p.add_argument("--corroded-fraction", type=float, default=0.0, help="share of the allowance removed, 0..1")
-    p.add_argument("--m", type=float, default=None, help="DEL slope (default: the curve's first slope)")
-    p.add_argument("--n-ref", type=float, default=None, help="DEL reference cycles (default: duration x 1 Hz)")
+    p.add_argument("--corrosion-allowance", type=number_option(low=0.0, high=10.0, what="an allowance >= 0 [m]"), default=0.0, help="diameter corrosion allowance [m]")
+    p.add_argument("--corroded-fraction", type=number_option(low=0.0, high=1.0, what="a fraction in 0..1"), default=0.0, help="share of the allowance removed, 0..1")
+    p.add_argument("--m", type=number_option(low=0.0, high=100.0, low_open=True, what="a positive slope"), default=None, help="DEL slope (default: the curve's first slope)")
+    p.add_argument("--n-ref", type=number_option(low=0.0, high=1e15, low_open=True, what="a positive number of cycles"), default=None, help="DEL reference cycles (default: duration x 1 Hz)")
     p.add_argument("--json", default=None, metavar="FILE", help="write the results as JSON")
     p.set_defaults(func=run)

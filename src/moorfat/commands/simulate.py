@@ -12,11 +12,41 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", required=True, help="output directory for timeseries.nc and summary.json")
     p.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE", help="override a configuration value")
     p.add_argument("--plot", metavar="FILE", help="also draw the time series to a PNG file")
+    add_memory_option(p)
     p.set_defaults(func=run)
 
 
-def run_and_write(config_path: str, out: str, overrides: list[str], plot: str | None = None) -> dict:
+def add_memory_option(p: argparse.ArgumentParser) -> None:
+    """``--max-memory SIZE``: refuse runs estimated to need more (see :mod:`moorfat.budget`)."""
+    p.add_argument("--max-memory", default=None, metavar="SIZE",
+                   help="refuse a run estimated to need more memory than this (e.g. 2G, 512M; default: what the "
+                        "machine has available)")
+
+
+def max_memory(args: argparse.Namespace) -> int | None:
+    """The ``--max-memory`` option in bytes (``None`` if not given)."""
+    from ..budget import parse_size
+
+    return None if args.max_memory is None else parse_size(args.max_memory, key="--max-memory",
+                                                             source="command line")
+
+
+def check_outputs(out: str | None = None, *files: str | None) -> None:
+    """Refuse, before a run, an output directory or file that cannot be written."""
+    from ..validation import check_output_path, raise_problems
+
+    problems = check_output_path(out, key="--out") if out is not None else []
+    for f in files:
+        if f is not None:
+            problems += check_output_path(f, key="--plot", directory=False)
+    raise_problems(problems)
+
+
+def run_and_write(config_path: str, out: str, overrides: list[str], plot: str | None = None, *,
+                  memory_limit: int | None = None) -> dict:
     """Load, validate, simulate and write one record; returns the summary written.
+
+    ``memory_limit`` [bytes] refuses a record estimated to need more (``--max-memory``).
 
     With a ``[fatigue]`` section the record's fatigue per component is written to
     ``OUT/fatigue.json`` and returned under the summary's ``fatigue`` key (not stored
@@ -26,7 +56,11 @@ def run_and_write(config_path: str, out: str, overrides: list[str], plot: str | 
     from ..output import write_json, write_run
     from ..simulation import summarize
 
+    check_outputs(out, plot)
     cfg = config.load(config_path, overrides)
+    if memory_limit is not None:
+        config.check_inputs(cfg.device, cfg.settings, cfg.waves, cfg.hydrodynamics, source=cfg.source,
+                            max_memory=memory_limit)
     ds = config.run(cfg)
     summary = {**summarize(ds), "moorfat_version": __version__, "config_file": str(config_path), "inputs": cfg.data,
                "device_resolved": cfg.device.to_dict()}
@@ -75,7 +109,7 @@ def record_fatigue(ds, cfg) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
-    summary = run_and_write(args.config, args.out, args.set, args.plot)
+    summary = run_and_write(args.config, args.out, args.set, args.plot, memory_limit=max_memory(args))
     print(format_summary(summary))
     if "fatigue" in summary:
         print(format_fatigue(summary["fatigue"]))

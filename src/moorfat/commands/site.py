@@ -72,13 +72,13 @@ def run(args: argparse.Namespace) -> int:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
+        from ..plotting import save_figure
         from ..sites import plot_scatter
 
         fig, ax = plt.subplots(figsize=(7, 4.5))
         plot_scatter(table, ax=ax)
         fig.tight_layout()
-        fig.savefig(args.plot, dpi=120)
-        plt.close(fig)
+        save_figure(fig, args.plot)
         print(f"plot        {args.plot}")
     if args.energy_fraction is not None:
         cov = cells_covering_energy(table, args.energy_fraction, depth=depth, kind=args.kind)
@@ -98,13 +98,17 @@ def run(args: argparse.Namespace) -> int:
             "depth_m": depth,
             "selected": [{"hm0": c.hm0, "period": c.period, "percent": c.probability * 100} for c in selected],
         }
-        Path(args.json).write_text(json.dumps(out, indent=2) + "\n")
+        from ..output import write_json
+
+        write_json(args.json, out)
         logger.info("wrote %s", args.json)
     return 0
 
 
 def register(subparsers) -> None:
     """Add the ``site`` sub-command to the CLI."""
+    from ..validation import number_option
+
     p = subparsers.add_parser(
         "site",
         help="show a scatter table, its totals, the sea-state selection and the wave resource",
@@ -113,11 +117,11 @@ def register(subparsers) -> None:
                     "per metre of crest.",
     )
     p.add_argument("table", metavar="SCATTER", help="bundled table name (e.g. douro) or a scatter-table .csv")
-    p.add_argument("--min-probability", type=float, default=0.5, metavar="PERCENT",
+    p.add_argument("--min-probability", type=number_option(low=0.0, high=100.0, what="a percentage in 0..100"), default=0.5, metavar="PERCENT",
                    help="select sea states with occurrence above this [%%] (default 0.5)")
-    p.add_argument("--energy-fraction", type=float, default=None, metavar="FRACTION",
+    p.add_argument("--energy-fraction", type=number_option(low=0.0, high=1.0, low_open=True, what="a fraction in (0, 1]"), default=None, metavar="FRACTION",
                    help="also report how many sea states cover this fraction (0-1] of the energy")
-    p.add_argument("--depth", type=float, default=None, help="water depth [m] for the finite-depth resource "
+    p.add_argument("--depth", type=number_option(low=0.0, high=1.1e4, low_open=True, what="a water depth [m]"), default=None, help="water depth [m] for the finite-depth resource "
                                                              "(default: deep water)")
     p.add_argument("--kind", default="jonswap", help="spectrum shape for period conversions and finite depth "
                                                      "(default jonswap)")

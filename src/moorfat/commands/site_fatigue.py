@@ -20,7 +20,15 @@ def run(args: argparse.Namespace) -> int:
     from ..site_fatigue import run_site_fatigue
     from ..sites import load_scatter_table
 
+    from ..batch import default_workers
+    from ..validation import check_budget, estimate_run, raise_problems
+    from .simulate import check_outputs, max_memory
+
+    check_outputs(args.out, args.plot)
     spec = RecordSpec.from_file(args.config, args.set)
+    workers = args.workers if args.workers is not None else default_workers()
+    record, bem = estimate_run(spec.device, spec.settings, spec.waves_section, spec.hydro_section)
+    raise_problems(check_budget(record, bem, max_memory=max_memory(args), workers=workers, source=args.config))
     if not spec.fatigue:
         raise InputError("needs fatigue components: add [[fatigue.components]] to the configuration",
                          source=args.config, key="fatigue")
@@ -95,6 +103,8 @@ def run(args: argparse.Namespace) -> int:
 
 def register(subparsers) -> None:
     """Add the ``site-fatigue`` sub-command to the CLI."""
+    from ..validation import number_option
+
     p = subparsers.add_parser(
         "site-fatigue",
         help="one configuration over a site: annual fatigue damage per component, life, energy yield",
@@ -106,19 +116,22 @@ def register(subparsers) -> None:
     p.add_argument("config", help="TOML configuration with irregular waves and a [fatigue] section")
     p.add_argument("--site", required=True, metavar="SCATTER", help="bundled table (douro, humboldt_bay, ...) or CSV")
     p.add_argument("--out", required=True, help="output directory (journal and results)")
-    p.add_argument("--min-probability", type=float, default=None, metavar="PERCENT",
+    p.add_argument("--min-probability", type=number_option(low=0.0, high=100.0, what="a percentage in 0..100"), default=None, metavar="PERCENT",
                    help="only sea states above this occurrence [%%] (default: every non-empty cell)")
-    p.add_argument("--n-seeds", type=int, default=1, help="seeds 1..N per sea state (default 1)")
-    p.add_argument("--seeds", type=int, nargs="+", default=None, help="explicit seeds (instead of --n-seeds)")
+    p.add_argument("--n-seeds", type=number_option(low=1, high=10**6, integer=True, what="a number of seeds"), default=1, help="seeds 1..N per sea state (default 1)")
+    p.add_argument("--seeds", type=number_option(low=0, high=2**63 - 1, integer=True, what="a seed >= 0"), nargs="+", default=None, help="explicit seeds (instead of --n-seeds)")
     p.add_argument("--no-tide", action="store_true", help="ignore the table's tide cases (mean level only)")
     p.add_argument("--tp-method", choices=("moments", "ratio"), default="moments",
                    help="Te -> Tp conversion (default: the spectrum shape's moments)")
     p.add_argument("--dff", default=None, help="design fatigue factor (number, or a key of the DFF data file)")
-    p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
+    p.add_argument("--workers", type=number_option(low=1, high=4096, integer=True, what="a number of worker processes"), default=None, help="worker processes (default: all cores)")
     p.add_argument("--plot", default=None, metavar="PNG",
                    help="draw each component's share of the annual damage over the sea-state bins")
     p.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
                    help="override a configuration value (e.g. simulation.duration=600)")
+    from .simulate import add_memory_option
+
+    add_memory_option(p)
     p.set_defaults(func=_run_parsed)
 
 

@@ -54,14 +54,17 @@ def run(args: argparse.Namespace) -> int:
         ax.set_xlim(0, min(float(omega[-1]), 8 * peak))
         ax.grid(True, alpha=0.3)
         fig.tight_layout()
-        fig.savefig(args.plot, dpi=120)
-        plt.close(fig)
+        from ..plotting import save_figure
+
+        save_figure(fig, args.plot)
         print(f"plot        {args.plot}")
     return 0
 
 
 def register(subparsers) -> None:
     """Add the ``spectrum`` sub-command to the CLI."""
+    from ..validation import number_option
+
     p = subparsers.add_parser(
         "spectrum",
         help="evaluate (and plot) a wave spectrum",
@@ -69,17 +72,17 @@ def register(subparsers) -> None:
                     "integrated Hm0 and periods; --plot draws it.",
     )
     p.add_argument("--kind", default="torsethaugen", help="jonswap, pierson-moskowitz (pm) or torsethaugen")
-    p.add_argument("--hs", type=float, required=True, help="significant wave height Hm0 [m]")
-    p.add_argument("--tp", type=float, default=None, help="peak period [s]")
-    p.add_argument("--te", type=float, default=None, help="energy period T_-1,0 [s]")
-    p.add_argument("--tz", type=float, default=None, help="zero-crossing period T02 [s]")
-    p.add_argument("--t01", type=float, default=None, help="mean period T01 [s]")
-    p.add_argument("--gamma", type=float, default=None, help="JONSWAP peak enhancement (default DNV-RP-C205 3.5.5.5)")
+    p.add_argument("--hs", type=number_option(low=0.0, high=1e3, low_open=True, what="a positive wave height [m]"), required=True, help="significant wave height Hm0 [m]")
+    p.add_argument("--tp", type=number_option(low=0.0, high=1e3, low_open=True, what="a positive period [s]"), default=None, help="peak period [s]")
+    p.add_argument("--te", type=number_option(low=0.0, high=1e3, low_open=True, what="a positive period [s]"), default=None, help="energy period T_-1,0 [s]")
+    p.add_argument("--tz", type=number_option(low=0.0, high=1e3, low_open=True, what="a positive period [s]"), default=None, help="zero-crossing period T02 [s]")
+    p.add_argument("--t01", type=number_option(low=0.0, high=1e3, low_open=True, what="a positive period [s]"), default=None, help="mean period T01 [s]")
+    p.add_argument("--gamma", type=number_option(low=1.0, high=20.0, what="a peak enhancement factor"), default=None, help="JONSWAP peak enhancement (default DNV-RP-C205 3.5.5.5)")
     p.add_argument("--tp-method", choices=("moments", "ratio"), default="moments",
                    help="Te -> Tp conversion: the shape's moments (default) or Tp = Te / ratio")
-    p.add_argument("--ratio", type=float, default=0.9, help="Te/Tp of --tp-method ratio (default 0.9)")
+    p.add_argument("--ratio", type=number_option(low=0.0, high=10.0, low_open=True, what="a positive ratio Te/Tp"), default=0.9, help="Te/Tp of --tp-method ratio (default 0.9)")
     p.add_argument("--normalisation", choices=("exact", "dnv"), default="exact",
                    help="A_gamma by integration (exact, default) or DNV's closed form")
-    p.add_argument("--omega-max", type=float, default=None, help="upper end of the frequency grid [rad/s]")
+    p.add_argument("--omega-max", type=number_option(low=0.0, high=1e3, low_open=True, what="a positive frequency [rad/s]"), default=None, help="upper end of the frequency grid [rad/s]")
     p.add_argument("--plot", default=None, metavar="PNG", help="draw the spectrum to this image file")
     p.set_defaults(func=run)
