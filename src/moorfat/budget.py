@@ -212,22 +212,27 @@ def estimate_record(settings: Any, waves: Mapping[str, Any], *, hydro_omega_max:
                           seconds=SECONDS_PER_STEP * n_steps, duration=duration, dt=dt)
 
 
-def estimate_bem(floater: Any, *, panel_size: float | None, n_omega: int, lid: bool = True) -> BemEstimate:
+def estimate_bem(floater: Any, *, panel_size: float | None, n_omega: int, lid: bool = True,
+                 immersion: float | None = None) -> BemEstimate:
     """Upper bound of the panels and solver memory of a hull's BEM problem.
 
     The mesh of :func:`moorfat.hydrodynamics.build_mesh` revolves the meridian, panelled
     twice finer than ``panel_size``, in ``2 pi r_max / panel_size`` sectors, and adds a
-    lid; the whole meridian is counted (not only its wetted part), so this is an upper
-    bound.
+    lid; the meridian points below the water line (``immersion`` [m] of the floater
+    centre; all of it if ``None``) are counted whole, so this is an upper bound (the
+    half-immersed 7.5 m sphere: 1 680 estimated, 1 176 meshed; the cylinder of
+    ``cylinder-endstops.toml``: 1 386 estimated, 1 218 meshed).
     """
     from .hydrodynamics import DEFAULT_PANEL_SIZE, MERIDIAN_REFINEMENT
 
     ds = DEFAULT_PANEL_SIZE if panel_size is None else float(panel_size)
     r_max = float(floater.max_radius)
-    pts = floater.meridian(n_arc=64)
+    pts = [tuple(p) for p in floater.meridian(n_arc=64)]
+    if immersion is not None:  # the wetted part of the meridian (body frame: z < immersion)
+        pts = [p for p in pts if p[1] <= immersion + 1e-9] or pts[:2]
     length = float(sum(math.dist(a, b) for a, b in zip(pts[:-1], pts[1:])))
     n_theta = max(8.0, math.ceil(2 * math.pi * r_max / ds))
-    n_merid = math.ceil(length * MERIDIAN_REFINEMENT / ds) + 1
+    n_merid = math.ceil(1.5 * length * MERIDIAN_REFINEMENT / ds) + 1  # + 50 %: each corner starts a new piece
     n_lid = math.ceil(r_max / ds) + 1 if lid else 0
     n_panels = n_theta * (n_merid + n_lid)
     return BemEstimate(n_panels=int(n_panels), n_omega=int(n_omega),

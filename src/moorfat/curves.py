@@ -516,8 +516,12 @@ def chain_mbs(*, diameter: float, grade: str, grades_file: str | Path | None = N
     key = str(grade).upper()
     if key not in grades:
         raise InputError(f"unknown chain grade; allowed: {sorted(grades)}", key="grade", value=grade)
-    d = diameter * 1000.0
-    return grades[key] * d**2 * (a - b * d) * 1000.0
+    d = float(diameter) * 1000.0
+    mbs = grades[key] * d**2 * (a - b * d) * 1000.0 if math.isfinite(d) and 0 < d < 1e7 else math.nan
+    if not (math.isfinite(mbs) and mbs > 0):
+        raise InputError(f"outside the range of the grade formula (MBS = c d^2 ({a:g} - {b:g} d) is positive only for "
+                         f"d < {a / b:g} mm)", key="diameter", value=diameter, rule="range")
+    return mbs
 
 
 def make_component(*, curve: str | Path | SNCurve, diameter: float, grade: str | None = None,
@@ -565,20 +569,34 @@ def make_component(*, curve: str | Path | SNCurve, diameter: float, grade: str |
         Non-positive diameter, MBS disagreeing with the grade formula by more than
         ``mbs_tolerance``, corroded fraction outside 0..1.
     """
+    if not isinstance(curve, (str, Path, SNCurve)):
+        raise InputError("must be a curve name or file", source=source, key="curve", value=curve, rule="type")
+    for key, text in (("name", name), ("grade", grade), ("kind", kind)):
+        if text is not None and not isinstance(text, str):
+            raise InputError("must be a string", source=source, key=key, value=text, rule="type")
     c = load_curve(curve)
     label = name or c.name
     diameter = _check_number(diameter, source=source, key=f"{label}.diameter")
     if mbs is not None:
         mbs = _check_number(mbs, source=source, key=f"{label}.mbs")
+    if area is not None:
+        area = _check_number(area, source=source, key=f"{label}.area")
+    corroded_fraction = _check_number(corroded_fraction, source=source, key=f"{label}.corroded_fraction",
+                                      allow="non-negative")
     if not 0.0 <= corroded_fraction <= 1.0:
         raise InputError("must be within 0..1", source=source, key=f"{label}.corroded_fraction", value=corroded_fraction)
-    _check_number(corrosion_allowance, source=source, key=f"{label}.corrosion_allowance", allow="non-negative")
+    corrosion_allowance = _check_number(corrosion_allowance, source=source, key=f"{label}.corrosion_allowance",
+                                        allow="non-negative")
     if corroded_fraction * corrosion_allowance >= diameter:
         raise InputError("corroded allowance consumes the whole diameter", source=source,
                          key=f"{label}.corrosion_allowance", value=corrosion_allowance)
     kind = kind or c.component or "structural"
     if grade is not None:
-        formula = chain_mbs(diameter=diameter, grade=grade, grades_file=grades_file)
+        try:
+            formula = chain_mbs(diameter=diameter, grade=grade, grades_file=grades_file)
+        except InputError as exc:
+            raise InputError(exc.reason, source=source, key=f"{label}.{exc.key}", value=exc.value,
+                             rule=exc.rule) from None
         if mbs is None:
             mbs = formula
         elif abs(mbs / formula - 1.0) > mbs_tolerance:

@@ -191,6 +191,12 @@ class Device:
             )
         if self.mass is not None:
             self.equilibrium_immersion  # raises if no equilibrium exists
+        elif not self.rigid_mass > 0:
+            buoyancy = self.rho * self.g * self.floater.submerged_volume(self.immersion)
+            raise ValueError(
+                f"pretension = {self.pretension!r}: at or above the buoyancy of the floater at this immersion "
+                f"(rho g V = {buoyancy:.6g} N), so its mass m = rho V - F_p / g would not be positive; allowed "
+                f"pretension < {buoyancy:.6g} N")
         for key, allowed in (("end_stop_law", END_STOP_LAWS), ("control", CONTROLS), ("lock_model", LOCK_MODELS)):
             if getattr(self, key) not in allowed:
                 raise ValueError(f"{key} = {getattr(self, key)!r}: allowed {', '.join(allowed)}")

@@ -40,13 +40,28 @@ def _atomic_write(path: Path, write) -> None:
         raise
 
 
-def write_json(path: str | Path, data: dict, *, default=None) -> Path:
-    """Write ``data`` as indented JSON, atomically; returns the path.
+def _strict(value, where: str):
+    """``value`` with infinite floats as ``None`` (valid JSON); a NaN is a bug and raises."""
+    if isinstance(value, float):
+        if value != value:
+            raise ValueError(f"NaN in an output at {where}")
+        return None if value in (float("inf"), float("-inf")) else value
+    if isinstance(value, dict):
+        return {k: _strict(v, f"{where}.{k}") for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_strict(v, f"{where}[{i}]") for i, v in enumerate(value)]
+    return value
 
-    ``default`` is passed to :func:`json.dumps` (e.g. ``str`` for non-JSON values).
+
+def write_json(path: str | Path, data: dict, *, default=None) -> Path:
+    """Write ``data`` as indented, strictly valid JSON, atomically; returns the path.
+
+    Infinite values (no rated-power cap, an infinite fatigue life) are written as
+    ``null``; a NaN raises ``ValueError`` (a bug: outputs never hold NaN). ``default`` is
+    passed to :func:`json.dumps` (e.g. ``str`` for non-JSON values).
     """
     path = Path(path)
-    text = json.dumps(data, indent=2, sort_keys=False, default=default) + "\n"
+    text = json.dumps(_strict(data, "$"), indent=2, sort_keys=False, default=default, allow_nan=False) + "\n"
     _atomic_write(path, lambda tmp: Path(tmp).write_text(text))
     return path
 

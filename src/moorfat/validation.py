@@ -336,6 +336,41 @@ def run_schema() -> dict[str, dict[str, Field]]:
     return out
 
 
+@functools.lru_cache(maxsize=1)
+def _signals() -> tuple[str, ...]:
+    from .fatigue import SIGNALS
+
+    return tuple(SIGNALS)
+
+
+def component_fields() -> dict[str, Field]:
+    """Schema of one ``[[fatigue.components]]`` table."""
+    return {
+        "name": Field("string", allowed="a label"),
+        "curve": Field("string", True, "a curve short name or a .toml/.csv file[#key]"),
+        "diameter": Field("number", True, "a positive nominal diameter [m]", 0.0, 10.0, True),
+        "grade": Field("string", allowed="a chain grade (R3, R3S, R4, R4S, R5)"),
+        "mbs": Field("number", allowed="a positive breaking strength [N]", low=0.0, high=1e10, low_open=True),
+        "signal": Field("string", allowed="the tension signal that loads it", choices=_signals()),
+        "corrosion_allowance": Field("number", allowed="a diameter allowance >= 0 [m]", low=0.0, high=10.0),
+        "corroded_fraction": Field("number", allowed="a fraction of the allowance", low=0.0, high=1.0),
+        "kind": Field("string", allowed="chain, rope or structural"),
+        "area": Field("number", allowed="a positive nominal area [m^2]", low=0.0, high=100.0, low_open=True),
+    }
+
+
+def check_points(points: Any, *, key: str, source: str | None = None, min_points: int = 3) -> list[Problem]:
+    """A list of at least ``min_points`` ``[r, z]`` pairs of finite numbers [m]."""
+    ok = isinstance(points, list) and len(points) >= min_points and all(
+        isinstance(p, list) and len(p) == 2 and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and abs(v) <= 1e3 for v in p)
+        for p in points)
+    if ok:
+        return []
+    return [Problem(f"must be a list of at least {min_points} [r, z] points of finite numbers within 1000 m",
+                    key, points, "type", source)]
+
+
 def check_config_data(data: Any, *, source: str | None = None) -> list[Problem]:
     """Schema problems of a parsed run configuration (sections, keys, types, ranges).
 
@@ -360,6 +395,11 @@ def check_config_data(data: Any, *, source: str | None = None) -> list[Problem]:
         if not isinstance(item, Mapping):
             out.append(Problem("must be a table ([[fatigue.components]])", f"fatigue.components[{i}]", item, "type",
                                source))
+        else:
+            out.extend(check_table(item, component_fields(), prefix=f"fatigue.components[{i}]", source=source))
+    device = data.get("device")
+    if isinstance(device, Mapping) and "profile" in device:
+        out.extend(check_points(device["profile"], key="device.profile", source=source))
     for section in REQUIRED_SECTIONS:
         if section not in data:
             out.append(Problem("missing section", f"[{section}]", None, "missing", source))
@@ -380,6 +420,8 @@ def rk4_amplification(z: complex) -> float:
     (the stability region; on the negative real axis down to ``z = -2.785``, on the
     imaginary axis up to ``|z| = 2 sqrt 2``; Hairer & Wanner, Solving ODEs II, IV.2).
     """
+    if abs(z) > 10.0:  # far outside the region (which lies within |z| < 3): avoid overflow
+        return math.inf
     return abs(1 + z + z * z / 2 + z**3 / 6 + z**4 / 24)
 
 
@@ -765,7 +807,8 @@ def estimate_run(device: Any, settings: Any, waves: Mapping, hydrodynamics: Mapp
     rec = budget.estimate_record(settings, waves, hydro_omega_max=float(hydrodynamics.get("omega_max", 3.0)),
                                  record_samples=0 if record is None else len(record.eta))
     bem = budget.estimate_bem(device.floater, panel_size=hydrodynamics.get("panel_size"),
-                              n_omega=int(hydrodynamics.get("n_omega", 59)), lid=bool(hydrodynamics.get("lid", True)))
+                              n_omega=int(hydrodynamics.get("n_omega", 59)), lid=bool(hydrodynamics.get("lid", True)),
+                              immersion=float(device.equilibrium_immersion))
     return rec, bem
 
 
