@@ -628,6 +628,8 @@ def _record_rules(waves: Mapping, settings: Any, hydrodynamics: Mapping, source:
             "record-length", source))
     eta = np.asarray(record.eta, dtype=float)
     eta = eta - eta.mean()
+    peak = float(np.max(np.abs(eta))) if len(eta) else 0.0
+    eta = eta / peak if peak > 0 else eta  # scaled: the ratio below cannot overflow
     spec = np.abs(np.fft.rfft(eta)) ** 2
     spec[0] = 0.0
     if len(spec) > 1 and spec.sum() > 0:

@@ -210,6 +210,10 @@ class WaveRecord:
         return np.interp(t, np.arange(len(self.eta)) * self.dt, self.eta, right=0.0)
 
 
+#: Largest free-surface elevation a measured record may hold [m] (far above any measured crest).
+MAX_ELEVATION = 100.0
+
+
 def read_wave_record(path, *, units: str = "m") -> WaveRecord:
     """Read a measured free-surface record (CSV or NetCDF).
 
@@ -234,31 +238,55 @@ def read_wave_record(path, *, units: str = "m") -> WaveRecord:
     if path.suffix.lower() in (".nc", ".nc4", ".netcdf"):
         import xarray as xr
 
-        with xr.open_dataset(path) as ds:
-            if "eta" not in ds:
-                raise InputError("NetCDF wave record needs a variable 'eta'", source=str(path), key="eta")
+        try:
+            ds = xr.open_dataset(path)
+        except (OSError, ValueError) as exc:
+            raise InputError(f"not a readable NetCDF file ({type(exc).__name__})", source=str(path),
+                             rule="syntax") from None
+        with ds:
+            if "eta" not in ds or ds["eta"].ndim != 1:
+                raise InputError("NetCDF wave record needs a 1-D variable 'eta' over time", source=str(path),
+                                 key="eta", rule="missing")
             unit = ds["eta"].attrs.get("units", units)
-            t = np.asarray(ds["eta"][ds["eta"].dims[0]].values, dtype=float)
-            eta = np.asarray(ds["eta"].values, dtype=float)
+            try:
+                t = np.asarray(ds["eta"][ds["eta"].dims[0]].values, dtype=float)
+                eta = np.asarray(ds["eta"].values, dtype=float)
+            except (TypeError, ValueError):
+                raise InputError("time and eta must be numbers", source=str(path), key="eta", rule="type") from None
     else:
         import pandas as pd
 
-        df = pd.read_csv(path, comment="#")
+        try:
+            df = pd.read_csv(path, comment="#")
+        except (ValueError, UnicodeDecodeError, pd.errors.ParserError) as exc:
+            raise InputError(f"not a readable CSV file ({' '.join(str(exc).split())[:80]})", source=str(path),
+                             rule="syntax") from None
         if df.shape[1] < 2:
-            raise InputError("CSV wave record needs two columns: time [s], eta [m]", source=str(path))
-        t, eta = df.iloc[:, 0].to_numpy(float), df.iloc[:, 1].to_numpy(float)
+            raise InputError("CSV wave record needs two columns: time [s], eta [m]", source=str(path), rule="missing")
+        cols = [pd.to_numeric(df.iloc[:, j], errors="coerce") for j in (0, 1)]
+        for j, (col, name) in enumerate(zip(cols, ("time", "eta"))):
+            bad = np.nonzero(col.isna().to_numpy() & df.iloc[:, j].notna().to_numpy())[0]
+            if len(bad):
+                raise InputError(f"{name} must be a number", source=str(path), key=f"row {int(bad[0]) + 2}",
+                                 value=str(df.iloc[int(bad[0]), j]), rule="type")
+        t, eta = cols[0].to_numpy(float), cols[1].to_numpy(float)
         unit = units
     if unit not in scale:
         raise InputError(f"eta units must be one of {', '.join(scale)}", source=str(path), key="eta.units", value=unit)
     if len(t) < 3 or not (np.all(np.isfinite(t)) and np.all(np.isfinite(eta))):
         raise InputError("record must have >= 3 finite samples", source=str(path))
+    eta = eta * scale[unit]
+    if np.max(np.abs(eta)) > MAX_ELEVATION:
+        i = int(np.argmax(np.abs(eta)))
+        raise InputError(f"elevation beyond +-{MAX_ELEVATION:g} m (wrong units?)", source=str(path),
+                         key=f"eta[{i}]", value=float(eta[i]), rule="range")
     steps = np.diff(t)
     dt = float(np.mean(steps))
     if dt <= 0 or np.max(np.abs(steps - dt)) > 1e-6 * dt:
         i = int(np.argmax(np.abs(steps - dt)))
         raise InputError(f"time step must be uniform and positive (mean {dt:.6g} s)", source=str(path),
                          key=f"time[{i + 1}]", value=float(t[i + 1]))
-    return WaveRecord(dt=dt, eta=eta * scale[unit], source=str(path))
+    return WaveRecord(dt=dt, eta=eta, source=str(path))
 
 
 def excitation_impulse_response(omega: np.ndarray, force: np.ndarray, tau: np.ndarray) -> np.ndarray:
