@@ -122,7 +122,12 @@ def test_site_cases_need_irregular_waves_and_name_a_cell_without_tp(toy):
         site_cases(spec.with_waves(kind="regular", amplitude=1.0, period=8.0), toy)
     douro = load_scatter_table("douro")
     with pytest.raises(InputError, match=r"douro\.csv.*cell Te = "):
-        site_cases(spec.with_waves(spectrum="torsethaugen"), douro)
+        site_cases(spec.with_waves(spectrum="torsethaugen"), douro, tp_method="moments")
+    # the default (moments-clipped) runs every cell and records the Te reached
+    _, clipped = site_cases(spec.with_waves(spectrum="torsethaugen"), douro, tides=[(0.0, 1.0)])
+    assert clipped["sea_state"].nunique() == 47 and clipped["clipped"].any()
+    exact = ~clipped["clipped"]
+    assert np.allclose(clipped.loc[exact, "te_achieved"], clipped.loc[exact, "period"], atol=1e-6)
     records, cases = site_cases(spec, douro, tp_method="ratio")
     assert len(records) == 47 * 2 and len(set(cases["label"])) == len(records)
     with pytest.raises(InputError, match="fatigue"):

@@ -122,7 +122,7 @@ def test_spectral_density_accepts_any_one_period():
 def test_moment_conversion_fails_clearly_where_no_solution_and_ratio_works():
     with pytest.raises(InputError, match="no peak period") as exc:
         tp_from_te(te=16.0, hm0=0.75, kind="torsethaugen", method="moments")
-    assert "te" in str(exc.value) and "fixed-ratio" in str(exc.value)
+    assert "te" in str(exc.value) and "moments-clipped" in str(exc.value) and "fixed ratio" in str(exc.value)
     assert tp_from_te(te=16.0, hm0=0.75, method="ratio") == pytest.approx(16.0 / 0.9)
     ss = SeaState.from_te(hm0=0.75, te=16.0, tp_method="ratio")
     assert ss.tp_method == "ratio" and ss.to_dict()["tp_method"] == "ratio" and ss.te == 16.0

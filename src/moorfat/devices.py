@@ -65,9 +65,13 @@ class Device:
         ``"none"`` (default), ``"spring_damper"`` (stiff buffer contact, the recommended
         law) or ``"damper"`` (the study's very large damper while past the stop).
     stroke_up, stroke_down : float or None
-        Free PTO travel above and below the static position before a stop engages [m].
+        Free PTO travel above and below the static position before a stop engages [m]
+        (their sum, the travel, must be positive; one of them <= 0 means the static
+        position rests on that stop). All stroke limits describe the mean water level;
+        a tide case keeps the stops where they are in the power unit
+        (:func:`moorfat.statics.equilibrium`).
     stroke_total : float or None
-        Travel between the stops, symmetric about the static position [m]
+        Travel between the stops, symmetric about the mean-level static position [m]
         (``reference_devices.toml``: 2.5 m).
     end_stop_height : float
         Height of each stop [m] (enters the travel derived from the stator height).
@@ -263,10 +267,16 @@ class Device:
         if self.end_stop_law == "none":
             return (-math.inf, math.inf)
         if self.stroke_up is not None or self.stroke_down is not None:
-            if self.stroke_up is None or self.stroke_down is None or self.stroke_up <= 0 or self.stroke_down <= 0:
+            if self.stroke_up is None or self.stroke_down is None:
+                raise ValueError(f"stroke_up = {self.stroke_up!r}: give both stroke_up and stroke_down [m]")
+            if not (math.isfinite(self.stroke_up) and math.isfinite(self.stroke_down)
+                    and self.stroke_up + self.stroke_down > 0):
                 raise ValueError(
-                    f"stroke_up = {self.stroke_up!r}: give both stroke_up and stroke_down, positive [m]"
+                    f"stroke_up = {self.stroke_up!r}, stroke_down = {self.stroke_down!r}: need finite values "
+                    "with a positive travel stroke_up + stroke_down [m]"
                 )
+            # one of them <= 0: the static position is at or past that stop (a tide case of
+            # a short stroke, see moorfat.statics); valid, and the run shows it
             return (-float(self.stroke_down), float(self.stroke_up))
         if self.stroke_total is not None:
             if not self.stroke_total > 0:

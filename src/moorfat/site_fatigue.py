@@ -55,7 +55,9 @@ import xarray as xr
 from .batch import RecordSpec, simulate_batch
 from .constants import SECONDS_PER_YEAR
 from .errors import InputError
-from .sites import ScatterTable, SeaStateCell, TideCase, check_tide_cases, sea_states, tide_devices
+from .sites import ScatterTable, SeaStateCell, sea_states
+from .tide import TideCase, check_tide_cases, tide_operating_points, with_mean_level_reference
+from .statics import operating_device
 
 logger = logging.getLogger(__name__)
 
@@ -83,8 +85,8 @@ def record_key(spec: RecordSpec) -> str:
 
 def site_cases(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[SeaStateCell] | None = None,
                tides: Sequence[TideCase | tuple[float, float]] | None = None, seeds: Sequence[int] = (1,),
-               pretensions: Sequence[float] | None = None,
-               tp_method: str = "moments") -> tuple[list[RecordSpec], pd.DataFrame]:
+               pretensions: Sequence[float] | None = None, tp_method: str = "moments-clipped",
+               mean_level_reference: bool = False) -> tuple[list[RecordSpec], pd.DataFrame]:
     """The records of one configuration over a site.
 
     Parameters
@@ -104,7 +106,12 @@ def site_cases(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[SeaStat
     pretensions : sequence of float, optional
         Explicit pretension per tide case [N] (overrides the computed equilibrium).
     tp_method : str
-        Te -> Tp conversion for Te tables: ``"moments"`` or ``"ratio"``.
+        Te -> Tp conversion for Te tables: ``"moments-clipped"`` (default: exact where it
+        exists, else the closest reachable Te, recorded as ``te_achieved``), ``"moments"``
+        or ``"ratio"``.
+    mean_level_reference : bool
+        Add the mean level as a reference tide case (fraction 0: simulated and reported,
+        not weighted), unless a case at level 0 is there.
 
     Returns
     -------
@@ -112,9 +119,11 @@ def site_cases(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[SeaStat
         One per (sea state, tide, seed), in that nesting order.
     cases : pandas.DataFrame
         One row per record: ``sea_state``, ``tide``, ``seed`` (indices and value),
-        ``hm0`` [m], ``period`` [s] (the table's), ``tp`` [s], ``probability`` [-],
-        ``tide_level`` [m], ``tide_fraction`` [-], ``pretension_N`` [N], ``immersion_m``
-        [m], ``label``.
+        ``hm0`` [m], ``period`` [s] (the table's), ``tp`` [s], ``te_achieved`` [s] (the
+        shape's own Te at that Tp), ``clipped`` (Te not reachable exactly), ``probability``
+        [-], ``tide_level`` [m], ``tide_fraction`` [-], ``pretension_N`` [N],
+        ``immersion_m`` [m], ``static_stroke_m`` [m] (translator rise against the fixed
+        stops), ``label``.
     """
     waves = spec.waves_section
     if waves.get("kind") != "irregular":
@@ -130,23 +139,30 @@ def site_cases(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[SeaStat
     if tides is None:
         tides = table.tide or (TideCase(0.0, 1.0),)
     tides = check_tide_cases(tides, source=table.path or None)
+    if mean_level_reference:
+        tides = with_mean_level_reference(tides)
     states = sea_states(table, cells=list(cells) if cells is not None else None, kind=kind, tp_method=tp_method,
                         gamma=gamma)
     if not states:
         raise InputError("no sea state selected", source=table.path or None, key="cells")
-    devices = tide_devices(spec.device, tides, pretensions=pretensions)
+    points = tide_operating_points(spec.device, tides, pretensions=pretensions)
+    devices = [(case, op, operating_device(spec.device, op)) for case, op in points]
     records, rows = [], []
     for i, (ss, cell) in enumerate(states):
         base = spec.with_waves(hs=float(ss.hm0), tp=float(ss.tp))
-        for k, (case, device) in enumerate(devices):
+        te_achieved = float(ss.periods()["te"])
+        clipped = ss.te is not None and abs(te_achieved - ss.te) > 1e-6
+        for k, (case, op, device) in enumerate(devices):
             for seed in seeds:
                 label = f"ss{i:03d}-tide{k}-seed{seed}"
                 records.append(replace(base, device=device, seed=seed, label=label))
                 rows.append({
                     "sea_state": i, "tide": k, "seed": seed, "hm0": float(cell.hm0), "period": float(cell.period),
-                    "tp": float(ss.tp), "probability": float(cell.probability), "tide_level": float(case.level),
+                    "tp": float(ss.tp), "te_achieved": te_achieved, "clipped": bool(clipped),
+                    "probability": float(cell.probability), "tide_level": float(case.level),
                     "tide_fraction": float(case.fraction), "pretension_N": float(device.pretension),
-                    "immersion_m": float(device.equilibrium_immersion), "label": label,
+                    "immersion_m": float(device.equilibrium_immersion), "static_stroke_m": float(op.static_stroke),
+                    "label": label,
                 })
     cases = pd.DataFrame(rows)
     cases.attrs.update(spectrum=kind, tp_method=tp_method, period_type=table.period_type)
@@ -155,7 +171,7 @@ def site_cases(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[SeaStat
 
 def spectral_site_damage(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[SeaStateCell] | None = None,
                          tides: Sequence[TideCase | tuple[float, float]] | None = None,
-                         pretensions: Sequence[float] | None = None, tp_method: str = "moments",
+                         pretensions: Sequence[float] | None = None, tp_method: str = "moments-clipped",
                          n_omega: int = 800) -> xr.Dataset:
     """Frequency-domain screening of the same site: linear tension spectra, spectral damage.
 
@@ -274,6 +290,14 @@ class SiteFatigue:
         cap, ``mean_effective_power_W``) [MWh/year].
     covered_probability : float
         Sum of the selected cells' occurrence [-].
+    tides : pandas.DataFrame
+        One row per tide case (:func:`tide_table`): ``tide``, ``tide_level`` [m],
+        ``tide_fraction`` [-], ``reference``, ``static_stroke_m`` [m],
+        ``energy_MWh_per_year`` and ``effective_energy_MWh_per_year`` [MWh/year] (as if
+        the device spent the whole year at that level), ``end_stop_hits_per_year``.
+    tide_loss : float
+        ``1 - E_weighted / E_mean_level`` of the effective energy [-] when a reference
+        case at the mean level is present, else NaN.
     n_computed, n_reused, n_failed : int
         Records run now, taken from the journal, failed.
     wall_seconds : float
@@ -290,6 +314,8 @@ class SiteFatigue:
     n_reused: int
     n_failed: int
     wall_seconds: float
+    tides: pd.DataFrame | None = None
+    tide_loss: float = float("nan")
 
     def to_dict(self) -> dict[str, Any]:
         """Plain-JSON summary (the content of ``site_fatigue.json``)."""
@@ -326,6 +352,10 @@ class SiteFatigue:
             "n_tides": int(self.damage.sizes["tide"]),
             "seeds": [int(s) for s in self.damage["seed"].values],
             "wall_seconds": self.wall_seconds,
+            "tide_loss": num(self.tide_loss),
+            "tides": [] if self.tides is None else [
+                {k: (bool(v) if k == "reference" else num(v)) for k, v in r.items()}
+                for r in self.tides.to_dict("records")],
             **{k: v for k, v in self.damage.attrs.items()},
         }
 
@@ -371,10 +401,61 @@ def _json_safe(row: dict) -> dict:
     return out
 
 
+def tide_table(frame: pd.DataFrame, p_ss: np.ndarray, tide_first: pd.DataFrame, power: np.ndarray,
+               effective: np.ndarray, hits_up: np.ndarray, hits_lo: np.ndarray, duration: np.ndarray) -> pd.DataFrame:
+    """Energy and stop hits per tide case, as if the device spent the year at each level.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The records (unused columns ignored).
+    p_ss : numpy.ndarray
+        Occurrence of each sea state, shape (n_sea_state,) [-].
+    tide_first : pandas.DataFrame
+        One row per tide case (``tide_level``, ``tide_fraction``, ``static_stroke_m``).
+    power, effective : numpy.ndarray
+        Seed-mean absorbed and effective power, shape (n_sea_state, n_tide) [W].
+    hits_up, hits_lo : numpy.ndarray
+        Stop hits per record, shape (n_sea_state, n_tide, n_seed) [-].
+    duration : numpy.ndarray
+        Record length after the transient per sea state, shape (n_sea_state,) [s].
+
+    Returns
+    -------
+    pandas.DataFrame
+    """
+    year = SECONDS_PER_YEAR / 3.6e9
+    hits = (np.nanmean(hits_up + hits_lo, axis=2) / duration[:, None]) * SECONDS_PER_YEAR
+    rows = []
+    for k, (_, t) in enumerate(tide_first.iterrows()):
+        rows.append({
+            "tide": k, "tide_level": float(t["tide_level"]), "tide_fraction": float(t["tide_fraction"]),
+            "reference": bool(float(t["tide_fraction"]) == 0.0),
+            "static_stroke_m": float(t.get("static_stroke_m", 0.0)),
+            "energy_MWh_per_year": float(np.sum(power[:, k] * p_ss) * year),
+            "effective_energy_MWh_per_year": float(np.sum(effective[:, k] * p_ss) * year),
+            "end_stop_hits_per_year": float(np.sum(hits[:, k] * p_ss)),
+        })
+    return pd.DataFrame(rows)
+
+
+def tide_loss(tides: pd.DataFrame, column: str = "effective_energy_MWh_per_year") -> float:
+    """Tide loss ``1 - E_weighted / E_mean_level`` [-] from a :func:`tide_table`.
+
+    ``E_weighted`` weights the cases by their fractions; ``E_mean_level`` is the case at
+    level 0. NaN without a mean-level case or when it has no energy.
+    """
+    mean = tides[tides["tide_level"] == 0.0]
+    if mean.empty or not float(mean[column].iloc[0]) > 0:
+        return float("nan")
+    weighted = float((tides[column] * tides["tide_fraction"]).sum())
+    return 1.0 - weighted / float(mean[column].iloc[0])
+
+
 def run_site_fatigue(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[SeaStateCell] | None = None,
                      tides: Sequence[TideCase | tuple[float, float]] | None = None, seeds: Sequence[int] = (1,),
-                     pretensions: Sequence[float] | None = None, tp_method: str = "moments",
-                     dff: float | str | None = None, out: str | os.PathLike | None = None,
+                     pretensions: Sequence[float] | None = None, tp_method: str = "moments-clipped",
+                     mean_level_reference: bool = False, dff: float | str | None = None, out: str | os.PathLike | None = None,
                      n_workers: int | None = None, spectral: bool = True) -> SiteFatigue:
     """Run one configuration over a site and sum its fatigue damage per year.
 
@@ -384,7 +465,7 @@ def run_site_fatigue(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[S
         The configuration, with fatigue components (``[fatigue]`` section).
     table : moorfat.sites.ScatterTable
         The site.
-    cells, tides, seeds, pretensions, tp_method
+    cells, tides, seeds, pretensions, tp_method, mean_level_reference
         See :func:`site_cases`.
     dff : float or str, optional
         Design fatigue factor [-] or its key in the DFF data file; default 1 (the life
@@ -412,7 +493,7 @@ def run_site_fatigue(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[S
                          "configuration", source=spec.source, key="fatigue")
     dff_value = 1.0 if dff is None else resolve_dff(dff)
     records, cases = site_cases(spec, table, cells=cells, tides=tides, seeds=seeds, pretensions=pretensions,
-                                tp_method=tp_method)
+                                tp_method=tp_method, mean_level_reference=mean_level_reference)
     keys = [record_key(r) for r in records]
     out_dir = Path(out) if out is not None else None
     done: dict[str, dict] = {}
@@ -550,14 +631,21 @@ def run_site_fatigue(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[S
     weight = (p_ss * p_tide).to_numpy()
     energy = float(np.sum(power * weight) * SECONDS_PER_YEAR / 3.6e9)
     energy_effective = float(np.sum(effective * weight) * SECONDS_PER_YEAR / 3.6e9)
+    tides_table = tide_table(frame, p_ss.to_numpy(), tide_first, power, effective,
+                             gridded("end_stop_hits_upper"), gridded("end_stop_hits_lower"), dur_ss)
+    clipped_first = first["clipped"].to_numpy(dtype=bool) if "clipped" in first else np.zeros(n_ss, bool)
+    ds.attrs.update({"n_clipped_cells": int(clipped_first.sum()),
+                     "clipped_probability": float(first["probability"].to_numpy()[clipped_first].sum())})
     result = SiteFatigue(cases=frame, damage=ds, annual=annual, energy_MWh_per_year=energy,
                          effective_energy_MWh_per_year=energy_effective,
                          covered_probability=float(p_ss.sum()), n_computed=len(todo), n_reused=len(records) - len(todo),
-                         n_failed=int(failed.sum()), wall_seconds=time.perf_counter() - t0)
+                         n_failed=int(failed.sum()), wall_seconds=time.perf_counter() - t0, tides=tides_table,
+                         tide_loss=tide_loss(tides_table))
     if out_dir is not None:
         from .output import _atomic_write
 
         _atomic_write(out_dir / "cases.csv", lambda tmp: frame.to_csv(tmp, index=False))
+        _atomic_write(out_dir / "tides.csv", lambda tmp: tides_table.to_csv(tmp, index=False))
         _atomic_write(out_dir / "damage.nc", lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"))
         write_json(out_dir / "site_fatigue.json", result.to_dict())
     return result

@@ -1,9 +1,10 @@
-"""Sites: scatter tables, sea-state selection, wave power resource and tide cases.
+"""Sites: scatter tables, sea-state selection and the wave power resource.
 
 A site is a joint occurrence table of sea states (a *scatter table*: occurrence of
 wave-height x wave-period bins) plus the tide levels the device sees. This module loads
-and validates scatter tables, selects the sea states a study simulates, computes the
-wave power resource, and converts a tide level into the device's new static equilibrium.
+and validates scatter tables, selects the sea states a study simulates and computes the
+wave power resource. Tide cases and what they do to the device are in
+:mod:`moorfat.tide` and :mod:`moorfat.statics`.
 
 Scatter-table files
 -------------------
@@ -60,11 +61,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .constants import G, RHO, SECONDS_PER_YEAR
 from .datafiles import data_folder
 from .errors import InputError
+from .tide import TideCase, check_tide_cases, parse_tide_cases, tide_devices, tide_equilibrium  # noqa: F401 (re-exported)
 from .spectra import (
     TE_OVER_TP_RATIO,
     SeaState,
@@ -86,212 +87,6 @@ _REQUIRED_KEYS = ("site", "source", "period", "height", "units", "values", "dire
 _KNOWN_KEYS = _REQUIRED_KEYS + ("rows", "tide", "total", "tolerance")
 _PERIOD_LABEL = {"te": "Te", "tp": "Tp", "tz": "Tz", "t01": "T01"}
 _HEIGHT_LABEL = {"hm0": "Hm0", "hs": "Hs"}
-
-
-# ---------------------------------------------------------------------- tide
-@dataclass(frozen=True)
-class TideCase:
-    """One tide level and the fraction of time the device spends at it.
-
-    Parameters
-    ----------
-    level : float
-        Water-level offset from the mean level [m], positive up.
-    fraction : float
-        Fraction of time [-], in [0, 1].
-    """
-
-    level: float
-    fraction: float
-
-    def __post_init__(self) -> None:
-        if not math.isfinite(self.level):
-            raise InputError("tide level must be finite [m]", key="tide.level", value=self.level)
-        if not (math.isfinite(self.fraction) and 0.0 <= self.fraction <= 1.0):
-            raise InputError("tide fraction must be in [0, 1]", key="tide.fraction", value=self.fraction)
-
-
-def parse_tide_cases(text: str, *, source: str | None = None) -> tuple[TideCase, ...]:
-    """Parse ``"level fraction; level fraction ..."`` into tide cases.
-
-    Parameters
-    ----------
-    text : str
-        E.g. ``"-0.8 0.5; 0.8 0.5"`` [m, -].
-    source : str, optional
-        File name for error messages.
-
-    Returns
-    -------
-    tuple of TideCase
-        Fractions total 1 (within 1e-6).
-    """
-    cases = []
-    for i, item in enumerate(p for p in text.split(";") if p.strip()):
-        parts = item.replace(",", " ").split()
-        if len(parts) != 2:
-            raise InputError("each tide case is 'level fraction'", source=source, key=f"tide case {i + 1}", value=item.strip())
-        try:
-            level, fraction = float(parts[0]), float(parts[1])
-        except ValueError:
-            raise InputError("tide level and fraction must be numbers", source=source, key=f"tide case {i + 1}",
-                             value=item.strip()) from None
-        cases.append(TideCase(level, fraction))
-    return check_tide_cases(cases, source=source)
-
-
-def check_tide_cases(cases, *, source: str | None = None) -> tuple[TideCase, ...]:
-    """Validate a sequence of tide cases (or ``(level, fraction)`` pairs).
-
-    Returns
-    -------
-    tuple of TideCase
-    """
-    out = tuple(c if isinstance(c, TideCase) else TideCase(float(c[0]), float(c[1])) for c in cases)
-    if not out:
-        raise InputError("at least one tide case is needed", source=source, key="tide")
-    total = sum(c.fraction for c in out)
-    if abs(total - 1.0) > 1e-6:
-        raise InputError(f"tide fractions must total 1, they total {total:.6g}", source=source, key="tide", value=total)
-    levels = [c.level for c in out]
-    if len(set(levels)) != len(levels):
-        raise InputError("tide levels must be distinct", source=source, key="tide", value=levels)
-    return out
-
-
-def tide_equilibrium(device, level: float, *, pretension: float | None = None, mass: float | None = None):
-    """New static equilibrium of a taut-moored device after a water-level change.
-
-    The seabed unit and the spring anchor stay put; the water rises by ``level``. The
-    floater follows by ``u`` and its immersion changes by ``delta = level - u``, so the
-    spring stretches by ``u``. The vertical force balance on the floater (mass kept),
-    before ``rho g V(d) = m g + F_p`` and after
-    ``rho g V(d + delta) = m g + F_p + K u``, gives
-
-    ``rho g [V(d + delta) - V(d)] = K (level - delta)``
-
-    solved for ``delta`` (Brent's method, exact submerged volume ``V`` of the hull). For a
-    wall-sided waterline of area ``S`` it is linear:
-    ``delta = K level / (rho g S + K)``; the floater follows the water by
-    ``rho g S / (rho g S + K)`` of the level change (about 0.91 for the study's cylinder,
-    ``K = 1.8e5 N/m``, ``rho g S = 1.78e6 N/m``).
-
-    The returned device has: ``water_depth + level``, (nominal) immersion moved by
-    ``delta``, pretension ``F_p + K u``, at-rest tether length ``L + u``, the same mass
-    (set explicitly, so its own equilibrium solver returns ``d + delta``, ``d`` being
-    the device's equilibrium immersion). A fully submerged floater keeps its buoyancy:
-    ``delta = level``, ``u = 0``, pretension unchanged.
-
-    Parameters
-    ----------
-    device : moorfat.devices.Device
-        Device at the mean level (not modified).
-    level : float
-        Water-level offset [m], positive up.
-    pretension : float, optional
-        Override [N]: use this pretension (e.g. the study's 0.855e6 / 1.0e6 / 1.145e6 N)
-        instead of the spring's ``F_p + K u``; the immersion then follows from buoyancy
-        ``rho g V(d + delta) = m g + F_p'`` and the floater rise is ``u = level - delta``.
-    mass : float, optional
-        Floater mass [kg]; default ``device.rigid_mass``.
-
-    Returns
-    -------
-    moorfat.devices.Device
-        A new device (``device.with_(...)``).
-
-    Raises
-    ------
-    InputError
-        If the level change has no static equilibrium (floater submerged or lifted out
-        of the water, or slack tether).
-    """
-    level = float(level)
-    if not math.isfinite(level):
-        raise InputError("tide level must be finite [m]", key="level", value=level)
-    fl = device.floater
-    rho, g, k = device.rho, device.g, device.spring_stiffness
-    m = float(device.rigid_mass if mass is None else mass)
-    d = float(device.equilibrium_immersion)
-    v0 = fl.submerged_volume(d)
-    lo, hi = fl.z_bottom + 1e-9, fl.z_top - 1e-12  # water plane between hull bottom and top
-    fp0 = float(device.pretension)
-    if pretension is None:
-        if level == 0.0:
-            delta = 0.0
-        else:
-            def balance(delta: float) -> float:
-                return rho * g * (fl.submerged_volume(d + delta) - v0) - k * (level - delta)
-
-            # above the hull top V is constant and the balance linear: extend the bracket
-            a, b = lo - d, max(fl.z_top, d + abs(level)) + 1.0 - d
-            fa, fb = balance(a), balance(b)
-            if fa * fb > 0:
-                raise InputError(
-                    "no static equilibrium for this level change (the floater would be submerged "
-                    "or lifted clear of the water)", key="level", value=level)
-            delta = float(brentq(balance, a, b, xtol=1e-12))
-        u = level - delta
-        new_fp = fp0 + k * u
-    else:
-        new_fp = float(pretension)
-        if not (math.isfinite(new_fp) and new_fp > 0):
-            raise InputError("pretension override must be a positive force [N]", key="pretension", value=pretension)
-        target = (m * g + new_fp) / (rho * g)
-        if not (fl.submerged_volume(lo) < target < fl.submerged_volume(hi)):
-            raise InputError(
-                f"pretension override needs a displaced volume of {target:.3f} m^3 the floater cannot give",
-                key="pretension", value=pretension)
-        d_new = float(brentq(lambda h: fl.submerged_volume(h) - target, lo, hi, xtol=1e-12))
-        delta = d_new - d
-        u = level - delta
-        spring_fp = fp0 + k * u
-        if abs(spring_fp - new_fp) > 1e-3 * max(fp0, 1.0):
-            logger.info(
-                "tide %+.3f m: pretension override %.4g N differs from the spring's F_p + K u = %.4g N",
-                level, new_fp, spring_fp)
-    if new_fp <= 0:
-        raise InputError(f"the tether goes slack at this level (pretension {new_fp:.4g} N)", key="level", value=level)
-    new_length = float(device.tether_length + u)
-    if new_length <= 0:
-        raise InputError("the tether length would become non-positive", key="level", value=level)
-    # keep the device's layout: its nominal immersion moves by delta too (with the mass
-    # given, the new device's own equilibrium solver returns d + delta)
-    return device.with_(
-        water_depth=float(device.water_depth + level),
-        immersion=float(device.immersion + delta),
-        pretension=float(new_fp),
-        tether_length=new_length,
-        mass=m,
-        name=f"{device.name}@tide{level:+g}m",
-    )
-
-
-def tide_devices(device, cases, *, pretensions=None) -> list:
-    """Devices at every tide case.
-
-    Parameters
-    ----------
-    device : moorfat.devices.Device
-        Device at the mean level.
-    cases : sequence of TideCase or (level, fraction)
-        Tide cases.
-    pretensions : sequence of float, optional
-        Explicit pretension per case [N] (overrides, see :func:`tide_equilibrium`).
-
-    Returns
-    -------
-    list of (TideCase, Device)
-    """
-    cases = check_tide_cases(cases)
-    if pretensions is not None and len(pretensions) != len(cases):
-        raise InputError(f"give one pretension per tide case ({len(cases)})", key="pretensions",
-                         value=list(pretensions))
-    out = []
-    for i, c in enumerate(cases):
-        fp = None if pretensions is None else pretensions[i]
-        out.append((c, tide_equilibrium(device, c.level, pretension=fp)))
-    return out
 
 
 # ------------------------------------------------------------- scatter table

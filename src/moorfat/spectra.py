@@ -609,7 +609,7 @@ def _peak_period(
         raise InputError(
             f"no peak period in [{lo:g}, {hi:g}] s gives a {kind} spectrum with Hm0 = {hm0:g} m "
             f"{name} = {value:g} s (reachable: {reach.min():.3f} to {reach.max():.3f} s); "
-            f"use the fixed-ratio conversion instead",
+            f"use tp_method = moments-clipped (closest reachable {name}, recorded) or the fixed ratio",
             key=name,
             value=value,
         )
@@ -618,7 +618,77 @@ def _peak_period(
 
 
 #: Methods of :func:`tp_from_te`.
-TP_FROM_TE_METHODS = ("moments", "ratio")
+TP_FROM_TE_METHODS = ("moments", "moments-clipped", "ratio")
+#: The Tp range [s] inside which each shape is used (its range of validity in moorfat, the
+#: search interval of the moment conversions): the analytic shapes are defined for any
+#: Tp > 0, but a peak beyond 30 s (0.21 rad/s) approaches the lower end of the default
+#: synthesis and BEM band (0.1 rad/s), and below 1 s no sea state of a WEC site lies.
+TP_VALIDITY = {"jonswap": (1.0, 30.0), "pierson-moskowitz": (1.0, 30.0), "torsethaugen": (1.0, 30.0)}
+
+
+def closest_tp(
+    *,
+    te: float,
+    hm0: float,
+    kind: str = "torsethaugen",
+    gamma: float | None = None,
+    normalisation: str = "exact",
+    tp_bounds: tuple[float, float] | None = None,
+) -> tuple[float, float]:
+    """Tp whose shape gives the Te closest to ``te`` inside the shape's range of validity.
+
+    The exact moment inversion (:func:`peak_period`) where it exists; otherwise the Tp in
+    ``tp_bounds`` (default :data:`TP_VALIDITY` of the shape) that minimises
+    ``|Te(Tp) - te|``: a scan of the shape's own Te over 0.05 s steps refined by a
+    bounded scalar minimisation around the best grid point (or the bound itself).
+
+    Parameters
+    ----------
+    te : float
+        Energy period ``T_-1,0`` asked for [s].
+    hm0 : float
+        Significant wave height [m].
+    kind : str
+        Analytic shape.
+    gamma : float, optional
+        JONSWAP peak enhancement [-].
+    normalisation : str
+        See :func:`a_gamma`.
+    tp_bounds : (float, float), optional
+        Range of Tp [s].
+
+    Returns
+    -------
+    tp : float
+        Peak period [s].
+    te_achieved : float
+        The shape's own Te at that Tp [s] (equal to ``te`` to 1e-6 where the inversion
+        exists).
+    """
+    from scipy.optimize import minimize_scalar
+
+    k = normalise_kind(kind)
+    bounds = tuple(float(b) for b in (tp_bounds or TP_VALIDITY.get(k, (1.0, 30.0))))
+
+    def te_of(tp: float) -> float:
+        return spectrum_periods(kind=k, hm0=hm0, tp=tp, gamma=gamma, normalisation=normalisation)["te"]
+
+    try:
+        tp = peak_period(kind=k, hm0=hm0, te=te, gamma=gamma, normalisation=normalisation, tp_bounds=bounds)
+        return float(tp), float(te_of(tp))
+    except InputError:
+        pass
+    grid = np.linspace(bounds[0], bounds[1], int(round((bounds[1] - bounds[0]) / 0.05)) + 1)
+    miss = np.array([abs(te_of(t) - te) for t in grid])
+    i = int(np.argmin(miss))
+    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
+    best_tp, best_miss = float(grid[i]), float(miss[i])
+    if hi > lo:
+        res = minimize_scalar(lambda t: abs(te_of(t) - te), bounds=(lo, hi), method="bounded",
+                              options={"xatol": 1e-6})
+        if res.fun < best_miss:
+            best_tp, best_miss = float(res.x), float(res.fun)
+    return best_tp, float(te_of(best_tp))
 #: The usual fixed ratio Te / Tp for JONSWAP-like seas (model.md section 8: Tp = Te / 0.9).
 TE_OVER_TP_RATIO = 0.9
 
@@ -646,7 +716,9 @@ def tp_from_te(
         Spectrum shape (used by ``"moments"``).
     method : str
         ``"moments"``: exact, Tp such that the shape's own ``2 pi m_-1/m0`` equals ``te``
-        (:func:`peak_period`; may have no solution, then InputError); ``"ratio"``:
+        (:func:`peak_period`; may have no solution, then InputError); ``"moments-clipped"``:
+        the exact Tp where it exists, else the Tp within the shape's range of validity
+        whose Te comes closest (:func:`closest_tp`); ``"ratio"``:
         ``Tp = te / ratio`` (``ratio = 0.9`` is the usual assumption for JONSWAP-like
         seas; the exact PM value is 0.857).
     ratio : float
@@ -669,6 +741,9 @@ def tp_from_te(
     if method == "ratio":
         ratio = _check_positive("ratio", ratio)
         return te / ratio
+    if method == "moments-clipped":
+        return closest_tp(te=te, hm0=hm0, kind=kind, gamma=gamma, normalisation=normalisation,
+                          tp_bounds=tp_bounds)[0]
     return peak_period(
         kind=kind, hm0=hm0, te=te, gamma=gamma, normalisation=normalisation, tp_bounds=tp_bounds
     )
@@ -765,8 +840,8 @@ class SeaState:
         The energy period the sea state was defined by [s], when converted from Te
         (the scatter-table value, kept for the resource and for the record).
     tp_method : str
-        How ``tp`` was obtained: ``"given"``, ``"moments"`` or ``"ratio"``; recorded in
-        every result.
+        How ``tp`` was obtained: ``"given"``, ``"moments"``, ``"moments-clipped"`` or
+        ``"ratio"``; recorded in every result.
     normalisation : str
         ``"exact"`` or ``"dnv"``.
     """
@@ -788,7 +863,8 @@ class SeaState:
         if self.te is not None:
             _check_positive("te", self.te)
         if self.tp_method not in ("given",) + TP_FROM_TE_METHODS:
-            raise InputError("allowed: given, moments, ratio", key="tp_method", value=self.tp_method)
+            raise InputError(f"allowed: given, {', '.join(TP_FROM_TE_METHODS)}", key="tp_method",
+                             value=self.tp_method)
 
     @classmethod
     def from_te(
@@ -806,6 +882,7 @@ class SeaState:
         """Sea state from Hm0 [m] and Te [s], Tp by :func:`tp_from_te` (method recorded)."""
         tp = tp_from_te(te=te, hm0=hm0, kind=kind, method=tp_method, ratio=ratio, gamma=gamma,
                         normalisation=normalisation, tp_bounds=tp_bounds)
+        # ``te`` stays the asked value (the table's); :meth:`periods` gives the one reached
         return cls(hm0=float(hm0), tp=float(tp), kind=kind, gamma=gamma, te=float(te), tp_method=tp_method,
                    normalisation=normalisation)
 

@@ -123,8 +123,8 @@ def register(subparsers) -> None:
                                                      "(default jonswap)")
     p.add_argument("--list", action="store_true", help="list the selected sea states with power, energy and Tp")
     p.add_argument("--spectrum", default="torsethaugen", help="spectrum shape for the listed Tp (default torsethaugen)")
-    p.add_argument("--tp-method", choices=("moments", "ratio"), default="moments",
-                   help="Te -> Tp conversion of the listed Tp: the shape's moments or Tp = Te / 0.9")
+    p.add_argument("--tp-method", choices=("moments-clipped", "moments", "ratio"), default="moments-clipped",
+                   help="Te -> Tp conversion of the listed Tp: the shape's moments (moments-clipped: the closest reachable Te where no exact Tp exists) or Tp = Te / 0.9")
     p.add_argument("--plot", default=None, metavar="PNG", help="draw the table as a heat map to this image")
     p.add_argument("--json", default=None, metavar="FILE", help="write the summary as JSON")
     p.set_defaults(func=run)

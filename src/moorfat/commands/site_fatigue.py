@@ -35,16 +35,33 @@ def run(args: argparse.Namespace) -> int:
         args.dff = resolve_dff(args.dff)
     tides = [(0.0, 1.0)] if args.no_tide else None
     seeds = args.seeds if args.seeds else list(range(1, args.n_seeds + 1))
-    n_records = len(cells) * (1 if args.no_tide or not table.tide else len(table.tide)) * len(seeds)
+    n_tides = 1 if args.no_tide or not table.tide else len(table.tide)
+    if args.mean_level_reference and not args.no_tide and not any(c.level == 0.0 for c in table.tide):
+        n_tides += 1
+    n_records = len(cells) * n_tides * len(seeds)
     print(f"site-fatigue: {args.config} over {table.site} ({table.name}): {len(cells)} sea states, "
-          f"{'1 tide case' if args.no_tide or not table.tide else f'{len(table.tide)} tide cases'}, "
-          f"{len(seeds)} seed(s) = {n_records} records -> {args.out}")
+          f"{n_tides} tide case(s), {len(seeds)} seed(s) = {n_records} records -> {args.out}")
     res = run_site_fatigue(spec, table, cells=cells, tides=tides, seeds=seeds, tp_method=args.tp_method,
-                           dff=args.dff, out=args.out, n_workers=args.workers)
+                           mean_level_reference=args.mean_level_reference, dff=args.dff, out=args.out,
+                           n_workers=args.workers)
     print(f"  records     {res.n_computed} computed, {res.n_reused} reused from {args.out}/records.jsonl, "
           f"{res.n_failed} failed ({res.wall_seconds:.1f} s)")
     print(f"  coverage    {res.covered_probability * 100:.2f} % of the time (cells not selected count as "
           "no damage)")
+    n_clip = int(res.damage.attrs.get("n_clipped_cells", 0))
+    print(f"  Te -> Tp    {args.tp_method}: {n_clip} cell(s) clipped to the closest reachable Te "
+          f"({res.damage.attrs.get('clipped_probability', 0.0) * 100:.2f} % of the time; te_achieved in cases.csv)")
+    if res.tides is not None and len(res.tides) > 1:
+        print(f"  {'tide [m]':>9} {'fraction':>9} {'stroke rise [m]':>16} {'absorbed [MWh/yr]':>18} "
+              f"{'effective [MWh/yr]':>19} {'stop hits/yr':>13}")
+        for _, t in res.tides.iterrows():
+            frac = "ref" if t["reference"] else f"{t['tide_fraction']:.3g}"
+            print(f"  {t['tide_level']:+9.2f} {frac:>9} {t['static_stroke_m']:+16.3f} "
+                  f"{t['energy_MWh_per_year']:18.1f} {t['effective_energy_MWh_per_year']:19.1f} "
+                  f"{t['end_stop_hits_per_year']:13.4g}")
+        if math.isfinite(res.tide_loss):
+            print(f"  tide loss   {res.tide_loss * 100:.2f} % of the mean level's effective energy "
+                  "(1 - E_weighted / E_mean_level)")
     print(f"  energy      {res.energy_MWh_per_year:.1f} MWh/year absorbed by the PTO, "
           f"{res.effective_energy_MWh_per_year:.1f} MWh/year effective (losses, rated power), over the covered "
           "sea states")
@@ -78,7 +95,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"  {name}: largest shares " + ", ".join(
             f"Hm0 {float(res.damage.hm0[i]):g} m / {table.period_label} {float(res.damage.period[i]):g} s "
             f"{float(share[i]) / total * 100:.0f} %" for i in top))
-    print(f"wrote {args.out}/site_fatigue.json, damage.nc, cases.csv (journal: records.jsonl)")
+    print(f"wrote {args.out}/site_fatigue.json, damage.nc, cases.csv, tides.csv (journal: records.jsonl)")
     if args.plot and res.n_failed == 0:
         from ..plotting import save_figure, site_damage_figure
 
@@ -111,8 +128,12 @@ def register(subparsers) -> None:
     p.add_argument("--n-seeds", type=int, default=1, help="seeds 1..N per sea state (default 1)")
     p.add_argument("--seeds", type=int, nargs="+", default=None, help="explicit seeds (instead of --n-seeds)")
     p.add_argument("--no-tide", action="store_true", help="ignore the table's tide cases (mean level only)")
-    p.add_argument("--tp-method", choices=("moments", "ratio"), default="moments",
-                   help="Te -> Tp conversion (default: the spectrum shape's moments)")
+    p.add_argument("--tp-method", choices=("moments-clipped", "moments", "ratio"), default="moments-clipped",
+                   help="Te -> Tp conversion (default moments-clipped: the shape's moments, the closest reachable "
+                        "Te where the exact one is out of the shape's range, recorded as te_achieved)")
+    p.add_argument("--mean-level-reference", action="store_true",
+                   help="also simulate the mean level as a reference tide case (not weighted) and report the tide "
+                        "loss 1 - E_weighted / E_mean_level")
     p.add_argument("--dff", default=None, help="design fatigue factor (number, or a key of the DFF data file)")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
     p.add_argument("--plot", default=None, metavar="PNG",

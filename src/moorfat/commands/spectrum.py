@@ -75,7 +75,7 @@ def register(subparsers) -> None:
     p.add_argument("--tz", type=float, default=None, help="zero-crossing period T02 [s]")
     p.add_argument("--t01", type=float, default=None, help="mean period T01 [s]")
     p.add_argument("--gamma", type=float, default=None, help="JONSWAP peak enhancement (default DNV-RP-C205 3.5.5.5)")
-    p.add_argument("--tp-method", choices=("moments", "ratio"), default="moments",
+    p.add_argument("--tp-method", choices=("moments-clipped", "moments", "ratio"), default="moments-clipped",
                    help="Te -> Tp conversion: the shape's moments (default) or Tp = Te / ratio")
     p.add_argument("--ratio", type=float, default=0.9, help="Te/Tp of --tp-method ratio (default 0.9)")
     p.add_argument("--normalisation", choices=("exact", "dnv"), default="exact",
