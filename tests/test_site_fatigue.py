@@ -196,3 +196,22 @@ def test_cli_interrupted_by_ctrl_c_keeps_every_finished_record(toy, tmp_path):
     assert again.returncode == 0, again.stderr
     summary = json.loads((out / "site_fatigue.json").read_text())
     assert summary["n_reused"] == len(rows) and summary["n_computed"] == 600 - len(rows)
+
+
+def test_mean_level_reference_is_reported_not_weighted(toy, tmp_path):
+    """A fraction-0 mean level: same weighted damage and energy as without it; tide loss from it."""
+    spec = short_spec(200.0)
+    plain = run_site_fatigue(spec, toy, n_workers=1)
+    ref = run_site_fatigue(spec, toy, n_workers=1, mean_level_reference=True, out=tmp_path / "ref")
+    assert ref.damage.sizes["tide"] == 3
+    assert ref.annual.loc["tether", "damage_per_year"] == pytest.approx(
+        plain.annual.loc["tether", "damage_per_year"], rel=1e-12)
+    assert ref.effective_energy_MWh_per_year == pytest.approx(plain.effective_energy_MWh_per_year, rel=1e-12)
+    t = ref.tides.set_index("tide_level")
+    assert bool(t.loc[0.0, "reference"]) and not bool(t.loc[0.5, "reference"])
+    weighted = float((t["effective_energy_MWh_per_year"] * t["tide_fraction"]).sum())
+    assert weighted == pytest.approx(ref.effective_energy_MWh_per_year, rel=1e-12)
+    assert ref.tide_loss == pytest.approx(1 - weighted / t.loc[0.0, "effective_energy_MWh_per_year"], rel=1e-12)
+    written = json.loads((tmp_path / "ref" / "site_fatigue.json").read_text())
+    assert written["tide_loss"] == pytest.approx(ref.tide_loss) and len(written["tides"]) == 3
+    assert (tmp_path / "ref" / "tides.csv").is_file()

@@ -151,7 +151,7 @@ def site_cases(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[SeaStat
     for i, (ss, cell) in enumerate(states):
         base = spec.with_waves(hs=float(ss.hm0), tp=float(ss.tp))
         te_achieved = float(ss.periods()["te"])
-        clipped = ss.te is not None and abs(te_achieved - ss.te) > 1e-6
+        clipped = ss.tp_method == "moments-clipped" and abs(te_achieved - float(ss.te)) > 1e-6
         for k, (case, op, device) in enumerate(devices):
             for seed in seeds:
                 label = f"ss{i:03d}-tide{k}-seed{seed}"

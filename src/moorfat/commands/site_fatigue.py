@@ -49,8 +49,10 @@ def run(args: argparse.Namespace) -> int:
     print(f"  coverage    {res.covered_probability * 100:.2f} % of the time (cells not selected count as "
           "no damage)")
     n_clip = int(res.damage.attrs.get("n_clipped_cells", 0))
-    print(f"  Te -> Tp    {args.tp_method}: {n_clip} cell(s) clipped to the closest reachable Te "
-          f"({res.damage.attrs.get('clipped_probability', 0.0) * 100:.2f} % of the time; te_achieved in cases.csv)")
+    if args.tp_method == "moments-clipped":
+        print(f"  Te -> Tp    {args.tp_method}: {n_clip} cell(s) clipped to the closest reachable Te "
+              f"({res.damage.attrs.get('clipped_probability', 0.0) * 100:.2f} % of the time; te_achieved in "
+              "cases.csv)")
     if res.tides is not None and len(res.tides) > 1:
         print(f"  {'tide [m]':>9} {'fraction':>9} {'stroke rise [m]':>16} {'absorbed [MWh/yr]':>18} "
               f"{'effective [MWh/yr]':>19} {'stop hits/yr':>13}")
