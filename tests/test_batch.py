@@ -117,9 +117,13 @@ def test_hydro_model_built_once_per_geometry(base, monkeypatch):
 
 
 def test_failing_record_is_reported_in_its_row(base):
+    from moorfat.errors import InputError
+
+    with pytest.raises(InputError, match="waves.kind"):  # typed waves: refused when the spec is made
+        base.with_waves(kind="bogus")
     records = [
         base,
-        base.with_waves(kind="bogus"),
+        base.with_waves(hs=-2.0),
         base.with_waves(hs=-1.0),
         base.with_settings(duration=60.0),
     ]
@@ -128,7 +132,7 @@ def test_failing_record_is_reported_in_its_row(base):
     rows = res.summaries
     assert res.n_failed == 2
     assert rows.loc[0, "error"] is None and rows.loc[3, "error"] is None
-    assert "InputError" in rows.loc[1, "error"] and "waves.kind" in rows.loc[1, "error"]
+    assert "InputError" in rows.loc[1, "error"] and "waves.hs" in rows.loc[1, "error"]
     assert "waves.hs" in rows.loc[2, "error"]
     assert np.isnan(rows.loc[1, "mean_power_W"])
     assert sorted(seen) == [0, 1, 2, 3]

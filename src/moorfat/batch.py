@@ -50,216 +50,17 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from .devices import Device
 from .radiation import HydroModel
+from .record import RecordSpec, _thaw
 from .simulation import SimulationSettings
 
 LOG = logging.getLogger(__name__)
 
-__all__ = ["RecordSpec", "BatchResult", "simulate_batch", "run_record", "hydro_for_spec", "default_workers",
-           "fatigue_columns"]
+__all__ = ["RecordSpec", "BatchResult", "simulate_batch", "iter_batch", "prepare_hydro", "run_record",
+           "evaluate_record", "hydro_for_spec", "default_workers", "fatigue_columns", "threshold_columns", "record_row"]
 
 #: Columns of a summary row that are not simulation results.
 ROW_META = ("index", "label", "seed", "error", "wall_seconds", "worker_pid")
-
-
-def _freeze(section: Mapping[str, Any] | None) -> tuple[tuple[str, Any], ...]:
-    """A config table as a sorted tuple of ``(key, value)`` (lists become tuples)."""
-
-    def frozen(v: Any) -> Any:
-        if isinstance(v, (list, tuple)):
-            return tuple(frozen(x) for x in v)
-        if isinstance(v, Mapping):
-            return _freeze(v)
-        return v
-
-    return tuple(sorted((str(k), frozen(v)) for k, v in (section or {}).items()))
-
-
-def _thaw(items: tuple[tuple[str, Any], ...]) -> dict[str, Any]:
-    return {k: (list(v) if isinstance(v, tuple) else v) for k, v in items}
-
-
-# ===================================================================== record spec
-@dataclass(frozen=True)
-class RecordSpec:
-    """Everything one record needs; frozen, hashable and picklable.
-
-    Parameters
-    ----------
-    device : moorfat.devices.Device
-        The device (floater, tether, PTO).
-    waves : tuple of (str, value)
-        The ``[waves]`` table of a configuration (``kind``, ``hs``, ``tp``, ``seed`` ...),
-        frozen; build it with :meth:`from_config`, :meth:`from_file` or :meth:`from_data`
-        and vary it with :meth:`with_waves`.
-    settings : moorfat.simulation.SimulationSettings
-        Duration [s], time step [s], ramp, output step ...
-    hydrodynamics : tuple of (str, value)
-        The ``[hydrodynamics]`` table with its defaults filled in (BEM frequency grid
-        ``omega_min``, ``omega_max`` [rad/s], ``n_omega``, ``panel_size`` [m], ``lid``,
-        ``cache_dir``), frozen.
-    seed : int or None
-        Random seed of the wave phases; ``None`` keeps ``waves.seed`` (default 1). Same as
-        ``moorfat simulate ... --set waves.seed=SEED``.
-    label : str
-        Free text carried into the summary row.
-    source : str
-        The configuration file it came from: named in input-error messages, and relative
-        paths of the ``[waves]`` table (``kind = "record"``, ``file``) are resolved against it.
-    fatigue : tuple of (moorfat.curves.Component, str)
-        Components assessed on each record (the ``[fatigue]`` section), each with the
-        tension signal that loads it; the row then carries, per component ``NAME``,
-        ``fatigue.NAME.n_cycles``, ``fatigue.NAME.damage_per_record`` [-] and
-        ``fatigue.NAME.del_N`` [N], plus ``fatigue_duration_s`` [s] (the record length
-        after the transient, as ``moorfat fatigue`` counts it). Empty: no fatigue.
-    fatigue_options : tuple of (str, value)
-        ``n_ref`` and ``del_m`` of the ``[fatigue]`` section (DEL reference cycles and
-        slope; ``None`` = defaults).
-    """
-
-    device: Device
-    waves: tuple[tuple[str, Any], ...]
-    settings: SimulationSettings
-    hydrodynamics: tuple[tuple[str, Any], ...] = ()
-    seed: int | None = None
-    label: str = ""
-    source: str = "<batch>"
-    fatigue: tuple = ()
-    fatigue_options: tuple[tuple[str, Any], ...] = ()
-
-    # ------------------------------------------------------------ constructors
-    @classmethod
-    def from_config(cls, cfg: Any, *, seed: int | None = None, label: str = "") -> "RecordSpec":
-        """Spec of a validated :class:`moorfat.config.RunConfig`.
-
-        Parameters
-        ----------
-        cfg : moorfat.config.RunConfig
-        seed : int, optional
-            Overrides ``waves.seed``.
-        label : str
-        """
-        return cls(
-            device=cfg.device,
-            waves=_freeze(cfg.waves),
-            settings=cfg.settings,
-            hydrodynamics=_freeze(cfg.hydrodynamics),
-            seed=seed,
-            label=label,
-            source=str(cfg.source),
-            fatigue=tuple(cfg.fatigue),
-            fatigue_options=_freeze(cfg.fatigue_options or {}),
-        )
-
-    @classmethod
-    def from_file(
-        cls, path: str | os.PathLike, overrides: list[str] | None = None, *, seed: int | None = None, label: str = ""
-    ) -> "RecordSpec":
-        """Spec of a TOML configuration file with ``--set``-style overrides (validated now).
-
-        Raises
-        ------
-        moorfat.errors.InputError
-            For an invalid file (same messages as ``moorfat simulate``).
-        """
-        from . import config
-
-        return cls.from_config(config.load(path, overrides), seed=seed, label=label)
-
-    @classmethod
-    def from_data(cls, data: dict, *, seed: int | None = None, label: str = "", source: str = "<batch>") -> "RecordSpec":
-        """Spec of configuration data (the parsed TOML as a dict), validated now."""
-        from . import config
-
-        return cls.from_config(config.validate(data, source=source), seed=seed, label=label)
-
-    # ------------------------------------------------------------ variations
-    def with_device(self, **changes: Any) -> "RecordSpec":
-        """Copy with device fields replaced (e.g. ``pto_damping=1.25e5`` [N s/m])."""
-        return replace(self, device=self.device.with_(**changes))
-
-    def with_waves(self, **changes: Any) -> "RecordSpec":
-        """Copy with ``[waves]`` keys replaced or added (e.g. ``hs=3.0`` [m], ``tp=9.0`` [s]).
-
-        Giving one of ``tp``, ``te``, ``t02``, ``t01`` removes the other period keys.
-        Not validated here: an invalid table is reported in the record's row.
-        """
-        section = _thaw(self.waves)
-        periods = {"tp", "te", "t02", "t01"}
-        if periods & set(changes):
-            for key in periods - set(changes):
-                section.pop(key, None)
-        section.update(changes)
-        return replace(self, waves=_freeze(section))
-
-    def with_settings(self, **changes: Any) -> "RecordSpec":
-        """Copy with simulation settings replaced (e.g. ``duration=600.0`` [s])."""
-        return replace(self, settings=replace(self.settings, **changes))
-
-    def with_seed(self, seed: int | None) -> "RecordSpec":
-        """Copy with the wave seed set."""
-        return replace(self, seed=seed)
-
-    def with_fatigue(self, components: Sequence[tuple[Any, str]] = (), **options: Any) -> "RecordSpec":
-        """Copy with the fatigue components (and ``n_ref``, ``del_m``) replaced; ``()``: none."""
-        return replace(self, fatigue=tuple(components), fatigue_options=_freeze(options))
-
-    # ------------------------------------------------------------ views
-    @property
-    def waves_section(self) -> dict[str, Any]:
-        """The ``[waves]`` table as run (``seed`` applied)."""
-        section = _thaw(self.waves)
-        if self.seed is not None:
-            section["seed"] = int(self.seed)
-        return section
-
-    @property
-    def hydro_section(self) -> dict[str, Any]:
-        """The ``[hydrodynamics]`` table (defaults of :data:`moorfat.config.HYDRO_DEFAULTS` filled in)."""
-        from .config import HYDRO_DEFAULTS
-
-        return {**HYDRO_DEFAULTS, **_thaw(self.hydrodynamics)}
-
-    @property
-    def effective_seed(self) -> int | None:
-        """Seed the wave record is drawn with (``None`` for calm and regular waves)."""
-        section = self.waves_section
-        return int(section.get("seed", 1)) if section.get("kind") == "irregular" else None
-
-    def hydro_key(self) -> str:
-        """Key of the hydrodynamic model: everything :func:`moorfat.config.hydro_for` depends on.
-
-        Records with equal keys share one :class:`moorfat.radiation.HydroModel`
-        (``cache_dir`` only says where the BEM cache lives and is left out).
-        """
-        d = self.device
-        hydro = {k: v for k, v in self.hydro_section.items() if k != "cache_dir"}
-        payload = {
-            "floater": d.floater.key(),
-            "immersion": repr(float(d.equilibrium_immersion)),
-            "water_depth": repr(float(d.water_depth)),
-            "rho": repr(float(d.rho)),
-            "g": repr(float(d.g)),
-            "hydrodynamics": {k: repr(v) for k, v in sorted(hydro.items())},
-        }
-        return json.dumps(payload, sort_keys=True)
-
-    def to_run_config(self) -> Any:
-        """The :class:`moorfat.config.RunConfig` this record runs (inputs echoed in ``data``)."""
-        from .config import RunConfig
-
-        options = {"n_ref": None, "del_m": None, **_thaw(self.fatigue_options)}
-        return RunConfig(
-            source=self.source,
-            data={"waves": self.waves_section, "hydrodynamics": self.hydro_section},
-            device=self.device,
-            waves=self.waves_section,
-            settings=self.settings,
-            hydrodynamics=self.hydro_section,
-            fatigue=self.fatigue,
-            fatigue_options=options,
-        )
 
 
 # ===================================================================== hydrodynamics
@@ -307,9 +108,34 @@ def run_record(spec: RecordSpec, hydro: HydroModel) -> Any:
     xarray.Dataset
         The record of :func:`moorfat.simulation.simulate` (summary in ``attrs["summary"]``).
     """
-    from . import config
+    from .config import build_waves
+    from .simulation import simulate
 
-    return config.run(spec.to_run_config(), hydro=hydro)
+    waves = build_waves(spec.waves_section, duration=spec.settings.n_steps * spec.settings.dt, source=spec.source)
+    return simulate(spec.device, hydro, waves, spec.settings)
+
+
+def evaluate_record(spec: RecordSpec, hydro: HydroModel) -> tuple[dict[str, Any], Any]:
+    """Run one record and reduce it in place: the worker function of every executor.
+
+    The reducers: the summary (:func:`moorfat.simulation.summarize`), the rainflow
+    fatigue of each component (:func:`fatigue_columns`) and, with a peak threshold,
+    :func:`threshold_columns`.
+
+    Returns
+    -------
+    values : dict
+        The reduced row values (plain numbers).
+    dataset : xarray.Dataset
+        The record.
+    """
+    ds = run_record(spec, hydro)
+    values = dict(json.loads(ds.attrs["summary"]))
+    if spec.fatigue:
+        values.update(fatigue_columns(ds, spec))
+    if spec.peak_threshold is not None:
+        values.update(threshold_columns(ds, spec))
+    return values, ds
 
 
 def fatigue_columns(ds: Any, spec: RecordSpec) -> dict[str, float]:
@@ -343,6 +169,47 @@ def fatigue_columns(ds: Any, spec: RecordSpec) -> dict[str, float]:
     return out
 
 
+def threshold_columns(ds: Any, spec: RecordSpec) -> dict[str, float]:
+    """Peaks of the dynamic tension ``T - F_p`` above ``spec.peak_threshold`` in one record.
+
+    Peaks are the maxima of the fairlead tension between successive up-crossings of its
+    mean after the transient (:func:`moorfat.extremes.peaks`), counted on the series
+    fatigue and extremes see (snatch turning points included).
+
+    Returns
+    -------
+    dict
+        ``peaks_over_threshold`` [-] and ``n_peaks`` [-] of the record.
+    """
+    import numpy as np
+
+    summary = json.loads(ds.attrs["summary"])
+    t = ds["time"].values
+    tension = ds["tension_fairlead"].values[t >= float(summary.get("summary_start_s", 0.0))]
+    values = _peaks_between_mean_upcrossings(np.asarray(tension, dtype=float))
+    pretension = summary["pretension_N"]
+    return {"peaks_over_threshold": int((values - pretension > float(spec.peak_threshold)).sum()),
+            "n_peaks": int(len(values))}
+
+
+def _peaks_between_mean_upcrossings(x):
+    """Largest value between each pair of successive up-crossings of the mean, shape (n_peaks,)."""
+    import numpy as np
+
+    if len(x) < 3:
+        return np.zeros(0)
+    above = x > x.mean()
+    up = np.nonzero(~above[:-1] & above[1:])[0] + 1
+    if len(up) < 2:
+        return np.zeros(0)
+    return np.maximum.reduceat(x, up)[:-1]
+
+
+def record_row(index: int, spec: RecordSpec, hydro: HydroModel | None, error: str | None = None) -> dict:
+    """One record's result row (errors caught into ``row["error"]``), as every executor returns it."""
+    return _row(index, spec, hydro, error, False)[0]
+
+
 def _max_rss_mb() -> float:
     """Peak resident set size of this process [MB] (``ru_maxrss`` is in kB on Linux)."""
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
@@ -357,10 +224,8 @@ def _row(index: int, spec: RecordSpec, hydro: HydroModel | None, hydro_error: st
         row["seed"] = spec.effective_seed
         if hydro is None:
             raise RuntimeError(f"hydrodynamic model failed: {hydro_error}")
-        ds = run_record(spec, hydro)
-        row.update(json.loads(ds.attrs["summary"]))
-        if spec.fatigue:
-            row.update(fatigue_columns(ds, spec))
+        values, ds = evaluate_record(spec, hydro)
+        row.update(values)
     except Exception as exc:  # noqa: BLE001 - a failing record is reported, not raised
         row["error"] = f"{type(exc).__name__}: {exc}"
         LOG.debug("record %d failed:\n%s", index, traceback.format_exc())
@@ -414,12 +279,12 @@ def _failed_rows(chunk: list, text: str) -> list:
 MAX_POOL_RESTARTS = 3
 
 
-def _run_pool(ctx, n_workers, models, errors, warm_up, keep, limit, tasks, carry, reduce, worker_rss) -> str | None:
-    """Feed ``tasks`` (and ``carry``) through one pool, at most ``limit`` in flight.
+def _run_pool(ctx, n_workers, models, errors, warm_up, keep, limit, tasks, carry, worker_rss):
+    """Feed ``tasks`` (and ``carry``) through one pool, at most ``limit`` in flight; yields ``(row, ds)``.
 
-    Returns ``None`` when every task is done, else the text of the error that broke the
-    pool (the chunks in flight then get error rows; chunks not yet submitted stay in
-    ``carry`` / ``tasks``).
+    Returns (as the generator's value) ``None`` when every task is done, else the text of
+    the error that broke the pool (the chunks in flight then get error rows; chunks not
+    yet submitted stay in ``carry`` / ``tasks``).
     """
     pool = ProcessPoolExecutor(n_workers, mp_context=ctx, initializer=_init_worker, initargs=(models, errors, warm_up))
     pending: dict[Future, list] = {}
@@ -456,7 +321,7 @@ def _run_pool(ctx, n_workers, models, errors, warm_up, keep, limit, tasks, carry
                     pid = row["worker_pid"]
                     if pid is not None and math.isfinite(rss):
                         worker_rss[pid] = max(worker_rss.get(pid, 0.0), rss)
-                    reduce(row, ds)
+                    yield row, ds
                 if broken is None:
                     submit_next()
     except BaseException:
@@ -464,6 +329,97 @@ def _run_pool(ctx, n_workers, models, errors, warm_up, keep, limit, tasks, carry
         raise
     pool.shutdown(wait=True)
     return broken
+
+
+def _hydro_job(spec: RecordSpec) -> HydroModel:
+    return hydro_for_spec(spec)
+
+
+def prepare_hydro(specs: Sequence[RecordSpec], *, n_workers: int = 1, mp_context: str | None = None
+                  ) -> tuple[list[str], dict[str, HydroModel], dict[str, str]]:
+    """One hydrodynamic model per distinct geometry of ``specs``, the BEM solves spread over workers.
+
+    Models already memoised in this process are reused; with two or more geometries
+    still to build and ``n_workers > 1`` they are built in a process pool (each solve
+    reads or fills the BEM disk cache), else one after another here.
+
+    Returns
+    -------
+    keys : list of str
+        :meth:`RecordSpec.hydro_key` of each spec (or a placeholder for an invalid device).
+    models : dict
+        Key -> :class:`moorfat.radiation.HydroModel`.
+    errors : dict
+        Key -> error text for geometries that failed.
+    """
+    keys: list[str] = []
+    first: dict[str, RecordSpec] = {}
+    errors: dict[str, str] = {}
+    for spec in specs:
+        try:
+            key = spec.hydro_key()
+        except Exception as exc:  # noqa: BLE001
+            key = f"<invalid device {id(spec)}>"
+            errors[key] = f"{type(exc).__name__}: {exc}"
+        keys.append(key)
+        if key not in errors:
+            first.setdefault(key, spec)
+    models: dict[str, HydroModel] = {k: _HYDRO_MEMO[k] for k in first if k in _HYDRO_MEMO}
+    todo = [k for k in first if k not in models]
+    if len(todo) >= 2 and n_workers > 1:
+        ctx = multiprocessing.get_context(mp_context or _default_context())
+        with ProcessPoolExecutor(min(n_workers, len(todo)), mp_context=ctx) as pool:
+            futures = {k: pool.submit(_hydro_job, first[k]) for k in todo}
+            for k, fut in futures.items():
+                try:
+                    models[k] = fut.result()
+                    _HYDRO_MEMO[k] = models[k]
+                except Exception as exc:  # noqa: BLE001 - reported in the rows of that geometry
+                    errors[k] = f"{type(exc).__name__}: {exc}"
+    else:
+        for k in todo:
+            try:
+                models[k] = hydro_for_spec(first[k])
+            except Exception as exc:  # noqa: BLE001 - reported in the rows of that geometry
+                errors[k] = f"{type(exc).__name__}: {exc}"
+                LOG.warning("hydrodynamic model failed for %s: %s", first[k].label or first[k].device.name, exc)
+    return keys, models, errors
+
+
+def iter_batch(specs: Sequence[RecordSpec], *, n_workers: int, keys: list[str], models: dict[str, HydroModel],
+               errors: dict[str, str], keep_timeseries: bool = False, chunk_size: int = 1,
+               max_in_flight: int | None = None, mp_context: str | None = None, warm_up: bool = True,
+               worker_rss: dict[int, float] | None = None):
+    """Run records and yield ``(row, dataset or None)`` as each finishes (completion order).
+
+    The local process-pool executor behind :func:`simulate_batch` and the study runner:
+    ``n_workers == 1`` runs in this process; otherwise a ``ProcessPoolExecutor`` (restarted
+    up to :data:`MAX_POOL_RESTARTS` times when a worker dies) holds at most
+    ``max_in_flight`` chunks. ``row["index"]`` is the position in ``specs``.
+    """
+    worker_rss = {} if worker_rss is None else worker_rss
+    if n_workers == 1:
+        for i, (spec, key) in enumerate(zip(specs, keys)):
+            yield _row(i, spec, models.get(key), errors.get(key), keep_timeseries)
+        return
+    ctx = multiprocessing.get_context(mp_context or _default_context())
+    limit = max_in_flight or 2 * n_workers
+    tasks = ([(i, specs[i], keys[i]) for i in range(j, min(j + chunk_size, len(specs)))]
+             for j in range(0, len(specs), chunk_size))
+    restarts = 0
+    carry: list[list] = []  # chunks taken from ``tasks`` but not yet submitted
+    while True:
+        broken = yield from _run_pool(ctx, n_workers, models, errors, warm_up, keep_timeseries, limit, tasks, carry,
+                                      worker_rss)
+        if not broken:
+            return
+        restarts += 1
+        LOG.warning("worker pool broke (%s); %s", broken,
+                    "restarting it" if restarts <= MAX_POOL_RESTARTS else "giving up on the remaining records")
+        if restarts > MAX_POOL_RESTARTS:
+            for chunk in [*carry, *tasks]:
+                yield from _failed_rows(chunk, f"not run: worker pool broke ({broken})")
+            return
 
 
 # ===================================================================== batch
@@ -590,61 +546,22 @@ def simulate_batch(
         raise ValueError(f"chunk_size = {chunk_size!r}: must be >= 1")
     n_workers = min(n_workers, max(1, math.ceil(len(specs) / chunk_size)))
 
-    # one hydrodynamic model per distinct geometry, in this process
-    keys: list[str] = []
-    models: dict[str, HydroModel] = {}
-    errors: dict[str, str] = {}
-    for spec in specs:
-        try:
-            key = spec.hydro_key()
-        except Exception as exc:  # noqa: BLE001
-            key = f"<invalid device {id(spec)}>"
-            errors[key] = f"{type(exc).__name__}: {exc}"
-        keys.append(key)
-        if key in models or key in errors:
-            continue
-        try:
-            models[key] = hydro_for_spec(spec)
-        except Exception as exc:  # noqa: BLE001 - reported in the rows of that geometry
-            errors[key] = f"{type(exc).__name__}: {exc}"
-            LOG.warning("hydrodynamic model failed for %s: %s", spec.label or spec.device.name, exc)
+    # one hydrodynamic model per distinct geometry, built before the records run
+    keys, models, errors = prepare_hydro(specs, n_workers=n_workers, mp_context=mp_context)
     hydro_seconds = time.perf_counter() - t_start
     LOG.info("batch: %d records, %d geometries, %d workers", len(specs), len(models) + len(errors), n_workers)
 
     rows: list[dict | None] = [None] * len(specs)
     series: list | None = [None] * len(specs) if keep_timeseries else None
     worker_rss: dict[int, float] = {}
-
-    def reduce(row: dict, ds: Any) -> None:
+    for row, ds in iter_batch(specs, n_workers=n_workers, keys=keys, models=models, errors=errors,
+                              keep_timeseries=keep_timeseries, chunk_size=chunk_size, max_in_flight=max_in_flight,
+                              mp_context=mp_context, warm_up=warm_up, worker_rss=worker_rss):
         rows[row["index"]] = row
         if series is not None:
             series[row["index"]] = ds
         if on_result is not None:
             on_result(row, ds)
-
-    if n_workers == 1:
-        for i, (spec, key) in enumerate(zip(specs, keys)):
-            reduce(*_row(i, spec, models.get(key), errors.get(key), keep_timeseries))
-    else:
-        ctx = multiprocessing.get_context(mp_context or _default_context())
-        limit = max_in_flight or 2 * n_workers
-        tasks = ([(i, specs[i], keys[i]) for i in range(j, min(j + chunk_size, len(specs)))]
-                 for j in range(0, len(specs), chunk_size))
-        restarts = 0
-        carry: list[list] = []  # chunks taken from ``tasks`` but not yet submitted
-        while True:
-            broken = _run_pool(ctx, n_workers, models, errors, warm_up, keep_timeseries, limit, tasks, carry,
-                               reduce, worker_rss)
-            if not broken:
-                break
-            restarts += 1
-            LOG.warning("worker pool broke (%s); %s", broken,
-                        "restarting it" if restarts <= MAX_POOL_RESTARTS else "giving up on the remaining records")
-            if restarts > MAX_POOL_RESTARTS:
-                for chunk in [*carry, *tasks]:
-                    for row, ds in _failed_rows(chunk, f"not run: worker pool broke ({broken})"):
-                        reduce(row, ds)
-                break
 
     for i, row in enumerate(rows):
         if row is None:  # pragma: no cover - defensive: every record gets a row

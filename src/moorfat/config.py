@@ -117,7 +117,7 @@ SCHEMA: dict[str, dict[str, tuple[Any, bool, str]]] = {
 }
 REQUIRED_SECTIONS = ("device", "waves", "simulation")
 
-HYDRO_DEFAULTS = {"omega_min": 0.1, "omega_max": 3.0, "n_omega": 59, "lid": True}
+from .record import HYDRO_DEFAULTS  # noqa: E402 (the defaults live with the record)
 
 
 @dataclass(frozen=True)
@@ -274,10 +274,13 @@ def build_waves(section: dict, *, duration: float, source: str = "<config>"):
         for key in ["hs", *periods]:
             if section[key] <= 0:
                 raise InputError("must be positive", source=source, key=f"waves.{key}", value=section[key])
-        spectrum = section.get("spectrum", "jonswap")
+        from .record import waves_from_section
+
+        sea = waves_from_section(section, source=source)  # the defaults of IrregularSea
+        spectrum = sea.spectrum
         kw = {periods[0]: float(section[periods[0]])}
-        if "gamma" in section:
-            kw["gamma"] = float(section["gamma"])
+        if sea.gamma is not None:
+            kw["gamma"] = float(sea.gamma)
 
         def density(omega):
             return spectral_density(omega, kind=spectrum, hm0=float(section["hs"]), **kw)
@@ -289,10 +292,10 @@ def build_waves(section: dict, *, duration: float, source: str = "<config>"):
         return irregular_wave(
             density,
             duration=duration,
-            seed=int(section.get("seed", 1)),
-            omega_min=float(section.get("omega_min", 0.1)),
-            omega_max=float(section.get("omega_max", 3.0)),
-            random_amplitudes=bool(section.get("random_amplitudes", False)),
+            seed=int(sea.seed),
+            omega_min=float(sea.omega_min),
+            omega_max=float(sea.omega_max),
+            random_amplitudes=bool(sea.random_amplitudes),
         )
     if kind == "record":
         from .waves import read_wave_record

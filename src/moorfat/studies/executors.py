@@ -1,0 +1,173 @@
+"""Executors: where the records run, behind one small interface.
+
+An executor prepares the hydrodynamic models of a set of records (one per distinct
+geometry, the BEM solves spread over its workers) and maps records to their result rows,
+yielding each row as it finishes::
+
+    with executor_for("local", n_workers=2) as ex:
+        keys, models, errors = ex.prepare_hydro(specs)
+        for row in ex.map(specs, keys=keys, models=models, errors=errors):
+            ...   # row["index"] is the position in specs
+
+:class:`LocalExecutor` is the process pool of :func:`moorfat.batch.iter_batch` (fork start,
+restarts when a worker dies); :class:`DaskExecutor` runs on a ``dask.distributed`` cluster:
+a ``LocalCluster`` of ``n_workers`` processes or an existing scheduler. Both call the
+same worker function (:func:`moorfat.batch.record_row`, which runs
+:func:`moorfat.batch.evaluate_record`), and a record's row is a
+pure function of its spec, so the two give identical tables.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Iterator, Sequence
+from typing import Any, Protocol
+
+from ..batch import default_workers, iter_batch, prepare_hydro
+from ..errors import InputError
+from ..record import RecordSpec
+
+logger = logging.getLogger(__name__)
+
+__all__ = ["Executor", "LocalExecutor", "DaskExecutor", "executor_for", "EXECUTORS"]
+
+EXECUTORS = ("local", "dask")
+
+
+class Executor(Protocol):
+    """What the study runner needs of an executor."""
+
+    n_workers: int
+
+    def prepare_hydro(self, specs: Sequence[RecordSpec]) -> tuple[list[str], dict, dict[str, str]]:
+        """Hydro key per spec, models by key, errors by key."""
+
+    def map(self, specs: Sequence[RecordSpec], *, keys: list[str], models: dict, errors: dict[str, str]
+            ) -> Iterator[dict]:
+        """Result rows as records finish (``row["index"]`` = position in ``specs``)."""
+
+
+class LocalExecutor:
+    """Process pool on this machine (``n_workers`` processes; 1 = in this process)."""
+
+    def __init__(self, n_workers: int | None = None) -> None:
+        self.n_workers = default_workers() if n_workers is None else int(n_workers)
+        if self.n_workers < 1:
+            raise InputError("must be >= 1", key="--workers", value=n_workers)
+
+    def __enter__(self) -> "LocalExecutor":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        return None
+
+    def prepare_hydro(self, specs: Sequence[RecordSpec]):
+        return prepare_hydro(specs, n_workers=self.n_workers)
+
+    def map(self, specs, *, keys, models, errors):
+        n = max(1, min(self.n_workers, len(specs)))
+        for row, _ in iter_batch(specs, n_workers=n, keys=keys, models=models, errors=errors):
+            yield row
+
+
+def _dask_row(index: int, spec: RecordSpec, hydro: Any, error: str | None) -> dict:
+    from ..batch import record_row
+
+    return record_row(index, spec, hydro, error)
+
+
+def _dask_hydro(spec: RecordSpec):
+    from ..batch import hydro_for_spec
+
+    return hydro_for_spec(spec)
+
+
+class DaskExecutor:
+    """A ``dask.distributed`` cluster: a new ``LocalCluster`` or an existing scheduler.
+
+    Parameters
+    ----------
+    n_workers : int, optional
+        Worker processes of the ``LocalCluster`` (one thread each); default all cores.
+    scheduler : str, optional
+        Address of a running scheduler (``tcp://HOST:PORT``); no cluster is started.
+    """
+
+    def __init__(self, n_workers: int | None = None, scheduler: str | None = None) -> None:
+        self.n_workers = default_workers() if n_workers is None else int(n_workers)
+        self.scheduler = scheduler
+        self._client = self._cluster = None
+
+    def __enter__(self) -> "DaskExecutor":
+        try:
+            from dask.distributed import Client, LocalCluster
+        except ImportError as exc:  # pragma: no cover - dask is a dependency
+            raise InputError("needs dask.distributed (pip install 'dask[distributed]')", key="--executor",
+                             value="dask") from exc
+        if self.scheduler:
+            try:
+                self._client = Client(self.scheduler, timeout=30)
+            except OSError as exc:
+                raise InputError(f"cannot reach the dask scheduler ({exc})", key="--scheduler",
+                                 value=self.scheduler) from exc
+            self.n_workers = max(1, len(self._client.scheduler_info().get("workers", {})))
+        else:
+            self._cluster = LocalCluster(n_workers=self.n_workers, threads_per_worker=1, processes=True,
+                                         dashboard_address=None)
+            self._client = Client(self._cluster)
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        if self._client is not None:
+            self._client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+        self._client = self._cluster = None
+
+    def prepare_hydro(self, specs):
+        keys: list[str] = []
+        first: dict[str, RecordSpec] = {}
+        errors: dict[str, str] = {}
+        for spec in specs:
+            try:
+                key = spec.hydro_key()
+            except Exception as exc:  # noqa: BLE001
+                key = f"<invalid device {id(spec)}>"
+                errors[key] = f"{type(exc).__name__}: {exc}"
+            keys.append(key)
+            if key not in errors:
+                first.setdefault(key, spec)
+        futures = {k: self._client.submit(_dask_hydro, s, pure=False) for k, s in first.items()}
+        models = {}
+        for k, fut in futures.items():
+            try:
+                models[k] = fut.result()
+            except Exception as exc:  # noqa: BLE001 - reported in the rows of that geometry
+                errors[k] = f"{type(exc).__name__}: {exc}"
+        return keys, models, errors
+
+    def map(self, specs, *, keys, models, errors):
+        from dask.distributed import as_completed
+
+        scattered = {k: self._client.scatter(m, broadcast=True, hash=False) for k, m in models.items()}
+        futures = [self._client.submit(_dask_row, i, spec, scattered.get(key), errors.get(key), pure=False)
+                   for i, (spec, key) in enumerate(zip(specs, keys))]
+        try:
+            for fut in as_completed(futures):
+                row = fut.result()
+                fut.release()
+                yield row
+        finally:
+            for fut in futures:
+                fut.cancel()
+
+
+def executor_for(name: str, *, n_workers: int | None = None, scheduler: str | None = None):
+    """The executor named ``"local"`` or ``"dask"`` (use it as a context manager)."""
+    if name == "local":
+        if scheduler:
+            raise InputError("a scheduler address needs --executor dask", key="--scheduler", value=scheduler)
+        return LocalExecutor(n_workers)
+    if name == "dask":
+        return DaskExecutor(n_workers, scheduler)
+    raise InputError(f"allowed: {', '.join(EXECUTORS)}", key="--executor", value=name)

@@ -1,0 +1,130 @@
+"""Expanding configurations over a site into records and their case table.
+
+:func:`site_cases` lays one configuration over a site's sea states x tide cases x seeds;
+a study calls it for each configuration of its sweep (:func:`expand_sweep`).
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+from collections.abc import Mapping, Sequence
+from dataclasses import replace
+from typing import Any
+
+import pandas as pd
+
+from ..errors import InputError
+from ..record import RecordSpec
+from ..sites import ScatterTable, SeaStateCell, sea_states
+from ..statics import operating_device
+from ..tide import TideCase, check_tide_cases, tide_operating_points, with_mean_level_reference
+
+logger = logging.getLogger(__name__)
+
+__all__ = ["site_cases", "expand_sweep"]
+
+
+def site_cases(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[SeaStateCell] | None = None,
+               tides: Sequence[TideCase | tuple[float, float]] | None = None, seeds: Sequence[int] = (1,),
+               pretensions: Sequence[float] | None = None, tp_method: str = "moments-clipped",
+               mean_level_reference: bool = False) -> tuple[list[RecordSpec], pd.DataFrame]:
+    """The records of one configuration over a site.
+
+    Parameters
+    ----------
+    spec : moorfat.batch.RecordSpec
+        The configuration; its ``[waves]`` must be irregular (its ``spectrum`` and
+        ``gamma`` are used), its device is the device at the mean water level.
+    table : moorfat.sites.ScatterTable
+        The site's sea states.
+    cells : sequence of SeaStateCell, optional
+        Selection (default: every non-empty cell).
+    tides : sequence of TideCase or (level [m], fraction [-]), optional
+        Tide cases; default the table's (``# tide:`` header), else one case at the mean
+        level.
+    seeds : sequence of int
+        Wave seeds, the same for every sea state and tide case.
+    pretensions : sequence of float, optional
+        Explicit pretension per tide case [N] (overrides the computed equilibrium).
+    tp_method : str
+        Te -> Tp conversion for Te tables: ``"moments-clipped"`` (default: exact where it
+        exists, else the closest reachable Te, recorded as ``te_achieved``), ``"moments"``
+        or ``"ratio"``.
+    mean_level_reference : bool
+        Add the mean level as a reference tide case (fraction 0: simulated and reported,
+        not weighted), unless a case at level 0 is there.
+
+    Returns
+    -------
+    records : list of RecordSpec
+        One per (sea state, tide, seed), in that nesting order.
+    cases : pandas.DataFrame
+        One row per record: ``sea_state``, ``tide``, ``seed`` (indices and value),
+        ``hm0`` [m], ``period`` [s] (the table's), ``tp`` [s], ``te_achieved`` [s] (the
+        shape's own Te at that Tp), ``clipped`` (Te not reachable exactly), ``probability``
+        [-], ``tide_level`` [m], ``tide_fraction`` [-], ``pretension_N`` [N],
+        ``immersion_m`` [m], ``static_stroke_m`` [m] (translator rise against the fixed
+        stops), ``label``.
+    """
+    from ..record import IrregularSea
+
+    if not isinstance(spec.waves, IrregularSea):
+        raise InputError("a site run needs irregular waves (its spectrum shape and gamma are used)",
+                         source=spec.source, key="waves.kind", value=spec.waves.kind)
+    kind, gamma = spec.waves.spectrum, spec.waves.gamma
+    seeds = [int(s) for s in seeds]
+    if not seeds:
+        raise InputError("give at least one seed", key="seeds")
+    if len(set(seeds)) != len(seeds):
+        raise InputError("seeds must be distinct", key="seeds", value=seeds)
+    if tides is None:
+        tides = table.tide or (TideCase(0.0, 1.0),)
+    tides = check_tide_cases(tides, source=table.path or None)
+    if mean_level_reference:
+        tides = with_mean_level_reference(tides)
+    states = sea_states(table, cells=list(cells) if cells is not None else None, kind=kind, tp_method=tp_method,
+                        gamma=gamma)
+    if not states:
+        raise InputError("no sea state selected", source=table.path or None, key="cells")
+    points = tide_operating_points(spec.device, tides, pretensions=pretensions)
+    devices = [(case, op, operating_device(spec.device, op)) for case, op in points]
+    records, rows = [], []
+    for i, (ss, cell) in enumerate(states):
+        base = spec.with_waves(hs=float(ss.hm0), tp=float(ss.tp))
+        te_achieved = float(ss.periods()["te"])
+        clipped = ss.tp_method == "moments-clipped" and abs(te_achieved - float(ss.te)) > 1e-6
+        for k, (case, op, device) in enumerate(devices):
+            for seed in seeds:
+                label = f"ss{i:03d}-tide{k}-seed{seed}"
+                records.append(replace(base, device=device, seed=seed, label=label))
+                rows.append({
+                    "sea_state": i, "tide": k, "seed": seed, "hm0": float(cell.hm0), "period": float(cell.period),
+                    "tp": float(ss.tp), "te_achieved": te_achieved, "clipped": bool(clipped),
+                    "probability": float(cell.probability), "tide_level": float(case.level),
+                    "tide_fraction": float(case.fraction), "pretension_N": float(device.pretension),
+                    "immersion_m": float(device.equilibrium_immersion), "static_stroke_m": float(op.static_stroke),
+                    "label": label,
+                })
+    cases = pd.DataFrame(rows)
+    cases.attrs.update(spectrum=kind, tp_method=tp_method, period_type=table.period_type)
+    return records, cases
+
+
+
+
+def expand_sweep(sweep: Mapping[str, Sequence[Any]]) -> list[dict[str, Any]]:
+    """Full-factorial configurations of a sweep, in the order of the keys (last varies fastest).
+
+    Parameters
+    ----------
+    sweep : mapping
+        Dotted key -> list of values (e.g. ``{"device.immersion": [0, 3.75], "device.control": ["none"]}``).
+
+    Returns
+    -------
+    list of dict
+        One ``{dotted key: value}`` per configuration; ``[{}]`` for an empty sweep.
+    """
+    keys = list(sweep)
+    return [dict(zip(keys, values)) for values in itertools.product(*(sweep[k] for k in keys))]
