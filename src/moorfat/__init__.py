@@ -13,4 +13,13 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
-__all__ = ["__version__"]
+__all__ = ["__version__", "Study"]
+
+
+def __getattr__(name: str):
+    # ``moorfat.Study`` without importing the study machinery on ``import moorfat``
+    if name == "Study":
+        from .studies import Study
+
+        return Study
+    raise AttributeError(f"module 'moorfat' has no attribute {name!r}")

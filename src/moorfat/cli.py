@@ -24,6 +24,7 @@ COMMANDS = [
     "fatigue",
     "site",
     "site-fatigue",
+    "study",
     "spectrum",
     "bench",
 ]

@@ -42,7 +42,8 @@ SCHEMA: dict[str, dict[str, tuple[Any, bool, str]]] = {
         "profile": (list, False, "a list of [r, z] points [m], bottom to top"),
         "immersion": (_NUMBER, True, "depth of the floater centre below the calm surface [m], positive down"),
         "water_depth": (_NUMBER, True, "a positive water depth [m]"),
-        "tether_length": (_NUMBER, True, "a positive tether length [m]"),
+        "tether_length": ((int, float, str), True, 'a positive tether length [m] or "auto" (the water column from '
+                                                    'the power unit to the fairlead)'),
         "power_unit_height": (_NUMBER, False, "a height >= 0 [m]"),
         "fairlead_offset": (_NUMBER, False, "a distance >= 0 below the floater centre [m]"),
         "mass": (_NUMBER, False, "a positive mass [kg]"),
@@ -219,6 +220,14 @@ def build_device(section: dict, *, source: str = "<config>"):
     from .devices import Device
 
     d = dict(section)
+    if isinstance(d.get("tether_length"), str):
+        if d["tether_length"] != "auto":
+            raise InputError('must be a positive tether length [m] or "auto"', source=source,
+                             key="device.tether_length", value=d["tether_length"])
+        # the line spans the water column from the power unit to the fairlead (a swept
+        # immersion keeps the device consistent)
+        d["tether_length"] = float(d["water_depth"] - d["immersion"] - d.get("fairlead_offset", 0.0)
+                                   - d.get("power_unit_height", 0.0))
     for key in ("radius", "immersion", "water_depth", "tether_length", "pretension", "height"):
         if key in d and isinstance(d[key], _NUMBER) and d[key] < 0:
             raise InputError("must not be negative", source=source, key=f"device.{key}", value=d[key])

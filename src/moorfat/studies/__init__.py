@@ -7,3 +7,15 @@ store (:mod:`.store`); :mod:`.postprocess` and :mod:`.tradeoffs` fold the store 
 per-configuration numbers and the trade-off tables. ``moorfat site-fatigue`` is the
 one-configuration case.
 """
+
+from .spec import StudySpec, load_study  # noqa: E402
+from .study import Study, StudyResult  # noqa: E402
+
+__all__ = ["Study", "StudyResult", "StudySpec", "load_study", "run_study"]
+
+
+def run_study(path, *, out=None, executor: str = "local", n_workers=None, scheduler=None, overrides=None,
+              progress: bool = False, report: bool = False) -> StudyResult:
+    """Load a study file and run it (see :meth:`Study.run`)."""
+    return Study.from_toml(path, overrides).run(out=out, executor=executor, n_workers=n_workers,
+                                                scheduler=scheduler, progress=progress, report=report)

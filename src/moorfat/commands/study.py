@@ -1,0 +1,112 @@
+"""``moorfat study STUDY.toml --out DIR``: a design study over a site, resumable, local or on dask.
+
+Prints the configuration table (energy, efficiency, damage, life, pass) and writes the
+study's tables into DIR (see README "Design studies"); rerunning with the same DIR runs
+only what is missing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import pandas as pd
+
+
+def format_configurations(conf: pd.DataFrame, swept: list[str], *, max_rows: int = 80) -> str:
+    """The configuration table as aligned text (units in the headers)."""
+    cols = ["configuration", *swept, "aep_MWh", "efficiency", "tide_loss", "annual_damage", "fatigue_life_years",
+            "fatigue_pass", "max_tension_N", "peaks_over_threshold_per_year", "pareto"]
+    cols = [c for c in cols if c in conf]
+    heads = {"aep_MWh": "AEP [MWh/yr]", "efficiency": "efficiency [-]", "tide_loss": "tide loss [-]",
+             "annual_damage": "damage [1/yr]", "fatigue_life_years": "life [yr]", "fatigue_pass": "pass",
+             "max_tension_N": "T max [kN]", "peaks_over_threshold_per_year": "peaks>thr [1/yr]", "pareto": "pareto"}
+
+    def cell(col: str, v) -> str:
+        if v is None or (isinstance(v, float) and math.isnan(v)):
+            return "-"
+        if col == "max_tension_N":
+            return f"{v / 1e3:.0f}"
+        if col in ("aep_MWh",):
+            return f"{v:.1f}"
+        if col in ("efficiency", "tide_loss"):
+            return f"{v:.3f}"
+        if col in ("annual_damage", "fatigue_life_years", "peaks_over_threshold_per_year"):
+            return f"{v:.4g}"
+        if isinstance(v, float):
+            return f"{v:g}"
+        return str(v)
+
+    rows = [[heads.get(c, c) for c in cols]]
+    for _, r in conf.head(max_rows).iterrows():
+        rows.append([cell(c, r[c]) for c in cols])
+    width = [max(len(row[j]) for row in rows) for j in range(len(cols))]
+    lines = ["  " + "  ".join(v.rjust(w) for v, w in zip(row, width)) for row in rows]
+    if len(conf) > max_rows:
+        lines.append(f"  ... {len(conf) - max_rows} more rows in configurations.csv")
+    return "\n".join(lines)
+
+
+def print_study(result, out) -> None:
+    """Print what a finished study found."""
+    meta = result.meta
+    print(f"  records     {meta['n_computed']} computed, {meta['n_reused']} reused, {meta['n_failed']} failed "
+          f"({meta['wall_seconds']:.1f} s, of which hydrodynamics {meta['bem_seconds']:.1f} s)")
+    if meta["tp_method"] == "moments-clipped":
+        print(f"  Te -> Tp    moments-clipped: {meta['n_clipped_cells']} cell(s) clipped "
+              f"({meta['clipped_probability'] * 100:.2f} % of the time)")
+    print(format_configurations(result.configurations, meta["swept_keys"]))
+    rec = meta.get("recommended")
+    if rec:
+        print(f"  recommended configuration {rec['configuration']}: {rec['reason']} "
+              f"({rec['aep_MWh']:.1f} MWh/year, fatigue life {rec['fatigue_life_years']:.3g} years)")
+    print(f"wrote {out}/configurations.csv, cases.csv, tides.csv, annual.csv, damage_by_sea_state.csv, study.nc, "
+          "study.json" + (", optimal_damping.csv" if result.optimal_damping is not None else ""))
+
+
+def run(args: argparse.Namespace) -> int:
+    """Execute ``moorfat study``; returns the exit status."""
+    from ..studies import Study
+
+    study = Study.from_toml(args.study, args.set)
+    n = len(study.spec.configurations)
+    n_records = len(study.expand()[0])
+    print(f"study {study.spec.name}: {n} configuration(s) x {len(study.cells)} sea states over {study.table.site} "
+          f"= {n_records} records -> {args.out} ({args.executor})")
+    result = study.run(out=args.out, executor=args.executor, n_workers=args.workers, scheduler=args.scheduler,
+                       progress=True, report=not args.no_report and _report_available())
+    print_study(result, args.out)
+    if (args.out and not args.no_report and _report_available()):
+        print(f"report      {args.out}/report.html, {args.out}/report.pdf")
+    return 1 if result.meta["n_failed"] else 0
+
+
+def _report_available() -> bool:
+    try:
+        from .. import report  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def register(subparsers) -> None:
+    """Add the ``study`` sub-command to the CLI."""
+    p = subparsers.add_parser(
+        "study",
+        help="a design study: sweep configurations over a site to energy, fatigue and trade-offs",
+        description="Run every configuration of a study file over its site's sea states, tide cases and seeds; "
+                    "fold the records into per-configuration energy, efficiency, fatigue damage and life, the "
+                    "Pareto front and (damping sweeps) the control steps 0-2. Resumable and extendable: finished "
+                    "records are journaled in OUT/records.jsonl under the hash of their inputs.",
+    )
+    p.add_argument("study", help="study file (TOML; see README 'Design studies')")
+    p.add_argument("--out", required=True, help="output directory (result store and tables)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override study.KEY or a base configuration key (section.key=value); repeatable")
+    p.add_argument("--executor", choices=("local", "dask"), default="local",
+                   help="local process pool (default) or a dask.distributed cluster")
+    p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="address of a running dask scheduler (tcp://HOST:PORT); with --executor dask")
+    p.add_argument("--no-report", action="store_true", help="do not write report.html / report.pdf")
+    p.set_defaults(func=run)

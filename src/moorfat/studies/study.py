@@ -1,0 +1,496 @@
+"""The study object: expand, run, fold, post-process, write.
+
+::
+
+    from moorfat.studies import Study
+
+    study = Study.from_toml("case-study-1.toml")
+    result = study.run(out="cs1", executor="local")
+    result.configurations      # pandas: one row per configuration (AEP, efficiency, damage, life, ...)
+    result.cases               # pandas: one row per record
+    result.dataset             # xarray over (configuration, sea_state, tide, seed)
+
+:meth:`Study.run` only orchestrates: :func:`moorfat.studies.sweep.site_cases` per
+configuration, one :func:`moorfat.studies.runner.run_records` call for all records (the
+result store makes it resumable and extendable), :func:`moorfat.studies.postprocess.fold_site`
+per configuration (the same fold as ``moorfat site-fatigue``, so a configuration's numbers
+equal a site-fatigue run of it), then :mod:`moorfat.studies.tradeoffs`.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import hashlib
+import logging
+import math
+import subprocess
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ..constants import SECONDS_PER_YEAR
+from ..errors import InputError
+from .spec import StudySpec, apply_config, load_study
+
+logger = logging.getLogger(__name__)
+
+__all__ = ["Study", "StudyResult"]
+
+#: Per-record columns of ``cases.csv`` after the case columns (when present).
+RECORD_COLUMNS = (
+    "mean_power_W", "mean_effective_power_W", "max_tension_N", "min_tension_N", "mean_tension_N", "std_tension_N",
+    "end_stop_hits_upper", "end_stop_hits_lower", "slack_events", "slack_fraction", "end_stop_engaged_fraction",
+    "max_snatch_tension_N", "peaks_over_threshold", "n_peaks", "fatigue_duration_s",
+)
+
+
+@dataclass
+class StudyResult:
+    """Tables of a finished study (the files of the output directory).
+
+    Attributes
+    ----------
+    configurations : pandas.DataFrame
+        One row per configuration (and the trade-off rows ``step0``/``step1``/``step2``).
+    cases : pandas.DataFrame
+        One row per record.
+    tides, annual, damage_by_sea_state : pandas.DataFrame
+        Per configuration x tide case, x component, x sea state x component.
+    optimal_damping : pandas.DataFrame or None
+        The damping chosen per sea state and tide by steps 1 and 2.
+    dataset : xarray.Dataset
+        Per-record numbers over (configuration, sea_state, tide, seed).
+    meta : dict
+        The content of ``study.json``.
+    sites : list of moorfat.studies.postprocess.SiteFatigue
+        Each configuration's fold.
+    """
+
+    configurations: pd.DataFrame
+    cases: pd.DataFrame
+    tides: pd.DataFrame
+    annual: pd.DataFrame
+    damage_by_sea_state: pd.DataFrame
+    optimal_damping: pd.DataFrame | None
+    dataset: Any
+    meta: dict
+    sites: list
+
+
+class Study:
+    """A design study: a validated study file plus its site.
+
+    Parameters
+    ----------
+    spec : StudySpec
+        From :func:`moorfat.studies.spec.load_study`.
+    """
+
+    def __init__(self, spec: StudySpec) -> None:
+        from ..record import RecordSpec
+        from ..config import validate
+        from ..sites import load_scatter_table
+
+        self.spec = spec
+        self.table = load_scatter_table(spec.site)
+        self.cells = self.table.cells(min_percent=spec.min_probability)
+        if not self.cells:
+            raise InputError("no sea state above the threshold", source=spec.source, key="study.min_probability",
+                             value=spec.min_probability)
+        self.records_by_configuration = []
+        for conf in spec.configurations:
+            cfg = validate(apply_config(spec.base, conf), source=spec.base_source)
+            rs = RecordSpec.from_config(cfg)
+            if spec.peak_threshold is not None:
+                from dataclasses import replace
+
+                rs = replace(rs, peak_threshold=spec.peak_threshold)
+            self.records_by_configuration.append(rs)
+
+    @classmethod
+    def from_toml(cls, path: str | Path, overrides: list[str] | None = None) -> "Study":
+        """Study of a TOML file (``--set`` overrides for ``study.*`` or the base configuration)."""
+        return cls(load_study(path, overrides))
+
+    # ------------------------------------------------------------------ pieces
+    @property
+    def tides(self):
+        """The tide cases (``None`` = the table's)."""
+        tide = self.spec.tide
+        if tide == "none":
+            return [(0.0, 1.0)]
+        if tide == "table":
+            return None
+        return list(tide)
+
+    def expand(self):
+        """Records and case table of every configuration.
+
+        Returns
+        -------
+        records : list of RecordSpec
+        cases : pandas.DataFrame
+            :func:`moorfat.studies.sweep.site_cases` columns plus ``configuration`` and the
+            swept keys.
+        parts : list of (RecordSpec, list of RecordSpec, pandas.DataFrame)
+            Per configuration: its base spec, records and cases.
+        """
+        from .sweep import site_cases
+
+        parts = []
+        records: list = []
+        frames = []
+        for c, (conf, rs) in enumerate(zip(self.spec.configurations, self.records_by_configuration)):
+            recs, cases = site_cases(rs, self.table, cells=self.cells, tides=self.tides, seeds=self.spec.seeds,
+                                     tp_method=self.spec.tp_method,
+                                     mean_level_reference=self.spec.mean_level_reference)
+            recs = [_relabel(r, f"c{c:03d}-{r.label}") for r in recs]
+            cases = cases.copy()
+            cases.insert(0, "configuration", c)
+            for j, key in enumerate(self.spec.swept_keys):
+                cases.insert(1 + j, key, [conf.get(key)] * len(cases))
+            cases["label"] = [r.label for r in recs]
+            parts.append((rs, recs, cases))
+            records.extend(recs)
+            frames.append(cases)
+        return records, pd.concat(frames, ignore_index=True), parts
+
+    # ------------------------------------------------------------------ run
+    def run(self, out: str | Path | None = None, *, executor: str | Any = "local", n_workers: int | None = None,
+            scheduler: str | None = None, progress: bool = False, report: bool = False) -> StudyResult:
+        """Run the study (resumable with ``out``) and fold its tables.
+
+        Parameters
+        ----------
+        out : path, optional
+            Output directory: the result store and every table (see the README).
+        executor : str or Executor
+            ``"local"`` (process pool), ``"dask"`` (``LocalCluster`` of ``n_workers``, or
+            ``scheduler``), or an executor object.
+        n_workers : int, optional
+            Workers (default all cores).
+        scheduler : str, optional
+            Address of a running dask scheduler.
+        progress : bool
+            Progress bar on a terminal.
+        report : bool
+            Also write ``report.html`` and ``report.pdf`` (needs ``out``).
+
+        Returns
+        -------
+        StudyResult
+        """
+        from .executors import executor_for
+        from .postprocess import fold_site
+        from .runner import run_records
+        from .tradeoffs import add_tradeoffs, pareto_front
+
+        t0 = time.perf_counter()
+        records, cases, parts = self.expand()
+        if isinstance(executor, str):
+            ctx = executor_for(executor, n_workers=n_workers, scheduler=scheduler)
+        else:
+            ctx = _Borrowed(executor)
+        with ctx as ex:
+            run = run_records(records, out=out, executor=ex, progress=progress)
+        sites = []
+        start = 0
+        for c, (rs, recs, cc) in enumerate(parts):
+            n = len(recs)
+            site = fold_site(rs, self.table, recs, cc.drop(columns=["configuration", *self.spec.swept_keys]),
+                             run.rows[start:start + n], run.keys[start:start + n], dff=self.spec.dff,
+                             spectral=True, tp_method=self.spec.tp_method)
+            sites.append(site)
+            start += n
+        frame = _cases_table(cases, run, sites, self.spec)
+        configurations = self._configuration_table(sites, frame)
+        tides = pd.concat([s.tides.assign(configuration=c) for c, s in enumerate(sites)], ignore_index=True)
+        tides = tides[["configuration", *[k for k in tides.columns if k != "configuration"]]]
+        annual = pd.concat([s.annual.reset_index().assign(configuration=c) for c, s in enumerate(sites)],
+                           ignore_index=True)
+        annual = annual[["configuration", *[k for k in annual.columns if k != "configuration"]]]
+        by_ss = _damage_by_sea_state(sites)
+        configurations, optimal = add_tradeoffs(configurations, frame, by_ss, self.spec, sites)
+        configurations["pareto"] = pareto_front(configurations["annual_damage"].to_numpy(dtype=float),
+                                                configurations["aep_MWh"].to_numpy(dtype=float))
+        dataset = _dataset(frame, self.spec)
+        meta = self._meta(run, sites, configurations, time.perf_counter() - t0)
+        result = StudyResult(configurations=configurations, cases=frame, tides=tides, annual=annual,
+                             damage_by_sea_state=by_ss, optimal_damping=optimal, dataset=dataset, meta=meta,
+                             sites=sites)
+        if out is not None:
+            write_study(result, out, self.table)
+            if report:
+                from ..report import build_report
+
+                build_report(out)
+        return result
+
+    # ------------------------------------------------------------------ tables
+    def _configuration_table(self, sites, frame: pd.DataFrame) -> pd.DataFrame:
+        from ..sites import wave_power_deep
+
+        spec = self.spec
+        rows = []
+        for c, (conf, site, rs) in enumerate(zip(spec.configurations, sites, self.records_by_configuration)):
+            sub = frame[frame["configuration"] == c]
+            weighted = sub[sub["tide_fraction"] > 0]
+            row: dict[str, Any] = {"configuration": c, **{k: conf.get(k) for k in spec.swept_keys}}
+            row["aep_MWh"] = site.effective_energy_MWh_per_year
+            row["aep_absorbed_MWh"] = site.energy_MWh_per_year
+            # available energy per metre of crest over the covered sea states (deep water,
+            # model.md section 8) x the floater diameter: the capture-width basis
+            first = sub.drop_duplicates("sea_state")
+            te = first["period"] if self.table.period_type == "te" else first["te_achieved"]
+            flux = wave_power_deep(hm0=first["hm0"].to_numpy(), te=te.to_numpy(), rho=rs.device.rho, g=rs.device.g)
+            available = float(np.sum(flux * first["probability"].to_numpy()) * SECONDS_PER_YEAR / 3.6e9)  # MWh/m
+            row["available_MWh_per_m"] = available
+            row["efficiency"] = row["aep_absorbed_MWh"] / (available * 2.0 * rs.device.floater.max_radius)
+            row["tide_loss"] = site.tide_loss
+            damage = site.annual["damage_per_year"]
+            gov = str(damage.idxmax()) if damage.notna().any() else str(damage.index[0])
+            row["annual_damage"] = float(damage.max())
+            for name, v in damage.items():
+                row[f"annual_damage.{name}"] = float(v)
+            row["governing_component"] = gov
+            life = float(site.annual.loc[gov, "life_years"])
+            row["fatigue_life_years"] = life
+            row["fatigue_pass"] = fatigue_pass(life, spec.design_life_years)
+            row["max_tension_N"] = float(weighted["max_tension_N"].max())
+            for col, name in (("peaks_over_threshold", "peaks_over_threshold_per_year"),
+                              ("end_stop_hits", "end_stop_hits_per_year"), ("slack_events", "slack_events_per_year")):
+                row[name] = per_year(sub, col)
+            rows.append(row)
+        return pd.DataFrame(rows)
+
+    def _meta(self, run, sites, configurations: pd.DataFrame, wall: float) -> dict:
+        from .. import __version__
+        from ..record import MODEL_VERSION
+
+        spec = self.spec
+        base_rs = self.records_by_configuration[0]
+        first = sites[0]
+        tides = []
+        for _, t in first.tides.iterrows():
+            fp = first.cases[first.cases["tide"] == t["tide"]]["pretension_N"].iloc[0]
+            tides.append({"tide": int(t["tide"]), "level_m": float(t["tide_level"]),
+                          "fraction": float(t["tide_fraction"]), "reference": bool(t["reference"]),
+                          "pretension_N": float(fp)})
+        components = []
+        for comp, signal in base_rs.fatigue:
+            components.append({"name": comp.name, "curve": comp.curve.name,
+                               "curve_source": getattr(comp.curve, "source", "") or "",
+                               "signal": signal, "mbs_N": comp.mbs, "diameter_m": comp.diameter,
+                               "grade": comp.grade, "kind": comp.kind})
+        numeric = configurations[configurations["configuration"].map(lambda v: isinstance(v, (int, np.integer)))]
+        gov = None
+        if len(numeric):
+            ci = int(numeric["annual_damage"].astype(float).idxmax())
+            c = int(numeric.loc[ci, "configuration"])
+            comp = str(numeric.loc[ci, "governing_component"])
+            d = sites[c].damage["damage_per_year"].sel(component=comp)
+            ss, td = np.unravel_index(int(np.nanargmax(d.values)), d.shape)
+            gov = {"configuration": c, "component": comp, "sea_state": int(ss), "tide": int(td)}
+        files = {Path(spec.source).name: _sha256(spec.source)} if Path(spec.source).is_file() else {}
+        if spec.base_source != spec.source and Path(spec.base_source).is_file():
+            files[Path(spec.base_source).name] = _sha256(spec.base_source)
+        if self.table.path:
+            files[Path(self.table.path).name] = _sha256(self.table.path)
+        hydro = base_rs.hydro_section
+        return _plain({
+            "name": spec.name, "description": spec.description,
+            "created": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+            "moorfat_version": __version__, "model_version": MODEL_VERSION, "commit": _commit(),
+            "study_file": spec.source, "input_hashes": files,
+            "site": {"name": self.table.site, "source": self.table.source, "table": self.table.path or spec.site,
+                     "period_type": self.table.period_type,
+                     "covered_probability": float(sum(c.probability for c in self.cells)),
+                     "n_cells_total": int(self.table.n_non_empty), "n_cells_simulated": len(self.cells),
+                     "min_probability_percent": spec.min_probability},
+            "tp_method": spec.tp_method, "spectrum": base_rs.waves.spectrum, "gamma": base_rs.waves.gamma,
+            "n_clipped_cells": int(first.damage.attrs.get("n_clipped_cells", 0)),
+            "clipped_probability": float(first.damage.attrs.get("clipped_probability", 0.0)),
+            "tides": tides, "seeds": list(spec.seeds),
+            "settings": {"duration_s": base_rs.settings.duration, "dt_s": base_rs.settings.dt,
+                         "output_step_s": base_rs.settings.output_step or base_rs.settings.dt,
+                         "ramp_duration_s": base_rs.settings.ramp_duration,
+                         "radiation": base_rs.settings.radiation},
+            "bem": {k: hydro.get(k) for k in ("omega_min", "omega_max", "n_omega", "panel_size", "lid")},
+            "design_life_years": spec.design_life_years, "dff": float(first.annual["dff"].iloc[0]),
+            "dff_source": spec.dff if isinstance(spec.dff, str) else "given in the study file",
+            "peak_threshold_N": spec.peak_threshold,
+            "base_device": base_rs.device.to_dict(),
+            "components": components, "swept_keys": list(spec.swept_keys),
+            "n_configurations": len(spec.configurations), "n_records": len(run.rows),
+            "n_computed": run.n_computed, "n_reused": run.n_reused,
+            "n_failed": int(sum(1 for r in run.rows if r.get("error"))),
+            "wall_seconds": wall, "bem_seconds": run.hydro_seconds,
+            "governing": gov, "recommended": _recommended(configurations, spec),
+            "uls": None,
+        })
+
+
+# ====================================================================== helpers
+class _Borrowed:
+    """A caller's executor used as a context manager without closing it."""
+
+    def __init__(self, ex):
+        self.ex = ex
+
+    def __enter__(self):
+        return self.ex
+
+    def __exit__(self, *exc):
+        return None
+
+
+def _relabel(spec, label: str):
+    from dataclasses import replace
+
+    return replace(spec, label=label)
+
+
+def fatigue_pass(life: float, design_life: float | None) -> bool | None:
+    """``life >= design_life`` [years]; None without a design life or a life (NaN)."""
+    if design_life is None or math.isnan(life):
+        return None
+    return bool(life >= design_life)
+
+
+def per_year(cases: pd.DataFrame, column: str) -> float:
+    """Occurrences per year of a per-record count, weighted like the damage [1/year].
+
+    ``sum_ss sum_tide mean_seeds(count) / T_record * p_ss * p_tide * SECONDS_PER_YEAR``;
+    ``column = "end_stop_hits"`` adds the upper and lower hits. NaN when absent.
+    """
+    if column == "end_stop_hits":
+        if "end_stop_hits_upper" not in cases:
+            return float("nan")
+        counts = cases["end_stop_hits_upper"].astype(float) + cases["end_stop_hits_lower"].astype(float)
+    else:
+        if column not in cases or cases[column].isna().all():
+            return float("nan")
+        counts = cases[column].astype(float)
+    rate = counts / cases["fatigue_duration_s"].astype(float)
+    g = pd.DataFrame({"ss": cases["sea_state"], "tide": cases["tide"], "rate": rate,
+                      "w": cases["probability"] * cases["tide_fraction"]})
+    cell = g.groupby(["ss", "tide"]).agg(rate=("rate", "mean"), w=("w", "first"))
+    return float((cell["rate"] * cell["w"]).sum() * SECONDS_PER_YEAR)
+
+
+def _cases_table(cases: pd.DataFrame, run, sites, spec: StudySpec) -> pd.DataFrame:
+    rows = pd.DataFrame(run.rows)
+    keep = [c for c in RECORD_COLUMNS if c in rows]
+    fat = [c for c in rows.columns if c.startswith("fatigue.") and c.endswith((".damage_per_record", ".n_cycles",
+                                                                                ".del_N"))]
+    frame = pd.concat([cases.reset_index(drop=True), rows[keep + fat].reset_index(drop=True)], axis=1)
+    frame["key"] = run.keys
+    frame["error"] = rows["error"] if "error" in rows else None
+    return frame
+
+
+def _damage_by_sea_state(sites) -> pd.DataFrame:
+    out = []
+    for c, s in enumerate(sites):
+        d = s.damage
+        per = d["damage_per_year"].sum("tide")  # (sea_state, component)
+        w = d["tide_fraction"].values
+        power = (d["mean_power"].values * w[None, :]).sum(axis=1)
+        for j, comp in enumerate(d["component"].values):
+            out.append(pd.DataFrame({
+                "configuration": c, "sea_state": d["sea_state"].values, "hm0": d["hm0"].values,
+                "period": d["period"].values, "tp": d["tp"].values, "probability": d["probability"].values,
+                "component": str(comp), "damage_per_year": per.isel(component=j).values, "mean_power_W": power,
+            }))
+    return pd.concat(out, ignore_index=True)
+
+
+def _dataset(frame: pd.DataFrame, spec: StudySpec):
+    """Per-record numbers over (configuration, sea_state, tide, seed)."""
+    numeric = [c for c in frame.columns if c not in ("configuration", "sea_state", "tide", "seed", "label", "key",
+                                                     "error", *spec.swept_keys)
+               and pd.api.types.is_numeric_dtype(frame[c])]
+    ds = frame.set_index(["configuration", "sea_state", "tide", "seed"])[numeric].to_xarray()
+    for key in spec.swept_keys:
+        per = frame.drop_duplicates("configuration").set_index("configuration")[key]
+        values = per.to_numpy()
+        if values.dtype == object:
+            values = values.astype(str)
+        ds = ds.assign_coords({key: ("configuration", values)})
+    return ds
+
+
+def _recommended(configurations: pd.DataFrame, spec: StudySpec) -> dict | None:
+    """The configuration (or trade-off row) of most energy whose fatigue passes (or most energy)."""
+    if configurations.empty:
+        return None
+    ok = configurations
+    reason = "the most effective annual energy"
+    if spec.design_life_years is not None and "fatigue_pass" in configurations:
+        passing = configurations[configurations["fatigue_pass"] == True]  # noqa: E712 (None = unknown)
+        if len(passing):
+            ok = passing
+            reason = f"the most effective annual energy among the designs whose fatigue life reaches " \
+                     f"{spec.design_life_years:g} years"
+        else:
+            reason = f"no design reaches the {spec.design_life_years:g}-year fatigue life; the most energy shown"
+    best = ok.loc[ok["aep_MWh"].astype(float).idxmax()]
+    conf = best["configuration"]
+    return {"configuration": conf if isinstance(conf, str) else int(conf), "reason": reason,
+            "aep_MWh": float(best["aep_MWh"]), "fatigue_life_years": float(best["fatigue_life_years"])}
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, (np.floating, np.integer, np.bool_)):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def _sha256(path: str | Path) -> str:
+    return "sha256:" + hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def _commit() -> str | None:
+    """The git commit of the installed source tree, when it is a checkout."""
+    here = Path(__file__).resolve().parent
+    try:
+        out = subprocess.run(["git", "-C", str(here), "rev-parse", "--short", "HEAD"], capture_output=True,
+                             text=True, timeout=5)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return out.stdout.strip() or None if out.returncode == 0 else None
+
+
+def write_study(result: StudyResult, out: str | Path, table) -> None:
+    """Write the study's files into ``out`` (each atomically; the journal is already there)."""
+    import shutil
+
+    from ..output import _atomic_write, write_json
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+
+    def csv(name: str, frame: pd.DataFrame) -> None:
+        _atomic_write(out / name, lambda tmp: frame.to_csv(tmp, index=False))
+
+    csv("cases.csv", result.cases)
+    csv("configurations.csv", result.configurations)
+    csv("tides.csv", result.tides)
+    csv("annual.csv", result.annual)
+    csv("damage_by_sea_state.csv", result.damage_by_sea_state)
+    if result.optimal_damping is not None:
+        csv("optimal_damping.csv", result.optimal_damping)
+    _atomic_write(out / "study.nc", lambda tmp: result.dataset.to_netcdf(tmp, engine="h5netcdf"))
+    if table.path:
+        _atomic_write(out / "scatter.csv", lambda tmp: shutil.copyfile(table.path, tmp))
+    write_json(out / "study.json", result.meta)
