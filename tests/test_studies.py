@@ -1,0 +1,290 @@
+"""Design studies: one runner for a sweep, equal to site-fatigue per configuration; keys;
+executors; resuming after SIGKILL; extending a sweep; Pareto front and damping steps."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import fields, replace
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from moorfat.batch import RecordSpec
+from moorfat.datafiles import examples_folder
+from moorfat.errors import InputError
+from moorfat.record import MODEL_VERSION, record_key
+from moorfat.site_fatigue import run_site_fatigue
+from moorfat.sites import load_scatter_table
+from moorfat.studies import Study, load_study
+from moorfat.studies.tradeoffs import pareto_front, select_per_cell
+
+TOY = """# site: toy site
+# source: made up for a test
+# period: tp
+# height: hm0
+# units: m, s
+# values: percent
+# directions: merged
+# rows: height
+Hm0/Tp,7.0,9.0
+1.5,60,0
+2.5,0,40
+"""
+
+STUDY = """[study]
+name = "toy-2x2"
+base = "{base}"
+site = "toy.csv"
+tide = "none"
+n_seeds = 2
+design_life_years = 0.1
+peak_threshold_N = 2.0e5
+
+[simulation]
+duration = {duration}
+
+[sweep]
+"device.pto_damping" = {dampings}
+"device.control" = ["none", "latching"]
+"""
+
+
+def write_study(tmp: Path, *, duration: float = 150.0, dampings: str = "[1.25e5, 2.5e5]", name="study.toml") -> Path:
+    (tmp / "toy.csv").write_text(TOY)
+    base = examples_folder() / "sphere-irregular.toml"
+    p = tmp / name
+    p.write_text(STUDY.format(base=str(base), duration=duration, dampings=dampings))
+    return p
+
+
+@pytest.fixture(scope="module")
+def toy_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("study")
+    path = write_study(tmp)
+    result = Study.from_toml(path).run(out=tmp / "out", n_workers=2)
+    return tmp, path, result
+
+
+def test_study_configurations_equal_site_fatigue_runs(toy_run):
+    tmp, path, result = toy_run
+    table = load_scatter_table(tmp / "toy.csv")
+    conf = result.configurations
+    assert len(conf[conf["configuration"].map(lambda v: isinstance(v, (int, np.integer)))]) == 4
+    base = RecordSpec.from_file(examples_folder() / "sphere-irregular.toml", ["simulation.duration=150.0"])
+    for c in range(4):
+        row = conf[conf["configuration"] == c].iloc[0]
+        spec = base.with_device(pto_damping=float(row["device.pto_damping"]), control=str(row["device.control"]))
+        spec = replace(spec, peak_threshold=2.0e5)
+        site = run_site_fatigue(spec, table, tides=[(0.0, 1.0)], seeds=(1, 2), n_workers=1)
+        assert row["aep_MWh"] == pytest.approx(site.effective_energy_MWh_per_year, rel=1e-12)
+        assert row["aep_absorbed_MWh"] == pytest.approx(site.energy_MWh_per_year, rel=1e-12)
+        assert row["annual_damage"] == pytest.approx(site.annual.loc["tether", "damage_per_year"], rel=1e-12)
+        assert row["fatigue_life_years"] == pytest.approx(site.annual.loc["tether", "life_years"], rel=1e-12)
+    # the written table is the returned one
+    written = pd.read_csv(tmp / "out" / "configurations.csv")
+    assert np.allclose(written["aep_MWh"], conf["aep_MWh"].astype(float), rtol=1e-12)
+    meta = json.loads((tmp / "out" / "study.json").read_text())
+    assert meta["n_records"] == 4 * 2 * 2 and meta["model_version"] == MODEL_VERSION
+    assert set(pd.read_csv(tmp / "out" / "cases.csv")["configuration"]) == {0, 1, 2, 3}
+
+
+def test_efficiency_is_absorbed_over_available_times_diameter(toy_run):
+    _, _, result = toy_run
+    row = result.configurations.iloc[0]
+    # deep-water flux rho g^2 Hm0^2 Te / (64 pi) with Te of the shape at each cell's Tp
+    cases = result.cases[result.cases["configuration"] == 0].drop_duplicates("sea_state")
+    flux = 1025 * 9.81**2 * cases["hm0"] ** 2 * cases["te_achieved"] / (64 * np.pi)
+    available = float((flux * cases["probability"]).sum()) * 365.25 * 86400 / 3.6e9
+    assert row["efficiency"] == pytest.approx(row["aep_absorbed_MWh"] / (available * 15.0), rel=1e-9)
+
+
+def test_rerun_runs_nothing_and_one_more_value_runs_only_its_records(toy_run, tmp_path):
+    tmp, path, first = toy_run
+    again = Study.from_toml(path).run(out=tmp / "out", n_workers=2)
+    assert again.meta["n_computed"] == 0 and again.meta["n_reused"] == 16
+    pd.testing.assert_frame_equal(again.cases, first.cases)
+    import shutil
+
+    more = write_study(tmp, dampings="[1.25e5, 2.5e5, 3.75e5]", name="more.toml")
+    shutil.copytree(tmp / "out", tmp_path / "ext")  # the module's own output stays as it is
+    extended = Study.from_toml(more).run(out=tmp_path / "ext", n_workers=2)
+    assert extended.meta["n_computed"] == 2 * 2 * 2 and extended.meta["n_reused"] == 16
+    # a changed input is recomputed, never mixed: another record length is all new
+    changed = Study.from_toml(path, ["simulation.duration=120"]).run(out=tmp_path / "o2", n_workers=1)
+    assert changed.meta["n_computed"] == 16
+
+
+def test_steps_and_pareto_rows(toy_run):
+    _, _, result = toy_run
+    conf = result.configurations
+    names = [c for c in conf["configuration"] if isinstance(c, str)]
+    assert any(n.startswith("step0") for n in names) and any(n.startswith("step2") for n in names)
+    s1 = conf[conf["configuration"].astype(str).str.startswith("step1")]
+    numeric = conf[conf["configuration"].map(lambda v: isinstance(v, (int, np.integer)))]
+    for _, row in s1.iterrows():
+        group = numeric[numeric["device.control"] == row["device.control"]]
+        assert row["aep_MWh"] >= group["aep_MWh"].max() - 1e-9  # per-cell tuning can only gain
+    opt = result.optimal_damping
+    assert set(opt["step"]) == {"step1", "step2"}
+    assert set(opt["device.pto_damping"]) <= {1.25e5, 2.5e5}
+
+
+def test_pareto_front_on_a_hand_made_table():
+    damage = np.array([1.0, 2.0, 0.5, 3.0, 2.0, np.nan])
+    energy = np.array([10.0, 20.0, 5.0, 15.0, 20.0, 30.0])
+    # 3 is beaten by 1 (less damage, more energy); 4 ties 1 exactly (neither dominates)
+    assert pareto_front(damage, energy).tolist() == [True, True, True, False, True, False]
+
+
+def test_step_selections_on_a_hand_made_table():
+    cells = pd.DataFrame({
+        "configuration": [0, 1, 2, 0, 1, 2],
+        "sea_state": [0, 0, 0, 1, 1, 1], "tide": 0,
+        "power": [10.0, 30.0, 20.0, 5.0, 8.0, 7.0],
+        "peaks": [0.0, 2.0, 0.0, 1.0, 3.0, 1.0],
+    })
+    step1 = select_per_cell(cells)
+    assert step1["configuration"].tolist() == [1, 1]
+    step2 = select_per_cell(cells, limit="peaks")
+    # cell 0: the best without peaks is 2; cell 1: every damping has peaks, fewest (1) then most power
+    assert step2["configuration"].tolist() == [2, 2]
+
+
+# ------------------------------------------------------------------- record key
+def test_record_key_ignores_version_order_and_labels(monkeypatch, tmp_path):
+    import moorfat
+
+    spec = RecordSpec.from_file(examples_folder() / "sphere-irregular.toml")
+    key = record_key(spec)
+    assert len(key) == 64
+    monkeypatch.setattr(moorfat, "__version__", "99.0")
+    assert record_key(spec) == key
+    assert record_key(replace(spec, label="x", source="elsewhere.toml")) == key
+    assert record_key(spec.with_device(name="renamed")) == key
+    # the same configuration written with its tables and keys in another order
+    text = (examples_folder() / "sphere-irregular.toml").read_text()
+    import tomllib
+
+    data = tomllib.loads(text)
+    shuffled = {k: dict(reversed(list(v.items()))) if isinstance(v, dict) else v for k, v in reversed(data.items())}
+    assert record_key(RecordSpec.from_data(shuffled)) == key
+
+
+def test_record_key_changes_with_every_physical_input():
+    spec = RecordSpec.from_file(examples_folder() / "cylinder-endstops.toml")
+    key = record_key(spec)
+    d = spec.device
+    seen = set()
+    skip = {"name", "description", "floater"}
+    for f in fields(d):
+        if f.name in skip:
+            continue
+        v = getattr(d, f.name)
+        if isinstance(v, bool):
+            new = not v
+        elif isinstance(v, str):
+            new = {"tether_model": "decoupled", "hydrostatics": "linear", "end_stop_law": "damper",
+                   "control": "latching", "lock_model": "damper", "drift_coefficients": "other.csv"}[f.name]
+        elif v is None:
+            new = 1.0e9 if f.name in ("tether_stiffness",) else None
+            if new is None:
+                continue
+        else:
+            scale = 0.99 if f.name == "tether_length" else 1.01  # a longer line would reach below the seabed
+            new = float(v) * scale + 1e-3 if np.isfinite(v) else 1.0e6
+        try:
+            changed = spec.with_device(**{f.name: new})
+        except (ValueError, InputError):
+            continue
+        k = record_key(changed)
+        assert k != key, f.name
+        seen.add(f.name)
+    assert {"pretension", "spring_stiffness", "pto_damping", "immersion", "water_depth", "tether_length",
+            "loss_factor", "rated_power", "stroke_total", "contact_stiffness", "control"} <= seen
+    others = [spec.with_device(floater=replace(d.floater, radius=d.floater.radius * 1.01)),
+              spec.with_waves(hs=spec.waves.hs * 1.01), spec.with_waves(te=spec.waves.te * 1.01),
+              spec.with_waves(gamma=2.0), spec.with_waves(spectrum="jonswap"), spec.with_seed(7),
+              spec.with_settings(dt=0.05), spec.with_settings(duration=900.0), spec.with_settings(output_step=0.2),
+              replace(spec, hydrodynamics=tuple((k, (v + 1 if k == "n_omega" else v)) for k, v in spec.hydrodynamics)),
+              replace(spec, peak_threshold=1.0e5), spec.with_fatigue(()),
+              spec.with_fatigue(spec.fatigue, n_ref=1.0e7)]
+    keys = {record_key(s) for s in others}
+    assert key not in keys and len(keys) == len(others)
+
+
+# ------------------------------------------------------------------- study files
+def test_study_file_errors_name_file_key_value_rule(tmp_path):
+    p = write_study(tmp_path)
+    text = p.read_text()
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace("n_seeds = 2", "n_seed = 2"))
+    with pytest.raises(InputError, match=r"bad\.toml: study\.n_seed.*did you mean 'n_seeds'"):
+        load_study(bad)
+    bad.write_text(text.replace('"device.control"', '"device.contrl"'))
+    with pytest.raises(InputError, match=r"sweep\.device\.contrl.*did you mean 'control'"):
+        load_study(bad)
+    bad.write_text(text.replace('["none", "latching"]', '["none", "lateching"]'))
+    with pytest.raises(InputError, match=r"configuration 1 .*device.control"):
+        load_study(bad)
+    bad.write_text(text.replace('tide = "none"', 'tide = [{level = 0.5, fraction = 0.7}]'))
+    with pytest.raises(InputError, match="total 1"):
+        load_study(bad)
+    bad.write_text(text.replace('tide = "none"', 'tide = "sometimes"'))
+    with pytest.raises(InputError, match=r"study\.tide"):
+        load_study(bad)
+
+
+def test_study_cli_one_line_error(tmp_path, capsys):
+    from moorfat.cli import main
+
+    p = write_study(tmp_path)
+    p.write_text(p.read_text().replace("n_seeds = 2", "n_seeds = 0"))
+    assert main(["study", str(p), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "study.n_seeds" in err[0]
+
+
+# ------------------------------------------------------------------- executors
+@pytest.mark.slow
+def test_local_and_dask_give_identical_cases(toy_run, tmp_path):
+    tmp, path, local = toy_run
+    dask = Study.from_toml(path).run(out=tmp_path / "dask", executor="dask", n_workers=2)
+    assert dask.meta["n_computed"] == 16
+    a = pd.read_csv(tmp / "out" / "cases.csv")
+    b = pd.read_csv(tmp_path / "dask" / "cases.csv")
+    pd.testing.assert_frame_equal(a, b)
+    pd.testing.assert_frame_equal(pd.read_csv(tmp / "out" / "configurations.csv"),
+                                  pd.read_csv(tmp_path / "dask" / "configurations.csv"))
+
+
+@pytest.mark.slow
+def test_sigkill_and_rerun_gives_the_uninterrupted_cases(tmp_path):
+    path = write_study(tmp_path, duration=1800.0)
+    path.write_text(path.read_text().replace("n_seeds = 2", "n_seeds = 8"))  # 64 records of 30 minutes
+    out = tmp_path / "killed"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    proc = subprocess.Popen([sys.executable, "-m", "moorfat.cli", "study", str(path), "--out", str(out),
+                             "--workers", "2", "--no-report"], env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    journal = out / "records.jsonl"
+    deadline = time.time() + 300
+    while time.time() < deadline:
+        if journal.is_file() and journal.read_text().count("\n") >= 5:
+            break
+        time.sleep(0.005)
+    os.killpg(proc.pid, signal.SIGKILL)  # the runner and its workers, at once
+    proc.wait()
+    n_before = journal.read_text().count("\n")
+    assert 5 <= n_before < 64
+    again = Study.from_toml(path).run(out=out, n_workers=2)
+    assert again.meta["n_reused"] >= 5 and again.meta["n_computed"] == 64 - again.meta["n_reused"]
+    uninterrupted = Study.from_toml(path).run(out=tmp_path / "whole", n_workers=2)
+    pd.testing.assert_frame_equal(pd.read_csv(out / "cases.csv"), pd.read_csv(tmp_path / "whole" / "cases.csv"))
+    assert uninterrupted.meta["n_computed"] == 64
