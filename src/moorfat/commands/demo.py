@@ -1,8 +1,10 @@
-"""``moorfat demo [--out DIR]``: the bundled sphere device in one irregular sea state,
-from the BEM to a fatigue damage number.
+"""``moorfat demo [--out DIR]``: the default study, ``demo.toml`` (a reduced campaign 1), and its report.
 
-The demo runs the bundled example ``sphere-irregular.toml``; its ``[fatigue]`` section
-names the tether component (76 mm R4 studless chain, DNV-OS-E301 curve).
+The study's 7.5 m sphere at two centre depths x three PTO dampings x no control /
+latching over the six most frequent Douro sea states (10-minute records, Torsethaugen),
+through the same runner as ``moorfat study``: it prints the configuration table (energy,
+efficiency, fatigue damage and life, Pareto front, damping steps) and writes the study's
+tables and, where the report package is installed, ``report.html`` and ``report.pdf``.
 """
 
 from __future__ import annotations
@@ -11,19 +13,20 @@ import argparse
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("demo", help="run the bundled sphere device in one irregular sea state (Hs 2 m, 30 min)")
+    p = sub.add_parser("demo", help="run the default study (demo.toml, a reduced campaign 1) and write its report")
     p.add_argument("--out", default="moorfat-out/demo", help="output directory (default: moorfat-out/demo)")
+    p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
+    p.add_argument("--no-report", action="store_true", help="do not write report.html / report.pdf")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from ..datafiles import examples_folder
-    from .simulate import format_fatigue, format_summary, run_and_write
+    from . import study as study_cmd
 
-    config = examples_folder() / "sphere-irregular.toml"
-    print(f"moorfat demo: {config.name} (half-immersed 7.5 m sphere, JONSWAP Hs 2 m Tp 8 s, 30 min)")
-    summary = run_and_write(str(config), args.out, [], plot=f"{args.out}/record.png")
-    print(format_summary(summary))
-    print(format_fatigue(summary["fatigue"]))
-    print(f"wrote {args.out}/timeseries.nc, summary.json, fatigue.json and record.png")
-    return 0
+    path = examples_folder() / "demo.toml"
+    ns = argparse.Namespace(study=str(path), out=args.out, set=[], executor="local", workers=args.workers,
+                            scheduler=None, no_report=args.no_report)
+    print(f"moorfat demo: {path.name} (the study's 7.5 m sphere, 2 immersions x 3 dampings x 2 controls over the "
+          "6 most frequent Douro sea states, 10-minute records)")
+    return study_cmd.run(ns)
