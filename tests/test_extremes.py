@@ -301,3 +301,24 @@ def test_threshold_statistics_of_a_sine():
     assert none["peaks_over_threshold"] == 0 and none["low_tension_fraction"] == 0.0
     with pytest.raises(InputError, match="sampled"):
         ex.threshold_statistics(tension, pretension=fp, peak_threshold=fp, low_threshold=0.0)
+
+
+def test_diagnostics_flag_a_heavy_mixture_not_a_linear_record():
+    # many snatch peaks (40 % of the cycles, 10x the wave peaks): the all-peak Weibull has a
+    # shape below 1 and extrapolates far beyond the data; the tail fit is clean
+    rng = np.random.default_rng(1)
+    n = 1500
+    ray = stats.rayleigh.rvs(scale=1.0e5, size=n, random_state=rng)
+    snatch = stats.norm.rvs(1.0e6, 2.0e5, size=n, random_state=rng).clip(2e5)
+    peaks = np.where(rng.random(n) < 0.4, snatch, ray)
+    sample = ex.PeakSample(peaks, 1.0e6, math.nan, 8.0 * n, peaks.reshape(6, -1).max(axis=1) + 1.0e6,
+                           np.full(6, 8.0 * n / 6))
+    r = ex.short_term_extremes(sample)
+    assert r.weibull.shape < 1.0
+    assert any("shape" in w for w in r.warnings) and any("extrapolates beyond" in w for w in r.warnings)
+    tail = ex.short_term_extremes(sample, n_parameters=2, method="mle", threshold=float(np.quantile(sample.peaks, 0.9)))
+    assert tail.warnings == ()
+    assert tail.mpm < r.mpm and tail.mpm == pytest.approx(tail.seed_maxima.mpm, rel=0.1)
+    clean = ex.short_term_extremes(pooled(gaussian_records(broad_narrow_band, n_records=6, duration=10800.0,
+                                                           dt=0.5, seed=0), 0.5))
+    assert clean.warnings == ()

@@ -59,30 +59,41 @@ What the fit assumes, and where it breaks
 -----------------------------------------
 The Weibull-Gumbel route assumes the peaks are **independent and identically
 distributed, from one population**: one stationary sea state, one tide case, seeds
-pooled, no transient (the wave ramp cut off before :func:`record_peaks`). A tension
-signal with end-stop contacts and slack-snatch loads is a **mixture** of two
-populations: the wave-frequency peaks of the linear response (near-Rayleigh) and a few
-much larger snatch peaks (stop impacts, re-tightening after slack) whose size is set by
-the contact law and the closing speed, not by the wave elevation. A fit to all peaks is
-governed by the thousands of ordinary peaks; the few snatch peaks barely move it, so
-the extrapolated MPM falls *below* the snatch loads actually simulated (the fitted tail
-is the linear population's). Signs of this: the largest observed peak well above the
-fitted ``q90``, a record maximum far out on the Weibull plot, seeds' maxima scattered
-far more than the Gumbel scale predicts. Remedies, in order: fit the **upper tail**
-only (``threshold=`` with ``n_parameters=2, method="mle"``: a Weibull conditional on
-exceeding the threshold, so the extrapolation follows the largest peaks; the threshold is a choice,
-typically the 70-90 % quantile of the peaks or a physical level such as the stop-entry
-tension, and the answer moves with it: report it); or use the seed maxima directly
-(:func:`gumbel_seed_maxima`, needs many seeds of storm length, since each seed gives one
-value). Even a linear response breaks the independence when it is very narrow-banded: its
+pooled, no transient (the wave ramp cut off before :func:`record_peaks`).
+
+*Snatch loads make a mixture.* A tension signal with end-stop contacts and slack
+re-tightening holds two populations: the wave-frequency peaks of the linear response
+(near-Rayleigh) and much larger snatch peaks whose size is set by the contact law and
+the closing speed, not by the wave elevation. One Weibull through both fails either way:
+
+* a **few** snatch peaks (a few % of the cycles) barely move a fit governed by the
+  ordinary peaks, and the MPM falls *below* the snatch loads the mixture really has
+  (tested: 2 % snatch-like peaks, the all-peak MPM 4-8 % low);
+* **many** (the bundled ``cylinder-endstops`` example at Hm0 4.25 m, Te 12 s: about 150
+  stop contacts in each 1717 s record, snatch peaks up to 18 MN over a 1 MN pretension)
+  turn the fit into a Weibull of shape below 1 whose extrapolation runs away: 3-parameter
+  MLE MPM 70 MN against a largest simulated peak of 17.8 MN in 6 x 1717 s (PWM 39 MN).
+
+The **upper-tail fit** is the remedy: ``threshold=`` with ``n_parameters=2,
+method="mle"``, a Weibull conditional on exceeding the threshold, so the extrapolation
+follows the largest peaks. In the example above, above the 90 % quantile of the peaks:
+MPM 17.3 MN, seed-maxima MPM 17.1 MN, largest 17.8 MN. The threshold is a choice
+(typically the 80-95 % quantile of the peaks, or a physical level such as the
+stop-entry tension) and the answer moves with it: report it. The other remedy is the
+seed maxima themselves (:func:`gumbel_seed_maxima`; each seed gives one value, so it
+needs many seeds). :func:`fit_diagnostics` (run by :func:`short_term_extremes`, in its
+``warnings``) flags a shape below 1, a largest simulated peak outside the 1-99 % band of
+the fitted largest peak over the simulated duration, and a seed-maxima MPM more than
+20 % (of the dynamic part) from the fit's.
+
+*Independence.* Even a linear response breaks it when it is very narrow-banded: its
 peaks come in wave groups, fewer independent chances than peaks, and the iid storm
 maximum is then too high (measured over 300 simulated 3-h storms: 3.77 sigma predicted
-against 3.54 sigma simulated for a 5 % relative bandwidth; within 1 % at 15 %).
-Peaks within one snatch event (impact, rebound) are correlated; the
-between-up-crossings definition keeps one per cycle, but a stop contact ringing across
-several cycles still breaks the independence. The bootstrap intervals
-(:func:`bootstrap_extremes`) resample peaks as if independent, so they are too narrow
-when the peaks are not.
+against 3.54 sigma simulated for a 5 % relative bandwidth; within 1 % at 15 %). Peaks
+of one snatch event (impact, rebound) are correlated; the between-up-crossings
+definition keeps one per cycle, but a contact ringing across several cycles still
+breaks the independence. The bootstrap intervals (:func:`bootstrap_extremes`) resample
+peaks as if independent, so they are too narrow when the peaks are not.
 
 References
 ----------
@@ -145,6 +156,7 @@ __all__ = [
     "bootstrap_extremes",
     "short_term_extremes",
     "rayleigh_mpm",
+    "fit_diagnostics",
     "peaks_over_threshold",
     "threshold_statistics",
 ]
@@ -563,6 +575,8 @@ class ShortTermExtremes:
     seed_maxima : SeedMaxima or None
         With two or more records of equal length.
     bootstrap : BootstrapInterval or None
+    warnings : tuple of str
+        Signs that the fit's assumptions fail (:func:`fit_diagnostics`).
     """
 
     storm: StormMaximum
@@ -576,6 +590,7 @@ class ShortTermExtremes:
     largest_peak: float
     seed_maxima: SeedMaxima | None = None
     bootstrap: BootstrapInterval | None = None
+    warnings: tuple[str, ...] = ()
 
     @property
     def weibull(self) -> WeibullFit:
@@ -599,6 +614,7 @@ class ShortTermExtremes:
             "gumbel": {"location_N": g.location, "scale_N": g.scale, "n_storm_peaks": self.storm.n_peaks},
             "gumbel_seed_maxima": None if self.seed_maxima is None else self.seed_maxima.to_dict(),
             "bootstrap": None if self.bootstrap is None else self.bootstrap.to_dict(),
+            "warnings": list(self.warnings),
         }
 
     def summary(self) -> dict:
@@ -615,6 +631,7 @@ class ShortTermExtremes:
             "gumbel_seed_mpm_record_N": nan if s is None else s.mpm_record,
             "mpm_ci_low_N": nan if b is None else b.mpm_low, "mpm_ci_high_N": nan if b is None else b.mpm_high,
             "rayleigh_mpm_N": self.rayleigh_mpm, "largest_peak_N": self.largest_peak,
+            "warnings": "; ".join(self.warnings),
         }
 
 
@@ -666,8 +683,57 @@ def short_term_extremes(sample: PeakSample, *, storm_duration: float = STORM_DUR
         boot = bootstrap_extremes(sample, storm_duration=storm_duration, n_parameters=n_parameters, method=method,
                                   threshold=threshold, n_resamples=n_bootstrap, confidence=confidence, seed=seed)
     largest = float(sample.peaks.max()) if sample.n_peaks else math.nan
+    warnings = fit_diagnostics(storm, sample, mpm=mpm, seed_maxima=seeds)
+    for w_text in warnings:
+        logger.warning("short-term extremes: %s", w_text)
     return ShortTermExtremes(storm, mpm, q90, mpm_exact, ray, sample.level, sample.n_peaks, sample.duration,
-                             largest, seeds, boot)
+                             largest, seeds, boot, warnings)
+
+
+def fit_diagnostics(storm: StormMaximum, sample: PeakSample, *, mpm: float,
+                    seed_maxima: SeedMaxima | None = None) -> tuple[str, ...]:
+    """Signs that the Weibull-Gumbel assumptions fail for this sample (module notes).
+
+    Checks: a Weibull shape below 1 (a mixture of populations, e.g. stop or slack
+    snatch loads among the wave peaks); the largest simulated peak outside the 1-99 %
+    band of the fitted distribution of the largest peak over the simulated duration (the
+    fit extrapolates beyond the data, or the data's tail is heavier than the fit); the
+    seed-maxima MPM more than 20 % (of the dynamic part) away from the fit's.
+
+    Parameters
+    ----------
+    storm : StormMaximum
+    sample : PeakSample
+    mpm : float
+        The fit's MPM [N].
+    seed_maxima : SeedMaxima, optional
+
+    Returns
+    -------
+    tuple of str
+        Empty when nothing is suspicious.
+    """
+    out = []
+    w = storm.weibull
+    if w.shape < 1.0:
+        out.append(f"Weibull shape {w.shape:.2f} < 1: the peaks look like a mixture of populations "
+                   "(stop or slack snatch loads among the wave peaks); fit the upper tail (threshold=) "
+                   "or use the seed maxima")
+    if sample.n_peaks:
+        largest = float(sample.peaks.max())
+        p = float(storm.over(sample.duration).cdf(largest, form="exact"))
+        if p < 0.01:
+            out.append(f"the largest simulated peak ({largest:.4g} N) lies below the 1 % quantile of the fitted "
+                       f"largest peak over the simulated {sample.duration:g} s: the fit extrapolates beyond the data")
+        elif p > 0.99:
+            out.append(f"the largest simulated peak ({largest:.4g} N) lies above the 99 % quantile of the fitted "
+                       f"largest peak over the simulated {sample.duration:g} s: the tail is heavier than the fit")
+    if seed_maxima is not None and mpm > sample.level:
+        rel = (seed_maxima.mpm - mpm) / (mpm - sample.level)
+        if abs(rel) > 0.2:
+            out.append(f"the seed-maxima MPM ({seed_maxima.mpm:.4g} N) differs from the fit's ({mpm:.4g} N) by "
+                       f"{100 * rel:+.0f} % of the dynamic part")
+    return tuple(out)
 
 
 # ============================================================================ thresholds
