@@ -297,7 +297,8 @@ def test_threshold_statistics_of_a_sine():
     assert s["peaks_over_threshold"] == s["n_peaks"]  # A > F_p: every peak above twice the pretension
     assert s["low_tension_fraction"] == pytest.approx(1.0 / 3.0, abs=1e-3)  # sampled at 1000 per cycle
     assert s["low_tension_duration_s"] == pytest.approx(200.0, abs=0.6)
-    none = ex.threshold_statistics(tension, pretension=fp, peak_threshold=1.5 * amp, low_threshold=fp - 1.5 * amp, time=t)
+    none = ex.threshold_statistics(tension, pretension=fp, peak_threshold=1.5 * amp, low_threshold=fp - 1.5 * amp,
+                                   time=t)
     assert none["peaks_over_threshold"] == 0 and none["low_tension_fraction"] == 0.0
     with pytest.raises(InputError, match="sampled"):
         ex.threshold_statistics(tension, pretension=fp, peak_threshold=fp, low_threshold=0.0)
