@@ -133,7 +133,7 @@ def evaluate_record(spec: RecordSpec, hydro: HydroModel) -> tuple[dict[str, Any]
     values = dict(json.loads(ds.attrs["summary"]))
     if spec.fatigue:
         values.update(fatigue_columns(ds, spec))
-    if spec.peak_threshold is not None:
+    if spec.peak_threshold is not None or spec.extremes or spec.low_tension_threshold is not None:
         values.update(threshold_columns(ds, spec))
     return values, ds
 
@@ -169,40 +169,41 @@ def fatigue_columns(ds: Any, spec: RecordSpec) -> dict[str, float]:
     return out
 
 
-def threshold_columns(ds: Any, spec: RecordSpec) -> dict[str, float]:
-    """Peaks of the dynamic tension ``T - F_p`` above ``spec.peak_threshold`` in one record.
+def threshold_columns(ds: Any, spec: RecordSpec) -> dict[str, Any]:
+    """Peaks and threshold statistics of one record's fairlead tension after the transient.
 
-    Peaks are the maxima of the fairlead tension between successive up-crossings of its
-    mean after the transient (:func:`moorfat.extremes.peaks`), counted on the series
-    fatigue and extremes see (snatch turning points included).
+    Peaks are the maxima between successive up-crossings of the mean
+    (:func:`moorfat.extremes.record_peaks`).
 
     Returns
     -------
     dict
-        ``peaks_over_threshold`` [-] and ``n_peaks`` [-] of the record.
+        With ``spec.peak_threshold``: ``peaks_over_threshold`` (peaks of ``T - F_p`` above
+        it) and ``n_peaks`` [-]; with ``spec.low_tension_threshold``: ``low_tension_fraction``
+        [-]; with ``spec.extremes``: ``peaks`` (the :class:`moorfat.extremes.PeakSample`
+        as plain data).
     """
     import numpy as np
 
+    from .extremes import peaks_over_threshold, record_peaks
+
     summary = json.loads(ds.attrs["summary"])
     t = ds["time"].values
-    tension = ds["tension_fairlead"].values[t >= float(summary.get("summary_start_s", 0.0))]
-    values = _peaks_between_mean_upcrossings(np.asarray(tension, dtype=float))
-    pretension = summary["pretension_N"]
-    return {"peaks_over_threshold": int((values - pretension > float(spec.peak_threshold)).sum()),
-            "n_peaks": int(len(values))}
-
-
-def _peaks_between_mean_upcrossings(x):
-    """Largest value between each pair of successive up-crossings of the mean, shape (n_peaks,)."""
-    import numpy as np
-
-    if len(x) < 3:
-        return np.zeros(0)
-    above = x > x.mean()
-    up = np.nonzero(~above[:-1] & above[1:])[0] + 1
-    if len(up) < 2:
-        return np.zeros(0)
-    return np.maximum.reduceat(x, up)[:-1]
+    keep = t >= float(summary.get("summary_start_s", 0.0))
+    tension = np.asarray(ds["tension_fairlead"].values[keep], dtype=float)
+    out: dict[str, Any] = {}
+    if len(tension) < 3:
+        return out
+    sample = record_peaks(tension, time=t[keep])
+    if spec.peak_threshold is not None:
+        out["peaks_over_threshold"] = peaks_over_threshold(sample, pretension=summary["pretension_N"],
+                                                           threshold=float(spec.peak_threshold))
+        out["n_peaks"] = int(sample.n_peaks)
+    if spec.low_tension_threshold is not None:
+        out["low_tension_fraction"] = float(np.count_nonzero(tension < spec.low_tension_threshold) / tension.size)
+    if spec.extremes:
+        out["peaks"] = sample.to_dict()
+    return out
 
 
 def record_row(index: int, spec: RecordSpec, hydro: HydroModel | None, error: str | None = None) -> dict:

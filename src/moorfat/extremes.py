@@ -685,7 +685,7 @@ def short_term_extremes(sample: PeakSample, *, storm_duration: float = STORM_DUR
     largest = float(sample.peaks.max()) if sample.n_peaks else math.nan
     warnings = fit_diagnostics(storm, sample, mpm=mpm, seed_maxima=seeds)
     for w_text in warnings:
-        logger.warning("short-term extremes: %s", w_text)
+        logger.info("short-term extremes: %s", w_text)  # returned in .warnings (extremes.csv), not logged loudly per cell
     return ShortTermExtremes(storm, mpm, q90, mpm_exact, ray, sample.level, sample.n_peaks, sample.duration,
                              largest, seeds, boot, warnings)
 

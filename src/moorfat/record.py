@@ -236,6 +236,12 @@ class RecordSpec:
     peak_threshold : float or None
         Threshold of ``T - F_p`` [N]: the row counts the tension peaks above it
         (``peaks_over_threshold``).
+    extremes : bool
+        Keep the record's tension peaks in its row (``peaks``: a
+        :class:`moorfat.extremes.PeakSample` as plain data) for the extreme-value fits.
+    low_tension_threshold : float or None
+        Low-tension level [N]: the row gives the fraction of time below it
+        (``low_tension_fraction``, slack risk).
     """
 
     device: Device
@@ -248,6 +254,8 @@ class RecordSpec:
     fatigue: tuple = ()
     fatigue_options: tuple[tuple[str, Any], ...] = ()
     peak_threshold: float | None = None
+    extremes: bool = False
+    low_tension_threshold: float | None = None
 
     def __post_init__(self) -> None:
         if isinstance(self.waves, (tuple, list, dict)):  # a frozen or plain [waves] table
@@ -380,6 +388,8 @@ class RecordSpec:
             "fatigue": fatigue,
             "fatigue_options": {k: v for k, v in _thaw(self.fatigue_options).items() if v is not None},
             "peak_threshold": self.peak_threshold,
+            "extremes": self.extremes,
+            "low_tension_threshold": self.low_tension_threshold,
         })
 
     def to_run_config(self) -> Any:

@@ -60,8 +60,23 @@ def print_study(result, out) -> None:
     if rec:
         print(f"  recommended configuration {rec['configuration']}: {rec['reason']} "
               f"({rec['aep_MWh']:.1f} MWh/year, fatigue life {rec['fatigue_life_years']:.3g} years)")
+    if result.return_tension is not None and len(result.return_tension):
+        rt = result.return_tension
+        rp = meta["extremes"]["design_return_period"]
+        for method in ("long_term", "contour"):
+            sel = rt[(rt["method"] == method) & (abs(rt["return_period_years"] - rp) < 1e-9)]
+            if len(sel):
+                print(f"  {rp:g}-year tension ({method.replace('_', '-')}): {sel['tension_N'].min() / 1e3:.0f} to "
+                      f"{sel['tension_N'].max() / 1e3:.0f} kN over the configurations")
+    if result.uls is not None and len(result.uls):
+        u = result.uls
+        print(f"  ULS         utilisation {u['utilisation'].min():.3f} to {u['utilisation'].max():.3f} "
+              f"({int(u['pass'].sum())} of {len(u)} pass; factors: {meta['uls']['source']})")
+    extra = [n for n, f in (("optimal_damping.csv", result.optimal_damping), ("extremes.csv", result.extremes),
+                            ("return_tension.csv", result.return_tension), ("uls.csv", result.uls))
+             if f is not None and len(f)]
     print(f"wrote {out}/configurations.csv, cases.csv, tides.csv, annual.csv, damage_by_sea_state.csv, study.nc, "
-          "study.json" + (", optimal_damping.csv" if result.optimal_damping is not None else ""))
+          "study.json" + "".join(f", {n}" for n in extra))
 
 
 def run(args: argparse.Namespace) -> int:

@@ -34,7 +34,7 @@ import difflib
 import math
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -101,8 +101,10 @@ class StudySpec:
         One ``{dotted key: value}`` per configuration (expanded sweep or explicit list).
     swept_keys : tuple of str
         The keys that vary between configurations, in file order.
-    uls, extremes : dict
-        The ``[uls]`` and ``[extremes]`` tables (empty when absent), checked by their modules.
+    uls : dict or None
+        The ``[uls]`` table (partial factors and their source), validated.
+    extremes : dict or None
+        The ``[extremes]`` table with its defaults (:func:`moorfat.studies.loads.check_extremes`).
     """
 
     source: str
@@ -121,8 +123,8 @@ class StudySpec:
     peak_threshold: float | None
     configurations: tuple
     swept_keys: tuple
-    uls: dict = field(default_factory=dict)
-    extremes: dict = field(default_factory=dict)
+    uls: dict | None = None
+    extremes: dict | None = None
 
 
 def load_study(path: str | Path, overrides: list[str] | None = None) -> StudySpec:
@@ -293,13 +295,29 @@ def parse_study(data: Mapping[str, Any], *, source: str = "<study>", overrides: 
             where = ", ".join(f"{k} = {v!r}" for k, v in conf.items()) or "base"
             raise InputError(f"configuration {i} ({where}): {exc}", source=source, key=exc.key,
                              value=exc.value) from None
+    extremes = None
+    if "extremes" in data:
+        from .loads import check_extremes
+
+        if not isinstance(data["extremes"], dict):
+            raise InputError("must be a table", source=source, key="extremes")
+        extremes = check_extremes(data["extremes"], source=source)
+    uls = None
+    if "uls" in data:
+        from ..uls import uls_factors_from_config
+
+        if extremes is None:
+            raise InputError("a ULS check needs the extreme loads: add an [extremes] table", source=source,
+                             key="uls")
+        uls = dict(data["uls"])
+        uls_factors_from_config(uls, source=source)  # validated now
     return StudySpec(
         source=source, name=str(study.get("name", Path(source).stem)), description=str(study.get("description", "")),
         base=base, base_source=base_source, site=site_ref, min_probability=None if min_p is None else float(min_p),
         tp_method=tp_method, seeds=seeds, tide=tide, mean_level_reference=bool(study.get("mean_level_reference", False)),
         design_life_years=None if life is None else float(life), dff=dff,
         peak_threshold=None if thr is None else float(thr), configurations=tuple(configurations),
-        swept_keys=tuple(swept), uls=dict(data.get("uls", {})), extremes=dict(data.get("extremes", {})),
+        swept_keys=tuple(swept), uls=uls, extremes=extremes,
     )
 
 

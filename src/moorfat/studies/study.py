@@ -25,7 +25,7 @@ import logging
 import math
 import subprocess
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -44,7 +44,7 @@ __all__ = ["Study", "StudyResult"]
 RECORD_COLUMNS = (
     "mean_power_W", "mean_effective_power_W", "max_tension_N", "min_tension_N", "mean_tension_N", "std_tension_N",
     "end_stop_hits_upper", "end_stop_hits_lower", "slack_events", "slack_fraction", "end_stop_engaged_fraction",
-    "max_snatch_tension_N", "peaks_over_threshold", "n_peaks", "fatigue_duration_s",
+    "max_snatch_tension_N", "peaks_over_threshold", "n_peaks", "low_tension_fraction", "fatigue_duration_s",
 )
 
 
@@ -79,6 +79,9 @@ class StudyResult:
     dataset: Any
     meta: dict
     sites: list
+    extremes: pd.DataFrame | None = None
+    return_tension: pd.DataFrame | None = None
+    uls: pd.DataFrame | None = None
 
 
 class Study:
@@ -105,10 +108,9 @@ class Study:
         for conf in spec.configurations:
             cfg = validate(apply_config(spec.base, conf), source=spec.base_source)
             rs = RecordSpec.from_config(cfg)
-            if spec.peak_threshold is not None:
-                from dataclasses import replace
-
-                rs = replace(rs, peak_threshold=spec.peak_threshold)
+            low = None if spec.extremes is None else spec.extremes["low_tension_threshold_N"]
+            rs = replace(rs, peak_threshold=spec.peak_threshold, extremes=spec.extremes is not None,
+                         low_tension_threshold=low)
             self.records_by_configuration.append(rs)
 
     @classmethod
@@ -217,11 +219,15 @@ class Study:
         configurations, optimal = add_tradeoffs(configurations, frame, by_ss, self.spec, sites)
         configurations["pareto"] = pareto_front(configurations["annual_damage"].to_numpy(dtype=float),
                                                 configurations["aep_MWh"].to_numpy(dtype=float))
+        loads = self._loads(frame, run, configurations, executor, n_workers, scheduler, out, progress)
+        configurations = loads.pop("configurations")
         dataset = _dataset(frame, self.spec)
         meta = self._meta(run, sites, configurations, time.perf_counter() - t0)
+        meta["uls"] = loads.pop("uls_meta")
+        meta["extremes"] = self.spec.extremes
         result = StudyResult(configurations=configurations, cases=frame, tides=tides, annual=annual,
                              damage_by_sea_state=by_ss, optimal_damping=optimal, dataset=dataset, meta=meta,
-                             sites=sites)
+                             sites=sites, **loads)
         if out is not None:
             write_study(result, out, self.table)
             if report:
@@ -229,6 +235,70 @@ class Study:
 
                 build_report(out)
         return result
+
+    # ------------------------------------------------------------------ loads
+    def _loads(self, frame, run, configurations, executor, n_workers, scheduler, out, progress) -> dict:
+        """Extremes per cell, return tension (long term, contour), ULS; columns into ``configurations``."""
+        spec = self.spec
+        res = {"extremes": None, "return_tension": None, "uls": None, "uls_meta": None,
+               "configurations": configurations}
+        if spec.extremes is None:
+            return res
+        from .loads import cell_extremes, contour_points, contour_records, contour_tensions, return_tensions, \
+            uls_table
+
+        opts = spec.extremes
+        table, fits = cell_extremes(frame, run.rows, opts)
+        returns = return_tensions(table, fits, opts)
+        if opts["contour"]:
+            from ..tide import tide_devices
+            from .executors import executor_for
+            from .runner import run_records
+
+            rs0 = self.records_by_configuration[0]
+            points, contour = contour_points(self.table, opts, tp_method=spec.tp_method,
+                                             spectrum=rs0.waves.spectrum, gamma=rs0.waves.gamma)
+            tides = self.tides if self.tides is not None else (self.table.tide or [(0.0, 1.0)])
+            configs = [(c, tide_devices(rs.device, tides), rs) for c, rs in enumerate(self.records_by_configuration)]
+            records, ccases = contour_records(configs, points, tides, spec.seeds)
+            ctx = executor_for(executor, n_workers=n_workers, scheduler=scheduler) if isinstance(executor, str) \
+                else _Borrowed(executor)
+            with ctx as ex:
+                crun = run_records(records, out=out, executor=ex, progress=progress)
+            returns = pd.concat([returns, contour_tensions(ccases, crun.rows, opts, contour)], ignore_index=True)
+        conf = configurations.copy()
+        mpm = table.groupby("configuration")["mpm_N"].max() if len(table) else pd.Series(dtype=float)
+        conf["mpm_max_tension_N"] = conf["configuration"].map(lambda c: mpm.get(c, np.nan)
+                                                             if isinstance(c, (int, np.integer)) else np.nan)
+        rp = float(opts["design_return_period"])
+        for method, col in (("long_term", "return_tension_N"), ("contour", "contour_tension_N")):
+            if len(returns) and method in set(returns["method"]):
+                sel = returns[(returns["method"] == method) & np.isclose(returns["return_period_years"], rp)]
+                m = dict(zip(sel["configuration"], sel["tension_N"]))
+                conf[col] = conf["configuration"].map(lambda c, m=m: m.get(c, np.nan)
+                                                     if isinstance(c, (int, np.integer)) else np.nan)
+        if "low_tension_fraction" in frame:
+            conf["low_tension_hours_per_year"] = conf["configuration"].map(
+                lambda c: _time_per_year(frame[frame["configuration"] == c], "low_tension_fraction") / 3600.0
+                if isinstance(c, (int, np.integer)) else np.nan)
+        uls = None
+        if spec.uls is not None:
+            from ..uls import uls_factors_from_config
+
+            factors = uls_factors_from_config(spec.uls, source=spec.source)
+            uls = uls_table(conf, table, returns, factors, self.records_by_configuration[0].fatigue, opts)
+            if len(uls):
+                worst = uls.groupby("configuration")["utilisation"].max()
+                ok = uls.groupby("configuration")["pass"].all()
+                conf["uls_utilisation"] = conf["configuration"].map(lambda c: worst.get(c, np.nan)
+                                                                    if isinstance(c, (int, np.integer)) else np.nan)
+                conf["uls_pass"] = conf["configuration"].map(lambda c: bool(ok[c]) if isinstance(
+                    c, (int, np.integer)) and c in ok else None)
+            res["uls_meta"] = {"gamma_mean": factors.gamma_mean, "gamma_dyn": factors.gamma_dyn,
+                               "consequence_class": factors.consequence_class, "source": factors.source,
+                               "factor_set": factors.factor_set, "return_period_years": rp}
+        res.update(extremes=table, return_tension=returns, uls=uls, configurations=conf)
+        return res
 
     # ------------------------------------------------------------------ tables
     def _configuration_table(self, sites, frame: pd.DataFrame) -> pd.DataFrame:
@@ -361,6 +431,14 @@ def fatigue_pass(life: float, design_life: float | None) -> bool | None:
     return bool(life >= design_life)
 
 
+def _time_per_year(cases: pd.DataFrame, column: str) -> float:
+    """Seconds per year of a per-record fraction of time, weighted like the damage [s/year]."""
+    g = pd.DataFrame({"ss": cases["sea_state"], "tide": cases["tide"], "f": cases[column].astype(float),
+                      "w": cases["probability"] * cases["tide_fraction"]})
+    cell = g.groupby(["ss", "tide"]).agg(f=("f", "mean"), w=("w", "first"))
+    return float((cell["f"] * cell["w"]).sum() * SECONDS_PER_YEAR)
+
+
 def per_year(cases: pd.DataFrame, column: str) -> float:
     """Occurrences per year of a per-record count, weighted like the damage [1/year].
 
@@ -490,6 +568,10 @@ def write_study(result: StudyResult, out: str | Path, table) -> None:
     csv("damage_by_sea_state.csv", result.damage_by_sea_state)
     if result.optimal_damping is not None:
         csv("optimal_damping.csv", result.optimal_damping)
+    for name, frame in (("extremes.csv", result.extremes), ("return_tension.csv", result.return_tension),
+                        ("uls.csv", result.uls)):
+        if frame is not None and len(frame):
+            csv(name, frame)
     _atomic_write(out / "study.nc", lambda tmp: result.dataset.to_netcdf(tmp, engine="h5netcdf"))
     if table.path:
         _atomic_write(out / "scatter.csv", lambda tmp: shutil.copyfile(table.path, tmp))

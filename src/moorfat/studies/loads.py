@@ -1,0 +1,295 @@
+"""Extreme loads of a study: short-term extremes per cell, return tension two ways, the ULS check.
+
+With an ``[extremes]`` table the records keep their tension peaks (the workers reduce each
+record to a :class:`moorfat.extremes.PeakSample`) and, per configuration x sea state x tide
+case, the seeds' peaks are pooled and fitted (:func:`moorfat.extremes.short_term_extremes`:
+Weibull of the peaks, Gumbel of the storm maximum, MPM = its 37 % quantile). From them:
+
+* the **long-term** N-year return tension (:func:`moorfat.long_term.long_term_return_tension`)
+  over the simulated cells weighted by their exposure ``p_ss p_tide year``;
+* the **environmental-contour** value (``contour = true``): an IFORM contour of the
+  design return period on a joint Hs-T model fitted to the scatter table, its design sea
+  states simulated for every configuration, tide case and seed, the largest MPM;
+* with a ``[uls]`` table the **ULS check** per component:
+  ``T_d = gamma_mean T_mean + gamma_dyn (T_c - T_mean) <= S_C``, with ``T_c`` the
+  long-term return tension of the design return period and ``T_mean`` the mean tension of
+  the cell that governs it (the largest MPM).
+
+``[extremes]`` keys (all optional): ``storm_duration`` [s] (10800), ``n_parameters`` (3),
+``method`` (``mle``), ``tail_quantile`` (fit only the peaks above this quantile of each
+cell's peaks, for stop and slack snatch mixtures), ``n_bootstrap`` (0),
+``return_periods`` [years] ([1, 50, 100]), ``design_return_period`` [years] (50),
+``low_tension_threshold_N`` [N], ``contour`` (false), ``contour_points`` (5).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ..constants import SECONDS_PER_YEAR
+from ..errors import InputError
+
+logger = logging.getLogger(__name__)
+
+__all__ = ["EXTREMES_DEFAULTS", "check_extremes", "cell_extremes", "return_tensions", "contour_records",
+           "contour_tensions", "uls_table"]
+
+EXTREMES_DEFAULTS: dict[str, Any] = {
+    "storm_duration": 10800.0, "n_parameters": 3, "method": "mle", "tail_quantile": None, "n_bootstrap": 0,
+    "return_periods": [1.0, 50.0, 100.0], "design_return_period": 50.0, "low_tension_threshold_N": None,
+    "contour": False, "contour_points": 5,
+}
+
+
+def check_extremes(section: dict, *, source: str) -> dict:
+    """The ``[extremes]`` table with its defaults, validated (InputError naming key and rule)."""
+    import difflib
+
+    out = dict(EXTREMES_DEFAULTS)
+    for key, value in section.items():
+        if key not in EXTREMES_DEFAULTS:
+            close = difflib.get_close_matches(key, list(EXTREMES_DEFAULTS), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise InputError(f"unknown key{hint}; allowed: {', '.join(EXTREMES_DEFAULTS)}", source=source,
+                             key=f"extremes.{key}", value=value)
+        out[key] = value
+
+    def number(key: str, rule, text: str) -> None:
+        v = out[key]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not rule(v):
+            raise InputError(f"must be {text}", source=source, key=f"extremes.{key}", value=v)
+
+    number("storm_duration", lambda v: v > 0, "a positive duration [s]")
+    number("design_return_period", lambda v: v > 0, "a positive return period [years]")
+    if out["n_parameters"] not in (2, 3):
+        raise InputError("must be 2 or 3", source=source, key="extremes.n_parameters", value=out["n_parameters"])
+    if out["method"] not in ("mle", "pwm"):
+        raise InputError("allowed: mle, pwm", source=source, key="extremes.method", value=out["method"])
+    if out["tail_quantile"] is not None:
+        number("tail_quantile", lambda v: 0 < v < 1, "a quantile in (0, 1)")
+    if not isinstance(out["n_bootstrap"], int) or isinstance(out["n_bootstrap"], bool) or out["n_bootstrap"] < 0:
+        raise InputError("must be an integer >= 0", source=source, key="extremes.n_bootstrap",
+                         value=out["n_bootstrap"])
+    rp = out["return_periods"]
+    if not isinstance(rp, list) or not rp or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                                     and v > 0 for v in rp):
+        raise InputError("must be a non-empty list of positive return periods [years]", source=source,
+                         key="extremes.return_periods", value=rp)
+    if out["low_tension_threshold_N"] is not None:
+        number("low_tension_threshold_N", lambda v: v >= 0, "a tension >= 0 [N]")
+    if not isinstance(out["contour"], bool):
+        raise InputError("must be true or false", source=source, key="extremes.contour", value=out["contour"])
+    if not isinstance(out["contour_points"], int) or out["contour_points"] < 1:
+        raise InputError("must be an integer >= 1", source=source, key="extremes.contour_points",
+                         value=out["contour_points"])
+    out["return_periods"] = sorted({float(v) for v in rp} | {float(out["design_return_period"])})
+    return out
+
+
+def _fit(samples: list, opts: dict):
+    from ..extremes import PeakSample, pool_peaks, short_term_extremes
+
+    sample = pool_peaks([PeakSample.from_dict(s) for s in samples])
+    threshold = None
+    if opts["tail_quantile"] is not None and sample.n_peaks:
+        threshold = float(np.quantile(sample.peaks, opts["tail_quantile"]))
+    kw = {"n_parameters": 2, "method": "mle"} if threshold is not None else {
+        "n_parameters": int(opts["n_parameters"]), "method": opts["method"]}
+    return short_term_extremes(sample, storm_duration=float(opts["storm_duration"]), threshold=threshold,
+                               n_bootstrap=int(opts["n_bootstrap"]), **kw)
+
+
+def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple = ("configuration", "sea_state",
+                                                                                   "tide")) -> tuple[pd.DataFrame, dict]:
+    """Short-term extremes of every cell from the records' peaks.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The case table (one row per record, aligned with ``rows``).
+    rows : list of dict
+        The records' result rows (with ``peaks``).
+    opts : dict
+        :func:`check_extremes` output.
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        One row per cell: the group keys, ``hm0``, ``tp``, ``probability``,
+        ``tide_fraction``, ``exposure_s`` [s/year] and the
+        :meth:`moorfat.extremes.ShortTermExtremes.summary` columns.
+    fits : dict
+        Cell key -> :class:`moorfat.extremes.ShortTermExtremes`.
+    """
+    out, fits = [], {}
+    idx = frame.groupby(list(group), sort=True).indices
+    for key, where in idx.items():
+        samples = [rows[i]["peaks"] for i in where if rows[i].get("peaks")]
+        if not samples:
+            continue
+        first = frame.iloc[where[0]]
+        try:
+            ext = _fit(samples, opts)
+        except (InputError, ValueError, FloatingPointError) as exc:
+            logger.warning("extremes of cell %s not fitted: %s", key, exc)
+            continue
+        fits[key] = ext
+        row = dict(zip(group, key))
+        row.update({"hm0": float(first["hm0"]), "tp": float(first["tp"]),
+                    "probability": float(first.get("probability", np.nan)),
+                    "tide_fraction": float(first.get("tide_fraction", np.nan))})
+        row["exposure_s"] = row["probability"] * row["tide_fraction"] * SECONDS_PER_YEAR
+        row.update(ext.summary())
+        out.append(row)
+    return pd.DataFrame(out), fits
+
+
+def return_tensions(table: pd.DataFrame, fits: dict, opts: dict) -> pd.DataFrame:
+    """Long-term return tension per configuration over its weighted cells.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``configuration``, ``return_period_years``, ``method`` (``long_term``), ``tension_N``,
+        ``exposure_covered`` and the governing cell.
+    """
+    from ..long_term import long_term_return_tension
+
+    out = []
+    for c, g in table.groupby("configuration"):
+        g = g[g["exposure_s"] > 0]
+        if g.empty:
+            continue
+        storms = [fits[(c, int(r["sea_state"]), int(r["tide"]))].storm for _, r in g.iterrows()]
+        rt = long_term_return_tension(storms, exposure=g["exposure_s"].to_numpy(),
+                                      return_periods=tuple(opts["return_periods"]))
+        rt.insert(0, "configuration", c)
+        out.append(rt)
+    return pd.concat(out, ignore_index=True) if out else pd.DataFrame()
+
+
+def contour_points(table, opts: dict, *, tp_method: str, spectrum: str, gamma) -> pd.DataFrame:
+    """Design sea states on the IFORM contour of the design return period (one per point).
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``point``, ``hs`` [m], ``period`` [s] (the table's period type), ``tp`` [s].
+    """
+    from ..long_term import contour_design_points, fit_joint_model, iform_contour
+    from ..spectra import SeaState
+
+    model = fit_joint_model(table)
+    contour = iform_contour(model, return_period=float(opts["design_return_period"]),
+                            state_duration=float(opts["storm_duration"]))
+    pts = contour_design_points(contour, n_points=int(opts["contour_points"]))
+    tps = []
+    for _, p in pts.iterrows():
+        if table.period_type == "te":
+            tps.append(SeaState.from_te(hm0=p["hs"], te=p["period"], kind=spectrum, tp_method=tp_method,
+                                        gamma=gamma).tp)
+        elif table.period_type == "tp":
+            tps.append(float(p["period"]))
+        else:
+            from ..spectra import peak_period
+
+            name = "t02" if table.period_type == "tz" else "t01"
+            tps.append(peak_period(kind=spectrum, hm0=float(p["hs"]), gamma=gamma, **{name: float(p["period"])}))
+    pts = pts.copy()
+    pts["tp"] = tps
+    return pts, contour
+
+
+def contour_records(configs: list, points: pd.DataFrame, tides: list, seeds) -> tuple[list, pd.DataFrame]:
+    """Records of every configuration x design point x weighted tide case x seed.
+
+    Parameters
+    ----------
+    configs : list of (int, list of (TideCase, Device), RecordSpec)
+        Each configuration's index, tide devices and base spec.
+    """
+    from dataclasses import replace
+
+    records, rows = [], []
+    for c, tide_devices, rs in configs:
+        for _, p in points.iterrows():
+            base = rs.with_waves(hs=float(p["hs"]), tp=float(p["tp"]))
+            for k, (case, device) in enumerate(tide_devices):
+                if case.fraction == 0:
+                    continue
+                for seed in seeds:
+                    label = f"c{c:03d}-contour{int(p['point'])}-tide{k}-seed{seed}"
+                    records.append(replace(base, device=device, seed=int(seed), label=label, extremes=True))
+                    rows.append({"configuration": c, "point": int(p["point"]), "tide": k, "seed": int(seed),
+                                 "hm0": float(p["hs"]), "period": float(p["period"]), "tp": float(p["tp"]),
+                                 "probability": 0.0, "tide_fraction": float(case.fraction)})
+    return records, pd.DataFrame(rows)
+
+
+def contour_tensions(cases: pd.DataFrame, rows: list, opts: dict, contour) -> pd.DataFrame:
+    """Contour-route return tension per configuration: the largest MPM over the design points.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``configuration``, ``return_period_years``, ``method`` (``contour``), ``tension_N``,
+        ``point``, ``hs``, ``tp``.
+    """
+    from ..long_term import contour_return_tension
+
+    table, fits = cell_extremes(cases, rows, opts, group=("configuration", "point", "tide"))
+    out = []
+    for c, g in table.groupby("configuration"):
+        per_point = []
+        for pnt, gp in g.groupby("point", sort=True):
+            best = gp.loc[gp["mpm_N"].idxmax()]
+            per_point.append(fits[(c, int(pnt), int(best["tide"]))])
+        res = contour_return_tension(per_point, contour=contour)
+        j = int(res["governing_point"])
+        row = g.drop_duplicates("point").sort_values("point").iloc[j]
+        out.append({"configuration": c, "return_period_years": float(opts["design_return_period"]),
+                    "method": "contour", "tension_N": float(res["tension_N"]),
+                    "point": int(row["point"]), "hs": float(row["hm0"]), "tp": float(row["tp"])})
+    return pd.DataFrame(out)
+
+
+def uls_table(configurations: pd.DataFrame, extremes: pd.DataFrame, returns: pd.DataFrame, factors, components,
+              opts: dict) -> pd.DataFrame:
+    """ULS check per configuration and component (the ``uls.csv`` rows).
+
+    ``T_c`` is the long-term return tension of ``design_return_period``; ``T_mean`` the
+    mean tension of the configuration's cell of largest MPM; ``S_C`` from each
+    component's MBS (:func:`moorfat.uls.characteristic_strength`).
+    """
+    from ..uls import characteristic_strength, uls_check
+
+    out = []
+    rp = float(opts["design_return_period"])
+    for c in sorted(extremes["configuration"].unique()):
+        cells = extremes[(extremes["configuration"] == c) & (extremes["exposure_s"] > 0)]
+        if cells.empty:
+            continue
+        gov = cells.loc[cells["mpm_N"].idxmax()]
+        lt = returns[(returns["configuration"] == c) & (np.isclose(returns["return_period_years"], rp))]
+        t_c = float(lt["tension_N"].iloc[0]) if len(lt) else float(gov["mpm_N"])
+        names, strength = [], []
+        for comp, _signal in components:
+            if comp.mbs is None:
+                continue
+            names.append(comp.name)
+            strength.append(characteristic_strength(mbs=comp.mbs))
+        if not names:
+            continue
+        df = uls_check(component=names, mean_tension=float(gov["mean_tension_N"]), characteristic_tension=t_c,
+                       strength=strength, factors=factors)
+        df.insert(0, "configuration", c)
+        df["return_period_years"] = rp
+        df["governing_sea_state"] = int(gov["sea_state"])
+        df["governing_tide"] = int(gov["tide"])
+        out.append(df)
+    return pd.concat(out, ignore_index=True) if out else pd.DataFrame()
