@@ -288,3 +288,45 @@ def test_sigkill_and_rerun_gives_the_uninterrupted_cases(tmp_path):
     uninterrupted = Study.from_toml(path).run(out=tmp_path / "whole", n_workers=2)
     pd.testing.assert_frame_equal(pd.read_csv(out / "cases.csv"), pd.read_csv(tmp_path / "whole" / "cases.csv"))
     assert uninterrupted.meta["n_computed"] == 64
+
+
+# ------------------------------------------------------------------- extremes and ULS
+def test_study_extremes_and_uls_by_hand(tmp_path):
+    p = write_study(tmp_path, dampings="[2.5e5]")
+    p.write_text(p.read_text().replace('"device.control" = ["none", "latching"]', '"device.control" = ["none"]')
+                 + """
+[extremes]
+return_periods = [1, 50]
+design_return_period = 50
+
+[uls]
+gamma_mean = 1.1
+gamma_dyn = 1.5
+consequence_class = 1
+source = "test design basis"
+""")
+    res = Study.from_toml(p).run(out=tmp_path / "o", n_workers=1)
+    ext, rt, uls = res.extremes, res.return_tension, res.uls
+    assert len(ext) == 2 and (ext["mpm_N"] > ext["mean_tension_N"]).all()
+    lt = rt[rt["method"] == "long_term"].set_index("return_period_years")["tension_N"]
+    assert lt[50.0] > lt[1.0] > ext["mpm_N"].min()
+    row = uls.iloc[0]
+    gov = ext.loc[ext["mpm_N"].idxmax()]
+    t_mean, t_c = float(gov["mean_tension_N"]), float(lt[50.0])
+    assert row["T_design_N"] == pytest.approx(1.1 * t_mean + 1.5 * (t_c - t_mean), rel=1e-12)
+    mbs = 0.0274 * 76**2 * (44 - 0.08 * 76) * 1e3  # R4 chain, 76 mm (sn_curves/chain_grades.toml) [N]
+    assert row["S_C_N"] == pytest.approx(0.95 * mbs, rel=1e-6)
+    assert row["utilisation"] == pytest.approx(row["T_design_N"] / row["S_C_N"], rel=1e-12)
+    assert row["source"] == "test design basis"
+    conf = res.configurations.iloc[0]
+    assert conf["uls_utilisation"] == pytest.approx(row["utilisation"]) and conf["return_tension_N"] == lt[50.0]
+    for name in ("extremes.csv", "return_tension.csv", "uls.csv"):
+        assert (tmp_path / "o" / name).is_file()
+    assert json.loads((tmp_path / "o" / "study.json").read_text())["uls"]["source"] == "test design basis"
+
+
+def test_uls_needs_its_factors_source(tmp_path):
+    p = write_study(tmp_path)
+    p.write_text(p.read_text() + "\n[extremes]\n\n[uls]\ngamma_mean = 1.1\ngamma_dyn = 1.5\nconsequence_class = 1\n")
+    with pytest.raises(InputError, match="source"):
+        load_study(p)
