@@ -83,7 +83,7 @@ def test_no_factors_no_default():
 
 
 def test_bundled_factor_set_is_cited_and_doubted():
-    path = data_folder("load_factors") / "uls_factors.toml"
+    path = data_folder("sn_curves") / "uls_factors.toml"
     header = path.read_text()
     assert "G-R-Martins/MyMooring.jl" in header and "b2154efa275ccd49d143b4b22edbe476c1837e8d" in header
     assert "lines 20-24" in header and "TROCADOS" in header and "grade" in header.lower()

@@ -51,6 +51,8 @@ TARGETS: dict[str, tuple[str, Any]] = {
     "peak_rss_MB": ("<=", 2048.0),
     "exponent_record_length": ("in", (0.9, 1.15)),
     "exponent_n_records": ("in", (0.9, 1.15)),
+    "campaign1_seconds": ("<=", 60.0),
+    "campaign2_seconds": ("<=", 120.0),
 }
 
 #: Figures with their units and a one-line meaning (order of the report).
@@ -64,6 +66,9 @@ FIGURES: dict[str, tuple[str, str]] = {
     "peak_rss_MB": ("MB", "200-record batch: caller + all workers (upper bound)"),
     "exponent_record_length": ("-", "d log(wall) / d log(record length), 600-1800-3600 s"),
     "exponent_n_records": ("-", "d log(wall) / d log(number of records) of a batch"),
+    "campaign1_seconds": ("s", "case-study-1.toml end to end, cold BEM cache (6 geometries, 1440 x 30 min), all cores"),
+    "campaign2_seconds": ("s", "case-study-2.toml end to end, cold BEM cache (47 x 30 x 3 tides of 15 min, damper "
+                               "stops, steps 0-2), all cores"),
 }
 
 #: Sizes of the full run and of the ``--quick`` smoke run.
@@ -583,6 +588,14 @@ def run_benchmark(*, quick: bool = False, progress: Callable[[str], None] | None
     details["rss_small"] = {"n_records": small, **measure_rss(small, size["rss_duration"], hydro_kw)}
     details["rss_records"] = size["rss_records"]
     details["compiled_summary"] = compiled_summary
+
+    if not quick:  # the bundled campaigns end to end (minutes; --quick skips them)
+        from .benchmark_studies import measure_campaigns
+
+        campaigns, campaign_details = measure_campaigns(say=say)
+        fig.update(campaigns)
+        medians.update(campaigns)
+        details["campaigns"] = campaign_details
 
     machine["other_cpu_share"] = other_cpu_share(counters)
     try:

@@ -16,7 +16,7 @@ Partial factors
 ---------------
 moorfat has **no default**. They come from the user (``[uls] gamma_mean, gamma_dyn,
 consequence_class, source``, all required) or from a bundled factor set
-(``[uls] factor_set = "<key>"``) read from ``load_factors/uls_factors.toml``, whose header
+(``[uls] factor_set = "<key>"``) read from ``sn_curves/uls_factors.toml``, whose header
 names its source and doubts: the only set that could be cited is MyMooring.jl's
 (grade B, doubtful; see that file). Every result carries the source it used.
 
@@ -113,7 +113,7 @@ class UlsFactors:
 
 
 def _factor_file(path: str | Path | None) -> Path:
-    return Path(path) if path is not None else data_folder("load_factors") / "uls_factors.toml"
+    return Path(path) if path is not None else data_folder("sn_curves") / "uls_factors.toml"
 
 
 def load_uls_factor_sets(path: str | Path | None = None) -> dict[str, UlsFactors]:
@@ -122,7 +122,7 @@ def load_uls_factor_sets(path: str | Path | None = None) -> dict[str, UlsFactors
     Parameters
     ----------
     path : str or pathlib.Path, optional
-        Factor file (schema in the header of ``load_factors/uls_factors.toml``); default
+        Factor file (schema in the header of ``sn_curves/uls_factors.toml``); default
         the bundled file.
 
     Returns
