@@ -626,7 +626,23 @@ TP_FROM_TE_METHODS = ("moments", "moments-clipped", "ratio")
 TP_VALIDITY = {"jonswap": (1.0, 30.0), "pierson-moskowitz": (1.0, 30.0), "torsethaugen": (1.0, 30.0)}
 
 
-def closest_tp(
+def closest_tp(**kwargs) -> tuple[float, float]:
+    """Tp whose shape gives the Te closest to ``te`` (see :func:`_closest_tp`), memoised.
+
+    A study asks it again for every configuration of the same cell; the result is a pair
+    of floats of hashable inputs, so it is cached (errors are not).
+    """
+    if isinstance(kwargs.get("tp_bounds"), list):
+        kwargs["tp_bounds"] = tuple(kwargs["tp_bounds"])
+    return _closest_tp_cached(**kwargs)
+
+
+@lru_cache(maxsize=4096)
+def _closest_tp_cached(**kwargs) -> tuple[float, float]:
+    return _closest_tp(**kwargs)
+
+
+def _closest_tp(
     *,
     te: float,
     hm0: float,

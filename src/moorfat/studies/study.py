@@ -14,7 +14,9 @@
 configuration, one :func:`moorfat.studies.runner.run_records` call for all records (the
 result store makes it resumable and extendable), :func:`moorfat.studies.postprocess.fold_site`
 per configuration (the same fold as ``moorfat site-fatigue``, so a configuration's numbers
-equal a site-fatigue run of it), then :mod:`moorfat.studies.tradeoffs`.
+equal a site-fatigue run of it; the linear frequency-domain screening is folded for the
+first configuration only, the cross-check of the rainflow result the report shows), then
+:mod:`moorfat.studies.tradeoffs`.
 """
 
 from __future__ import annotations
@@ -205,7 +207,7 @@ class Study:
             n = len(recs)
             site = fold_site(rs, self.table, recs, cc.drop(columns=["configuration", *self.spec.swept_keys]),
                              run.rows[start:start + n], run.keys[start:start + n], dff=self.spec.dff,
-                             spectral=True, tp_method=self.spec.tp_method)
+                             spectral=c == 0, tp_method=self.spec.tp_method)
             sites.append(site)
             start += n
         frame = _cases_table(cases, run, sites, self.spec)
