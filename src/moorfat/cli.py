@@ -25,6 +25,7 @@ COMMANDS = [
     "site",
     "site-fatigue",
     "spectrum",
+    "report",
     "bench",
 ]
 

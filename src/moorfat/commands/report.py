@@ -1,0 +1,30 @@
+"""``moorfat report DIR``: the report of a study output directory, ``DIR/report.html``
+(self-contained: figures embedded, no network) and ``DIR/report.pdf`` printed from it.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+
+def run(args: argparse.Namespace) -> int:
+    """Execute ``moorfat report``; returns the exit status."""
+    from ..report import write_report
+
+    paths = write_report(args.directory, pdf=not args.no_pdf)
+    print(f"report: wrote {', '.join(str(p) for p in paths.values())}")
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add the ``report`` sub-command to the CLI."""
+    p = subparsers.add_parser(
+        "report",
+        help="write the HTML and PDF report of a study output directory",
+        description="Read the files of a study output directory (study.json, configurations.csv, annual.csv, ...) "
+                    "and write DIR/report.html (one self-contained file, figures embedded) and DIR/report.pdf "
+                    "(printed from the same HTML): verdict, inputs, verification, fatigue, extremes, trade-offs.",
+    )
+    p.add_argument("directory", metavar="DIR", help="study output directory (moorfat study ... --out DIR)")
+    p.add_argument("--no-pdf", action="store_true", help="write report.html only")
+    p.set_defaults(func=run)

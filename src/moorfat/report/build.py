@@ -1,0 +1,278 @@
+"""The report's HTML (Jinja2 templates, figures embedded) and its PDF (WeasyPrint), from a context.
+
+:func:`render_html` draws the figures of a context (:mod:`moorfat.report.figures`, PNG at
+200 dpi sized for an A4 page, embedded as base64 ``data:`` URIs) and fills the templates
+of ``moorfat/report/templates/``: one self-contained HTML file (its CSS inline, no
+network access, no script). :func:`write_pdf` prints that same HTML with WeasyPrint
+(A4, page numbers; a URL fetcher that refuses anything but ``data:`` URIs keeps it
+offline). :func:`write_report` does both for a study directory, each file written
+atomically.
+"""
+
+from __future__ import annotations
+
+import base64
+import io
+import logging
+import math
+from pathlib import Path
+from typing import Any
+
+logger = logging.getLogger(__name__)
+
+__all__ = ["render_html", "write_pdf", "write_report", "format_number", "figures_of"]
+
+#: Figure width for an A4 page with 15 mm margins [in] (16 cm).
+FIGURE_WIDTH = 6.3
+#: Resolution of the embedded PNG figures [dots per inch].
+DPI = 200
+_RC = {"font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "xtick.labelsize": 7, "ytick.labelsize": 7,
+       "legend.fontsize": 7, "font.family": "DejaVu Sans", "savefig.dpi": DPI}
+
+
+# ============================================================================ formatting
+def format_number(value: Any, scale: float = 1.0, digits: int = 4) -> str:
+    """A number for a table cell: ``digits`` significant digits, ``–`` for a missing one.
+
+    Between 1e-3 and 1e6 in fixed notation (``95.65``, ``12346``, ``1.5``), otherwise
+    scientific (``1.264e-02``); trailing zeros dropped; infinity as ``∞``.
+    """
+    if value is None or isinstance(value, str):
+        return "–" if value is None else value
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    try:
+        v = float(value) * scale
+    except (TypeError, ValueError):
+        return str(value)
+    if math.isnan(v):
+        return "–"
+    if math.isinf(v):
+        return "∞" if v > 0 else "−∞"
+    if v == 0:
+        return "0"
+    if isinstance(value, int) and scale == 1.0:
+        return str(value)
+    a = abs(v)
+    if 1e-3 <= a < 1e6:
+        decimals = max(0, digits - 1 - int(math.floor(math.log10(a))))
+        text = f"{v:.{decimals}f}"
+        if "." in text:
+            text = text.rstrip("0").rstrip(".")
+        return "0" if text in ("-0", "") else text
+    mantissa, exponent = f"{v:.{digits - 1}e}".split("e")
+    if "." in mantissa:
+        mantissa = mantissa.rstrip("0").rstrip(".")
+    return f"{mantissa}e{int(exponent):+03d}"
+
+
+def _environment():
+    from jinja2 import Environment, PackageLoader, StrictUndefined, select_autoescape
+    from markupsafe import Markup
+
+    env = Environment(loader=PackageLoader("moorfat.report", "templates"),
+                      autoescape=select_autoescape(["html", "j2"]), undefined=StrictUndefined,
+                      trim_blocks=True, lstrip_blocks=True)
+
+    def verdict(value, yes="PASS", no="FAIL"):
+        if value is None:
+            return Markup('<span class="badge none">–</span>')
+        return Markup(f'<span class="badge {"pass" if value else "fail"}">{yes if value else no}</span>')
+
+    def raw(value):
+        if value is None:
+            return ""
+        if isinstance(value, float) and not math.isfinite(value):
+            return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
+        return repr(value) if isinstance(value, float) else str(value)
+
+    env.filters["num"] = format_number
+    env.filters["verdict"] = verdict
+    env.filters["raw"] = raw
+    env.filters["date"] = lambda s: (s or "–").replace("T", " ").replace("+00:00", " UTC")
+    return env
+
+
+# ============================================================================ figures
+def _png(fig) -> str:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=DPI)
+    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
+
+
+def _figure(height: float, draw) -> str:
+    """A figure of the report's width, drawn by ``draw(ax)``, as a data URI (no pyplot state)."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(FIGURE_WIDTH, height), layout="constrained")
+    draw(fig.subplots())
+    return _png(fig)
+
+
+def _share_grid(grid, total):
+    if not total:
+        return grid
+    return [[None if v is None else v / total for v in row] for row in grid]
+
+
+def figures_of(ctx: dict[str, Any]) -> dict[str, Any]:
+    """Every figure of a context, as PNG data URIs (``None`` where its data are absent).
+
+    Returns
+    -------
+    dict
+        ``scatter``, ``damage_maps`` (list, one per component), ``ranges``, ``life``,
+        ``seeds``, ``mpm``, ``excerpt``, ``tradeoff``, ``optimal_damping`` (list).
+    """
+    import matplotlib
+
+    from . import figures as F
+
+    out: dict[str, Any] = {"damage_maps": [], "optimal_damping": []}
+    with matplotlib.rc_context(_RC):
+        sc = ctx["inputs"]["scatter"]
+        labels = {"height_label": sc["height_label"], "period_label": sc["period_label"]}
+        n_t = len(sc["periods"])
+        grid_h = min(2.0 + 0.28 * n_t, 5.2)
+        out["scatter"] = _figure(grid_h, lambda ax: F.plot_scatter_occurrence(
+            sc["heights"], sc["periods"], sc["percent"], simulated=sc["simulated"], ax=ax, **labels))
+        fat = ctx["fatigue"]
+        for m in fat["maps"]:
+            title = f"{m['component']}: share of the annual damage {format_number(m['total'])} per year"
+            out["damage_maps"].append({"component": m["component"], "uri": _figure(grid_h, lambda ax, m=m, t=title:
+                F.plot_sea_state_values(sc["heights"], sc["periods"], _share_grid(m["grid"], m["total"]),
+                                        label="share of the annual damage [%]", scale=100.0, fmt="{:.1f}",
+                                        title=t, ax=ax, **labels))})
+        r = fat["ranges"]
+        out["ranges"] = None
+        if r is not None:
+            comp = r["component"]
+            data = r["by_component"][comp]
+            g = r.get("governing") or {}
+            title = (f"{comp}: configuration {g.get('configuration')}, sea state {g.get('sea_state')}, "
+                     f"tide case {g.get('tide')}, {data['n_records']} record(s)")
+            out["ranges"] = _figure(2.8, lambda ax: F.plot_range_histogram(
+                data["range_N"], data["count"], n_records=data["n_records"], title=title, ax=ax))
+        out["life"] = None
+        if fat["life"]:
+            out["life"] = _figure(0.9 + 0.35 * len(fat["life"]), lambda ax: F.plot_life(
+                [x["component"] for x in fat["life"]], [x["life_years"] for x in fat["life"]],
+                design_life=fat["design_life_years"], ax=ax))
+        out["seeds"] = None
+        s = fat["seeds"]
+        if s is not None and s["groups"] and max(len(g["damage"]) for g in s["groups"]) > 0:
+            names = [f"{g['hm0']:g} m / {g['period']:g} s / t{g['tide']}" for g in s["groups"]]
+            out["seeds"] = _figure(3.0, lambda ax: F.plot_seed_spread(names, [g["damage"] for g in s["groups"]],
+                                                                      ax=ax))
+        ext = ctx["extremes"]
+        out["mpm"] = out["excerpt"] = None
+        if ext is not None and ext.get("mpm_points"):
+            p = ext["mpm_points"]
+            out["mpm"] = _figure(2.8, lambda ax: F.plot_mpm(p["hm0"], p["tp"], p["mpm_N"], low=p["mpm_ci_low_N"],
+                                                            high=p["mpm_ci_high_N"], ax=ax))
+        if ext is not None and ext.get("excerpt"):
+            e = ext["excerpt"]
+            a = e["attrs"]
+            title = (f"configuration {a.get('configuration')}, sea state {a.get('sea_state')}, tide case "
+                     f"{a.get('tide')}, seed {a.get('seed')}")
+            out["excerpt"] = _figure(2.8, lambda ax: F.plot_tension_excerpt(
+                e["time"], e["tension"], stroke=e["stroke"], line_state=e["line_state"], title=title, ax=ax))
+        tr = ctx["tradeoff"]
+        out["tradeoff"] = None
+        if tr is not None and tr.get("points"):
+            p = tr["points"]
+            out["tradeoff"] = _figure(3.4, lambda ax: F.plot_tradeoff(
+                p["aep_MWh"], p["annual_damage"], labels=p["configuration"], pareto=p["pareto"],
+                passed=p["fatigue_pass"], recommended=tr["recommended"], ax=ax))
+        if tr is not None and tr.get("optimal_damping"):
+            for m in tr["optimal_damping"]["maps"][:4]:
+                title = f"{m['step']}, tide case {m['tide']}: optimal PTO damping"
+                out["optimal_damping"].append({"step": m["step"], "tide": m["tide"], "uri": _figure(
+                    grid_h, lambda ax, m=m, t=title: F.plot_sea_state_values(
+                        sc["heights"], sc["periods"], m["grid"], label="PTO damping [kN s/m]", scale=1e-3,
+                        fmt="{:.0f}", cmap="viridis", title=t, ax=ax, **labels))})
+    return out
+
+
+# ============================================================================ HTML and PDF
+def render_html(ctx: dict[str, Any]) -> str:
+    """The report of a context as one self-contained HTML document.
+
+    Parameters
+    ----------
+    ctx : dict
+        :func:`moorfat.report.context.build_context` of a study directory.
+
+    Returns
+    -------
+    str
+        HTML5 with inline CSS and the figures as ``data:`` URIs (nothing external).
+    """
+    env = _environment()
+    from .. import __version__
+
+    return env.get_template("report.html.j2").render(ctx=ctx, fig=figures_of(ctx), report_version=__version__)
+
+
+def _offline_fetcher():
+    """A WeasyPrint URL fetcher that fetches ``data:`` URIs only and fails on anything else."""
+    from weasyprint import urls
+
+    if hasattr(urls, "URLFetcher"):  # WeasyPrint >= 68: a fetcher class
+        return urls.URLFetcher(allowed_protocols={"data"}, fail_on_errors=True)
+
+    def fetch(url: str, *args, **kwargs):  # pragma: no cover - older WeasyPrint: a function
+        if not url.startswith("data:"):
+            raise ValueError(f"the report must be self-contained; refusing to fetch {url}")
+        return urls.default_url_fetcher(url, *args, **kwargs)
+
+    return fetch
+
+
+def write_pdf(html: str, path: str | Path) -> Path:
+    """Print an HTML report to PDF with WeasyPrint (A4, atomic write); returns the path."""
+    from weasyprint import HTML
+
+    from ..output import _atomic_write
+
+    path = Path(path)
+    document = HTML(string=html, url_fetcher=_offline_fetcher(), base_url=str(path.parent))
+    _atomic_write(path, lambda tmp: document.write_pdf(tmp))
+    return path
+
+
+def write_report(directory: str | Path, *, pdf: bool = True, html_name: str = "report.html",
+                 pdf_name: str = "report.pdf") -> dict[str, Path]:
+    """Write the report of a study directory into it: ``report.html`` and ``report.pdf``.
+
+    Parameters
+    ----------
+    directory : str or path
+        The study output directory.
+    pdf : bool
+        Also print the PDF.
+    html_name, pdf_name : str
+        File names inside ``directory``.
+
+    Returns
+    -------
+    dict
+        ``{"html": Path, "pdf": Path}`` (no ``"pdf"`` without ``pdf``).
+
+    Raises
+    ------
+    moorfat.errors.InputError
+        If ``directory`` is not a study output directory.
+    """
+    from ..output import _atomic_write
+    from .context import build_context
+
+    d = Path(directory)
+    ctx = build_context(d)
+    html = render_html(ctx)
+    out = {"html": d / html_name}
+    _atomic_write(out["html"], lambda tmp: Path(tmp).write_text(html, encoding="utf-8"))
+    if pdf:
+        out["pdf"] = write_pdf(html, d / pdf_name)
+    logger.info("report of %s: %s", d, ", ".join(str(p) for p in out.values()))
+    return out
