@@ -113,16 +113,25 @@ def _pareto(aep: np.ndarray, damage: np.ndarray) -> np.ndarray:
 
 
 def build_study(out: str | Path, *, duration: float = 200.0, seeds=(1, 2), n_workers: int | None = None,
-                verification: bool = True) -> Path:
-    """Write a study output directory (the contract's files) into ``out``; returns it."""
+                verification: bool = True, site: str | None = None, min_percent: float = MIN_PERCENT) -> Path:
+    """Write a study output directory (the contract's files) into ``out``; returns it.
+
+    ``site``: a bundled scatter table instead of the toy one (its own tide cases are
+    ignored: the fixture's two are used), for a look at a full-size report.
+    """
     from moorfat.verification import verify
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     table_path = out / "scatter.csv"
-    table_path.write_text(TOY_TABLE)
+    if site is None:
+        table_path.write_text(TOY_TABLE)
+    else:
+        from moorfat.sites import resolve_table_path
+
+        shutil.copy(resolve_table_path(site), table_path)
     table = load_scatter_table(table_path)
-    cells = table.cells(min_percent=MIN_PERCENT)
+    cells = table.cells(min_percent=min_percent)
     config_file = examples_folder() / "sphere-irregular.toml"
     base = RecordSpec.from_file(config_file, [*OVERRIDES, f"simulation.duration={duration}"])
     base = base.with_fatigue(components_from_config(COMPONENTS))
@@ -320,7 +329,7 @@ def build_study(out: str | Path, *, duration: float = 200.0, seeds=(1, 2), n_wor
         "site": {"name": table.site, "source": table.source, "table": "scatter.csv", "period_type": table.period_type,
                  "covered_probability": float(sum(c.probability for c in cells)),
                  "n_cells_total": table.n_non_empty, "n_cells_simulated": len(cells),
-                 "min_probability_percent": MIN_PERCENT},
+                 "min_probability_percent": min_percent},
         "tp_method": "moments", "spectrum": base.waves_section.get("spectrum", "jonswap"),
         "gamma": base.waves_section.get("gamma"), "n_clipped_cells": 0, "clipped_probability": 0.0,
         "tides": tide_info, "seeds": [int(s) for s in seeds],
@@ -367,5 +376,7 @@ def single_configuration(full: str | Path, out: str | Path) -> Path:
 
 
 if __name__ == "__main__":  # pragma: no cover - writes a fixture for a look
-    where = build_study(sys.argv[1] if len(sys.argv) > 1 else "report-fixture")
+    where = build_study(sys.argv[1] if len(sys.argv) > 1 else "report-fixture",
+                        site=sys.argv[2] if len(sys.argv) > 2 else None, seeds=(1, 2) if len(sys.argv) < 3 else (1,),
+                        min_percent=MIN_PERCENT if len(sys.argv) < 3 else 0.5)
     print(f"wrote {where}")

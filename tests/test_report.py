@@ -263,6 +263,13 @@ def test_every_figure_labels_its_axes_with_units():
     import matplotlib.pyplot as plt
 
     plt.close("all")
+    # line_state 1 is the upper stop (taut) or the lower stop while slack: the stroke tells
+    up, low, slack = F.decode_line_state([0, 1, 1, -1, 2, 3], stroke=[0.0, 1.2, -1.2, -1.2, 0.0, 1.2])
+    assert up.tolist() == [False, True, False, False, False, True]
+    assert low.tolist() == [False, False, True, True, False, False]
+    assert slack.tolist() == [False, False, True, False, True, True]
+    up, low, slack = F.decode_line_state([1, 1], tension=[0.0, 2e6])
+    assert up.tolist() == [False, True] and low.tolist() == [True, False]
 
 
 # ============================================================================ verification

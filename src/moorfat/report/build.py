@@ -109,6 +109,10 @@ def _figure(height: float, draw) -> str:
     return _png(fig)
 
 
+def _share_text(percent: float) -> str:
+    return f"{percent:.1f}" if percent >= 0.05 else "<0.1"
+
+
 def _share_grid(grid, total):
     if not total:
         return grid
@@ -141,7 +145,7 @@ def figures_of(ctx: dict[str, Any]) -> dict[str, Any]:
             title = f"{m['component']}: share of the annual damage {format_number(m['total'])} per year"
             out["damage_maps"].append({"component": m["component"], "uri": _figure(grid_h, lambda ax, m=m, t=title:
                 F.plot_sea_state_values(sc["heights"], sc["periods"], _share_grid(m["grid"], m["total"]),
-                                        label="share of the annual damage [%]", scale=100.0, fmt="{:.1f}",
+                                        label="share of the annual damage [%]", scale=100.0, fmt=_share_text,
                                         title=t, ax=ax, **labels))})
         r = fat["ranges"]
         out["ranges"] = None

@@ -5,24 +5,21 @@ the context is a number of those files, in their SI units (N, W, m, s, MWh/year,
 fractions). Nothing is recomputed: tables are selected, reshaped (pivoted by the swept
 keys, sorted) and compared against the given design life; display units (kN, percent)
 are the templates' business. Missing optional files give ``None`` in their part of the
-context, and the report says so in that section.
-
-Tables in the context are ``{"columns": [...], "rows": [...]}``: a column is
-``{"key", "label", "unit", "scale", "kind"}`` (``scale`` multiplies the SI value for
-display in ``unit``; ``kind`` is ``"num"``, ``"int"``, ``"text"``, ``"bool"`` or
-``"pass"``), a row maps column keys to values (``None`` for a missing number).
+context, and the report says so in that section. Tables in the context have the layout
+of :mod:`moorfat.report.tables`.
 """
 
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
+from .tables import (as_bool, as_number, column, configuration_label, device_rows, key_columns, key_label, plain,
+                     scatter_grid, table_of)
 
-__all__ = ["FILES", "REQUIRED", "RANGES_FILE", "build_context", "read_study", "column", "device_rows"]
+__all__ = ["FILES", "REQUIRED", "RANGES_FILE", "MAX_SEED_GROUPS", "build_context", "read_study"]
 
 #: Files a study output directory holds, in the report's reading order (contract).
 FILES = ("study.json", "scatter.csv", "cases.csv", "configurations.csv", "tides.csv", "annual.csv",
@@ -35,118 +32,8 @@ REQUIRED = ("study.json", "scatter.csv", "cases.csv", "configurations.csv", "ann
 #: of the governing (configuration, sea state, tide) of ``study.json``, every seed.
 RANGES_FILE = "ranges_governing.csv"
 
-#: Device fields: label, display unit, scale from SI (None: not a number).
-DEVICE_FIELDS: dict[str, tuple[str, str, float | None]] = {
-    "immersion": ("immersion (nominal), centre below the surface", "m", 1.0),
-    "equilibrium_immersion": ("immersion at equilibrium", "m", 1.0),
-    "water_depth": ("water depth", "m", 1.0),
-    "tether_length": ("tether length at rest", "m", 1.0),
-    "pretension": ("pretension", "kN", 1e-3),
-    "mass": ("floater mass (given)", "t", 1e-3),
-    "rigid_mass": ("floater mass", "t", 1e-3),
-    "spring_stiffness": ("power-unit spring stiffness", "kN/m", 1e-3),
-    "pto_damping": ("PTO damping", "kN s/m", 1e-3),
-    "pto_exponent": ("PTO damping exponent", "-", 1.0),
-    "power_unit_height": ("power-unit height", "m", 1.0),
-    "fairlead_offset": ("fairlead below the floater centre", "m", 1.0),
-    "tether_model": ("tether model", "", None),
-    "tether_stiffness": ("tether axial stiffness EA", "MN", 1e-6),
-    "hydrostatics": ("hydrostatics", "", None),
-    "end_stop_law": ("end-stop law", "", None),
-    "stroke_total": ("stroke between the stops", "m", 1.0),
-    "stroke_up": ("free stroke up", "m", 1.0),
-    "stroke_down": ("free stroke down", "m", 1.0),
-    "end_stop_height": ("end-stop height", "m", 1.0),
-    "stator_height": ("stator height", "m", 1.0),
-    "end_stop_damping": ("end-stop damping", "kN s/m", 1e-3),
-    "contact_stiffness": ("stop contact stiffness", "kN/m", 1e-3),
-    "contact_damping_ratio": ("stop contact damping ratio", "-", 1.0),
-    "loss_factor": ("loss factor (effective / absorbed)", "-", 1.0),
-    "rated_power": ("rated power", "kW", 1e-3),
-    "control": ("control", "", None),
-    "latch_threshold": ("latching threshold", "m", 1.0),
-    "lock_model": ("lock model", "", None),
-    "lock_damping": ("lock damping", "kN s/m", 1e-3),
-    "slow_drift": ("slow drift", "", None),
-    "drift_coefficients": ("drift coefficients", "", None),
-    "rho": ("water density", "kg/m³", 1.0),
-    "g": ("gravity", "m/s²", 1.0),
-}
-_FLOATER_FIELDS = {"radius": ("floater radius", "m"), "height": ("floater height", "m"),
-                   "chamfer_length": ("chamfer length", "m")}
 #: At most this many (sea state, tide) groups in the seed-spread figure (those of largest damage share).
 MAX_SEED_GROUPS = 24
-
-
-# ============================================================================ small helpers
-def _plain(value: Any) -> Any:
-    """A numpy / pandas scalar as plain Python; NaN and NA become None."""
-    if value is None:
-        return None
-    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
-        try:
-            value = value.item()
-        except (ValueError, AttributeError):
-            pass
-    if isinstance(value, float) and math.isnan(value):
-        return None
-    try:
-        import pandas as pd
-
-        if value is pd.NA or value is pd.NaT:
-            return None
-    except ImportError:  # pragma: no cover
-        pass
-    return value
-
-
-def _bool(value: Any) -> bool | None:
-    value = _plain(value)
-    if value is None or isinstance(value, bool):
-        return value
-    if isinstance(value, str):
-        low = value.strip().lower()
-        if low in ("true", "1", "yes"):
-            return True
-        if low in ("false", "0", "no"):
-            return False
-        return None
-    return bool(value)
-
-
-def _num(value: Any) -> float | None:
-    value = _plain(value)
-    if value is None or isinstance(value, bool):
-        return None
-    try:
-        return float(value)
-    except (TypeError, ValueError):
-        return None
-
-
-def column(key: str, label: str, unit: str = "", *, scale: float = 1.0, kind: str = "num") -> dict[str, Any]:
-    """One table column of the context (see the module docstring)."""
-    return {"key": key, "label": label, "unit": unit, "scale": scale, "kind": kind}
-
-
-def _table(columns: list[dict], frame, *, sort: str | None = None) -> dict[str, Any]:
-    rows = []
-    for _, r in frame.iterrows():
-        row = {}
-        for c in columns:
-            v = r.get(c["key"]) if c["key"] in r.index else None
-            if c["kind"] in ("bool", "pass"):
-                row[c["key"]] = _bool(v)
-            elif c["kind"] == "text":
-                v = _plain(v)
-                row[c["key"]] = None if v is None else str(v)
-            elif c["kind"] == "int":
-                v = _num(v)
-                row[c["key"]] = None if v is None else int(v)
-            else:
-                row[c["key"]] = _num(v)
-        rows.append(row)
-    return {"columns": columns, "rows": rows}
 
 
 def _read_csv(path: Path):
@@ -164,36 +51,6 @@ def _need(frame, path: Path, columns: tuple[str, ...]) -> None:
     missing = [c for c in columns if c not in frame.columns]
     if missing:
         raise InputError(f"missing columns {missing} (study output contract)", source=str(path), key="columns")
-
-
-def key_label(key: str) -> tuple[str, str, float]:
-    """Label, display unit and scale of a swept key (``device.pto_damping`` -> PTO damping, kN s/m)."""
-    section, _, name = key.partition(".")
-    if section == "device" and name in DEVICE_FIELDS:
-        label, unit, scale = DEVICE_FIELDS[name]
-        return label, unit, 1.0 if scale is None else scale
-    return key, "", 1.0
-
-
-def _key_columns(keys: list[str], frame) -> list[dict]:
-    cols = []
-    for k in keys:
-        label, unit, scale = key_label(k)
-        numeric = k in frame and _num(frame[k].dropna().iloc[0] if frame[k].notna().any() else None) is not None
-        cols.append(column(k, label, unit, scale=scale, kind="num" if numeric else "text"))
-    return cols
-
-
-def configuration_label(row: dict, keys: list[str]) -> str:
-    """``"PTO damping = 300 kN s/m, stroke between the stops = 4 m"`` for a configuration row."""
-    parts = []
-    for k in keys:
-        label, unit, scale = key_label(k)
-        v = row.get(k)
-        n = _num(v)
-        text = f"{n * scale:.4g}" if n is not None else ("–" if v is None else str(v))
-        parts.append(f"{label} = {text}{(' ' + unit) if unit and unit != '-' and n is not None else ''}")
-    return ", ".join(parts)
 
 
 # ============================================================================ reading
@@ -256,55 +113,6 @@ def read_study(directory: str | Path) -> dict[str, Any]:
 
 
 # ============================================================================ sections
-def device_rows(device: dict) -> list[dict[str, Any]]:
-    """The device table: ``{"label", "value", "unit", "scale"}`` per field of ``Device.to_dict()``."""
-    rows = []
-    floater = device.get("floater")
-    if isinstance(floater, dict):
-        rows.append({"label": "floater", "value": floater.get("kind"), "unit": "", "scale": None})
-        for k, (label, unit) in _FLOATER_FIELDS.items():
-            v = _num(floater.get(k))
-            if v:  # zero height / chamfer: not that shape's parameter
-                rows.append({"label": label, "value": v, "unit": unit, "scale": 1.0})
-    elif floater is not None:
-        rows.append({"label": "floater", "value": str(floater), "unit": "", "scale": None})
-    for k, (label, unit, scale) in DEVICE_FIELDS.items():
-        if k not in device:
-            continue
-        v = _plain(device[k])
-        if v is None and k not in ("rated_power",):
-            continue
-        if k == "rated_power" and v is None:  # inf in the device, null in JSON
-            rows.append({"label": label, "value": "none", "unit": "", "scale": None})
-            continue
-        if isinstance(v, bool):
-            rows.append({"label": label, "value": "yes" if v else "no", "unit": "", "scale": None})
-        elif scale is None or isinstance(v, str):
-            rows.append({"label": label, "value": str(v), "unit": "", "scale": None})
-        else:
-            rows.append({"label": label, "value": _num(v), "unit": unit, "scale": scale})
-    known = set(DEVICE_FIELDS) | {"floater", "name", "description"}
-    for k, v in device.items():
-        if k not in known and _plain(v) is not None and not isinstance(v, (dict, list)):
-            n = _num(v)
-            rows.append({"label": k, "value": n if n is not None else str(v), "unit": "",
-                         "scale": 1.0 if n is not None else None})
-    return rows
-
-
-def _grid(scatter, frame, value: str) -> list[list[float | None]]:
-    """Values of rows (hm0, period) laid on the scatter table's bins: shape (n_period, n_height)."""
-    import numpy as np
-
-    grid: list[list[float | None]] = [[None] * len(scatter.heights) for _ in scatter.periods]
-    for _, r in frame.iterrows():
-        i = np.flatnonzero(np.isclose(scatter.periods, float(r["period"]), rtol=1e-9, atol=1e-9))
-        j = np.flatnonzero(np.isclose(scatter.heights, float(r["hm0"]), rtol=1e-9, atol=1e-9))
-        if i.size and j.size:
-            grid[int(i[0])][int(j[0])] = _num(r[value])
-    return grid
-
-
 def _inputs(raw: dict) -> dict[str, Any]:
     study, scatter, cases = raw["study"], raw["scatter"], raw["cases"]
     import numpy as np
@@ -317,47 +125,47 @@ def _inputs(raw: dict) -> dict[str, Any]:
             simulated[int(i[0])][int(j[0])] = True
     site = study.get("site") or {}
     comps = [{"name": c.get("name"), "curve": c.get("curve"), "curve_source": c.get("curve_source"),
-              "signal": c.get("signal"), "mbs_N": _num(c.get("mbs_N")), "description": c.get("description")}
+              "signal": c.get("signal"), "mbs_N": as_number(c.get("mbs_N")), "description": c.get("description")}
              for c in study.get("components", [])]
     settings = []
     for k, v in (study.get("settings") or {}).items():
         base, unit = (k[:-2], "s") if k.endswith("_s") else (k, "")
-        settings.append({"label": base.replace("_", " "), "value": _plain(v), "unit": unit})
+        settings.append({"label": base.replace("_", " "), "value": plain(v), "unit": unit})
     settings += [
         {"label": "seeds", "value": ", ".join(str(s) for s in study.get("seeds", [])) or None, "unit": ""},
         {"label": "wave spectrum", "value": study.get("spectrum"), "unit": ""},
-        {"label": "JONSWAP peak enhancement gamma", "value": _plain(study.get("gamma")), "unit": "-"},
+        {"label": "JONSWAP peak enhancement gamma", "value": plain(study.get("gamma")), "unit": "-"},
         {"label": f"{scatter.period_label} → Tp method", "value": study.get("tp_method"), "unit": ""},
-        {"label": "cells whose Tp was clipped", "value": _plain(study.get("n_clipped_cells")), "unit": ""},
-        {"label": "probability of the clipped cells", "value": _num(study.get("clipped_probability")),
+        {"label": "cells whose Tp was clipped", "value": plain(study.get("n_clipped_cells")), "unit": ""},
+        {"label": "probability of the clipped cells", "value": as_number(study.get("clipped_probability")),
          "unit": "%", "scale": 100.0},
     ]
     bem_units = {"omega_min": ("lowest frequency", "rad/s"), "omega_max": ("highest frequency", "rad/s"),
                  "n_omega": ("frequencies", ""), "panel_size": ("panel size", "m"),
                  "lid": ("irregular-frequency lid", "")}
-    bem = [{"label": bem_units.get(k, (k, ""))[0], "value": _plain(v) if v is not None else "solver default",
+    bem = [{"label": bem_units.get(k, (k, ""))[0], "value": plain(v) if v is not None else "solver default",
             "unit": bem_units.get(k, (k, ""))[1]} for k, v in (study.get("bem") or {}).items()]
-    bem.append({"label": "BEM wall time", "value": _num(study.get("bem_seconds")), "unit": "s"})
-    tides = [{"tide": t.get("tide"), "level_m": _num(t.get("level_m")), "fraction": _num(t.get("fraction")),
-              "reference": _bool(t.get("reference")), "pretension_N": _num(t.get("pretension_N"))}
+    bem.append({"label": "BEM wall time", "value": as_number(study.get("bem_seconds")), "unit": "s"})
+    tides = [{"tide": t.get("tide"), "level_m": as_number(t.get("level_m")), "fraction": as_number(t.get("fraction")),
+              "reference": as_bool(t.get("reference")), "pretension_N": as_number(t.get("pretension_N"))}
              for t in study.get("tides", [])]
     run = [
-        {"label": "configurations", "value": _plain(study.get("n_configurations")), "unit": ""},
-        {"label": "records", "value": _plain(study.get("n_records")), "unit": ""},
+        {"label": "configurations", "value": plain(study.get("n_configurations")), "unit": ""},
+        {"label": "records", "value": plain(study.get("n_records")), "unit": ""},
         {"label": "computed / reused / failed",
          "value": f"{study.get('n_computed', '–')} / {study.get('n_reused', '–')} / {study.get('n_failed', '–')}",
          "unit": ""},
-        {"label": "wall time", "value": _num(study.get("wall_seconds")), "unit": "s"},
+        {"label": "wall time", "value": as_number(study.get("wall_seconds")), "unit": "s"},
     ]
     return {
         "device": device_rows(study.get("base_device") or {}),
         "components": comps,
         "site": {"name": site.get("name") or scatter.site, "source": site.get("source") or scatter.source,
                  "table": site.get("table"), "period_type": site.get("period_type") or scatter.period_type,
-                 "covered_probability": _num(site.get("covered_probability")),
-                 "n_cells_total": _plain(site.get("n_cells_total")),
-                 "n_cells_simulated": _plain(site.get("n_cells_simulated")),
-                 "min_probability_percent": _num(site.get("min_probability_percent"))},
+                 "covered_probability": as_number(site.get("covered_probability")),
+                 "n_cells_total": plain(site.get("n_cells_total")),
+                 "n_cells_simulated": plain(site.get("n_cells_simulated")),
+                 "min_probability_percent": as_number(site.get("min_probability_percent"))},
         "scatter": {"heights": [float(h) for h in scatter.heights], "periods": [float(t) for t in scatter.periods],
                     "percent": [[float(scatter.probability[j, i] * 100.0) for j in range(len(scatter.heights))]
                                 for i in range(len(scatter.periods))],
@@ -386,50 +194,50 @@ def _verdict_configuration(study: dict, conf) -> tuple[str, str]:
 
 def _verdict(raw: dict, config: str, why: str, keys: list[str]) -> dict[str, Any]:
     study, conf, annual, uls = raw["study"], raw["configurations"], raw["annual"], raw["uls"]
-    design_life = _num(study.get("design_life_years"))
+    design_life = as_number(study.get("design_life_years"))
     crow = conf[conf["configuration"].astype(str) == config].iloc[0]
     comps = []
     arows = annual[annual["configuration"].astype(str) == config]
     for _, a in arows.iterrows():
-        life = _num(a.get("life_years"))
-        item = {"name": str(a["component"]), "curve": _plain(a.get("curve")),
-                "damage_per_year": _num(a.get("damage_per_year")), "dff": _num(a.get("dff")), "life_years": life,
+        life = as_number(a.get("life_years"))
+        item = {"name": str(a["component"]), "curve": plain(a.get("curve")),
+                "damage_per_year": as_number(a.get("damage_per_year")), "dff": as_number(a.get("dff")), "life_years": life,
                 "design_life_years": design_life,
                 "fatigue_pass": None if design_life is None or life is None else bool(life >= design_life),
                 "uls_utilisation": None, "uls_pass": None}
-        if life is None and _num(a.get("damage_per_year")) == 0.0:
+        if life is None and as_number(a.get("damage_per_year")) == 0.0:
             item["fatigue_pass"] = True if design_life is not None else None
         if uls is not None:
             u = uls[(uls["configuration"].astype(str) == config) & (uls["component"].astype(str) == item["name"])]
             if len(u):
-                item["uls_utilisation"] = _num(u.iloc[0].get("utilisation"))
-                item["uls_pass"] = _bool(u.iloc[0].get("pass"))
+                item["uls_utilisation"] = as_number(u.iloc[0].get("utilisation"))
+                item["uls_pass"] = as_bool(u.iloc[0].get("pass"))
         comps.append(item)
     warnings = []
     if int(study.get("n_failed") or 0):
         warnings.append(f"{study['n_failed']} record(s) failed: the results are incomplete (rerun the study to "
                         "compute only those).")
     site = study.get("site") or {}
-    cov = _num(site.get("covered_probability"))
+    cov = as_number(site.get("covered_probability"))
     if cov is not None and cov < 1.0 - 1e-9:
         warnings.append(f"The simulated sea states cover {cov * 100:.2f} % of the time; the cells left out count "
                         "as no damage and no energy.")
     if int(study.get("n_clipped_cells") or 0):
-        warnings.append(f"{study['n_clipped_cells']} cell(s) ({(_num(study.get('clipped_probability')) or 0) * 100:.2f}"
+        warnings.append(f"{study['n_clipped_cells']} cell(s) ({(as_number(study.get('clipped_probability')) or 0) * 100:.2f}"
                         " % of the time) had their peak period clipped by the Tp method.")
     if design_life is None:
         warnings.append("No design life was given: the fatigue life is reported without a pass or fail.")
     if study.get("dff_source") in (None, ""):
         warnings.append("The source of the design fatigue factor was not given.")
-    fatigue_pass = _bool(crow.get("fatigue_pass")) if "fatigue_pass" in crow.index else None
+    fatigue_pass = as_bool(crow.get("fatigue_pass")) if "fatigue_pass" in crow.index else None
     if fatigue_pass is None and comps and all(c["fatigue_pass"] is not None for c in comps):
         fatigue_pass = all(c["fatigue_pass"] for c in comps)
-    uls_pass = _bool(crow.get("uls_pass")) if "uls_pass" in crow.index else None
-    row = {k: _plain(crow.get(k)) for k in keys}
+    uls_pass = as_bool(crow.get("uls_pass")) if "uls_pass" in crow.index else None
+    row = {k: plain(crow.get(k)) for k in keys}
     return {"configuration": config, "why": why, "label": configuration_label(row, keys) if keys else "",
             "components": comps, "fatigue_pass": fatigue_pass, "uls_pass": uls_pass,
-            "annual_damage": _num(crow.get("annual_damage")), "governing_component": _plain(crow.get("governing_component")),
-            "fatigue_life_years": _num(crow.get("fatigue_life_years")), "aep_MWh": _num(crow.get("aep_MWh")),
+            "annual_damage": as_number(crow.get("annual_damage")), "governing_component": plain(crow.get("governing_component")),
+            "fatigue_life_years": as_number(crow.get("fatigue_life_years")), "aep_MWh": as_number(crow.get("aep_MWh")),
             "warnings": warnings}
 
 
@@ -439,25 +247,25 @@ def _governing(raw: dict, keys: list[str]) -> dict[str, Any] | None:
     if not gov:
         return None
     config, comp, ss = str(gov.get("configuration")), str(gov.get("component")), gov.get("sea_state")
-    out = {"configuration": config, "component": comp, "sea_state": _plain(ss), "tide": _plain(gov.get("tide")),
+    out = {"configuration": config, "component": comp, "sea_state": plain(ss), "tide": plain(gov.get("tide")),
            "hm0": None, "period": None, "tp": None, "probability": None, "damage_per_year": None, "share": None,
            "tide_level": None, "label": ""}
     rows = dss[(dss["configuration"].astype(str) == config) & (dss["component"].astype(str) == comp)
                & (dss["sea_state"] == ss)]
     if len(rows):
         r = rows.iloc[0]
-        out.update(hm0=_num(r["hm0"]), period=_num(r["period"]), tp=_num(r.get("tp")),
-                   probability=_num(r.get("probability")), damage_per_year=_num(r["damage_per_year"]))
+        out.update(hm0=as_number(r["hm0"]), period=as_number(r["period"]), tp=as_number(r.get("tp")),
+                   probability=as_number(r.get("probability")), damage_per_year=as_number(r["damage_per_year"]))
         a = annual[(annual["configuration"].astype(str) == config) & (annual["component"].astype(str) == comp)]
-        total = _num(a.iloc[0]["damage_per_year"]) if len(a) else None
+        total = as_number(a.iloc[0]["damage_per_year"]) if len(a) else None
         if total and out["damage_per_year"] is not None:
             out["share"] = out["damage_per_year"] / total
     for t in study.get("tides", []):
         if t.get("tide") == out["tide"]:
-            out["tide_level"] = _num(t.get("level_m"))
+            out["tide_level"] = as_number(t.get("level_m"))
     c = conf[conf["configuration"].astype(str) == config]
     if len(c) and keys:
-        out["label"] = configuration_label({k: _plain(c.iloc[0].get(k)) for k in keys}, keys)
+        out["label"] = configuration_label({k: plain(c.iloc[0].get(k)) for k in keys}, keys)
     return out
 
 
@@ -472,12 +280,12 @@ def _recommended(raw: dict, keys: list[str]) -> dict[str, Any] | None:
     if len(c):
         r = c.iloc[0]
         out.update({
-            "label": configuration_label({k: _plain(r.get(k)) for k in keys}, keys) if keys else "",
-            "aep_MWh": _num(r.get("aep_MWh")), "efficiency": _num(r.get("efficiency")),
-            "annual_damage": _num(r.get("annual_damage")), "governing_component": _plain(r.get("governing_component")),
-            "fatigue_life_years": _num(r.get("fatigue_life_years")), "fatigue_pass": _bool(r.get("fatigue_pass")),
-            "uls_utilisation": _num(r.get("uls_utilisation")), "uls_pass": _bool(r.get("uls_pass")),
-            "pareto": _bool(r.get("pareto")), "n_pareto": int(conf["pareto"].map(_bool).fillna(False).sum())
+            "label": configuration_label({k: plain(r.get(k)) for k in keys}, keys) if keys else "",
+            "aep_MWh": as_number(r.get("aep_MWh")), "efficiency": as_number(r.get("efficiency")),
+            "annual_damage": as_number(r.get("annual_damage")), "governing_component": plain(r.get("governing_component")),
+            "fatigue_life_years": as_number(r.get("fatigue_life_years")), "fatigue_pass": as_bool(r.get("fatigue_pass")),
+            "uls_utilisation": as_number(r.get("uls_utilisation")), "uls_pass": as_bool(r.get("uls_pass")),
+            "pareto": as_bool(r.get("pareto")), "n_pareto": int(conf["pareto"].map(as_bool).fillna(False).sum())
             if "pareto" in conf else None,
         })
     return out
@@ -486,9 +294,9 @@ def _recommended(raw: dict, keys: list[str]) -> dict[str, Any] | None:
 def _design_basis(study: dict) -> list[dict[str, Any]]:
     uls = study.get("uls") or {}
     rows = [
-        {"label": "design life", "value": _num(study.get("design_life_years")), "unit": "years",
+        {"label": "design life", "value": as_number(study.get("design_life_years")), "unit": "years",
          "missing": "not given"},
-        {"label": "design fatigue factor (DFF)", "value": _num(study.get("dff")), "unit": "-"},
+        {"label": "design fatigue factor (DFF)", "value": as_number(study.get("dff")), "unit": "-"},
         {"label": "DFF source", "value": study.get("dff_source"), "unit": "", "missing": "not given"},
     ]
     for c in study.get("components", []):
@@ -497,15 +305,15 @@ def _design_basis(study: dict) -> list[dict[str, Any]]:
     if uls:
         rows += [
             {"label": "ULS load factors (mean, dynamic)",
-             "value": f"{_plain(uls.get('gamma_mean'))}, {_plain(uls.get('gamma_dyn'))}", "unit": "-"},
-            {"label": "ULS consequence class", "value": _plain(uls.get("consequence_class")), "unit": "",
+             "value": f"{plain(uls.get('gamma_mean'))}, {plain(uls.get('gamma_dyn'))}", "unit": "-"},
+            {"label": "ULS consequence class", "value": plain(uls.get("consequence_class")), "unit": "",
              "missing": "not given"},
             {"label": "ULS factor source", "value": uls.get("source"), "unit": "", "missing": "not given"},
-            {"label": "return period", "value": _num(uls.get("return_period_years")), "unit": "years"},
+            {"label": "return period", "value": as_number(uls.get("return_period_years")), "unit": "years"},
         ]
     else:
         rows.append({"label": "ULS", "value": None, "unit": "", "missing": "not assessed in this study"})
-    rows.append({"label": "peak threshold", "value": _num(study.get("peak_threshold_N")), "unit": "kN",
+    rows.append({"label": "peak threshold", "value": as_number(study.get("peak_threshold_N")), "unit": "kN",
                  "scale": 1e-3, "missing": "not given"})
     site = study.get("site") or {}
     rows.append({"label": "site", "value": f"{site.get('name')} ({site.get('source')})", "unit": ""})
@@ -515,10 +323,10 @@ def _design_basis(study: dict) -> list[dict[str, Any]]:
 def _fatigue(raw: dict, config: str, keys: list[str]) -> dict[str, Any]:
     study, annual, dss, cases, scatter = raw["study"], raw["annual"], raw["damage_by_sea_state"], raw["cases"], \
         raw["scatter"]
-    design_life = _num(study.get("design_life_years"))
+    design_life = as_number(study.get("design_life_years"))
     a = annual.copy()
     if design_life is not None:
-        a["pass"] = [None if _num(v) is None else bool(_num(v) >= design_life) for v in a["life_years"]]
+        a["pass"] = [None if as_number(v) is None else bool(as_number(v) >= design_life) for v in a["life_years"]]
     cols = [column("configuration", "config.", kind="text"), column("component", "component", kind="text"),
             column("curve", "curve", kind="text"), column("damage_per_year", "annual damage", "1/year"),
             column("seed_cov", "seed CoV", "-"), column("dff", "DFF", "-"),
@@ -533,8 +341,8 @@ def _fatigue(raw: dict, config: str, keys: list[str]) -> dict[str, Any]:
     a_conf = annual[annual["configuration"].astype(str) == config]
     for comp in a_conf["component"].astype(str):
         rows = d_conf[d_conf["component"].astype(str) == comp]
-        total = _num(a_conf[a_conf["component"].astype(str) == comp].iloc[0]["damage_per_year"])
-        maps.append({"component": comp, "total": total, "grid": _grid(scatter, rows, "damage_per_year")})
+        total = as_number(a_conf[a_conf["component"].astype(str) == comp].iloc[0]["damage_per_year"])
+        maps.append({"component": comp, "total": total, "grid": scatter_grid(scatter, rows, "damage_per_year")})
     gov = study.get("governing") or {}
     gov_comp = str(gov.get("component")) if gov.get("component") is not None else \
         (str(a_conf["component"].iloc[0]) if len(a_conf) else None)
@@ -551,17 +359,17 @@ def _fatigue(raw: dict, config: str, keys: list[str]) -> dict[str, Any]:
     col = f"fatigue.{gov_comp}.damage_per_record"
     c_conf = cases[cases["configuration"].astype(str) == config]
     if col in c_conf and len(c_conf):
-        fractions = {t.get("tide"): _num(t.get("fraction")) for t in study.get("tides", [])}
+        fractions = {t.get("tide"): as_number(t.get("fraction")) for t in study.get("tides", [])}
         groups = []
         for (ss, tide), g in c_conf.groupby(["sea_state", "tide"], sort=True):
             if fractions.get(int(tide), 1.0) == 0.0:
                 continue  # a reference tide case: not part of the year
-            vals = [_num(v) for v in g[col]]
+            vals = [as_number(v) for v in g[col]]
             finite = [x for x in vals if x is not None]
-            weight = (_num(g["probability"].iloc[0]) or 0.0) * (_num(g["tide_fraction"].iloc[0]) or 0.0) \
+            weight = (as_number(g["probability"].iloc[0]) or 0.0) * (as_number(g["tide_fraction"].iloc[0]) or 0.0) \
                 if "probability" in g and "tide_fraction" in g else 1.0
-            groups.append({"sea_state": int(ss), "tide": int(tide), "hm0": _num(g["hm0"].iloc[0]),
-                           "period": _num(g["period"].iloc[0]), "seeds": [int(s) for s in g["seed"]], "damage": vals,
+            groups.append({"sea_state": int(ss), "tide": int(tide), "hm0": as_number(g["hm0"].iloc[0]),
+                           "period": as_number(g["period"].iloc[0]), "seeds": [int(s) for s in g["seed"]], "damage": vals,
                            "order": -weight * (sum(finite) / len(finite) if finite else 0.0)})
         n_groups = len(groups)
         groups = sorted(groups, key=lambda x: x["order"])[:MAX_SEED_GROUPS]
@@ -569,7 +377,7 @@ def _fatigue(raw: dict, config: str, keys: list[str]) -> dict[str, Any]:
         for x in groups:
             del x["order"]
         seeds = {"component": gov_comp, "groups": groups,
-                 "seed_cov": _num(a_conf[a_conf["component"].astype(str) == gov_comp].iloc[0].get("seed_cov"))
+                 "seed_cov": as_number(a_conf[a_conf["component"].astype(str) == gov_comp].iloc[0].get("seed_cov"))
                  if len(a_conf[a_conf["component"].astype(str) == gov_comp]) else None,
                  "n_seeds": len(study.get("seeds", [])), "n_groups": n_groups}
     ranges = None
@@ -582,10 +390,10 @@ def _fatigue(raw: dict, config: str, keys: list[str]) -> dict[str, Any]:
                         "n_records": int(g["seed"].nunique()) if "seed" in g else 1}
         ranges = {"component": gov_comp if gov_comp in by else next(iter(by)), "by_component": by,
                   "governing": gov}
-    life_rows = [{"component": c["component"], "life_years": _num(a_conf[a_conf["component"].astype(str)
+    life_rows = [{"component": c["component"], "life_years": as_number(a_conf[a_conf["component"].astype(str)
                                                                             == c["component"]].iloc[0]["life_years"])}
                  for c in maps]
-    return {"annual": _table(cols, a), "maps": maps, "top": _table(top_cols, top), "top_component": gov_comp,
+    return {"annual": table_of(cols, a), "maps": maps, "top": table_of(top_cols, top), "top_component": gov_comp,
             "seeds": seeds, "ranges": ranges, "life": life_rows, "design_life_years": design_life,
             "configuration": config}
 
@@ -605,9 +413,9 @@ def _extremes(raw: dict, config: str) -> dict[str, Any] | None:
                                                                                   scale=1e-3),
                 column("gumbel_seed_mpm_N", "Gumbel of seed maxima", "kN", scale=1e-3),
                 column("rayleigh_mpm_N", "Rayleigh MPM", "kN", scale=1e-3)]
-        out["mpm"] = _table([c for c in cols if c["key"] in e.columns], e.head(12))
+        out["mpm"] = table_of([c for c in cols if c["key"] in e.columns], e.head(12))
         out["n_mpm_rows"] = int(len(e))
-        out["mpm_points"] = {k: [_num(v) for v in e[k]] if k in e else [None] * len(e)
+        out["mpm_points"] = {k: [as_number(v) for v in e[k]] if k in e else [None] * len(e)
                              for k in ("hm0", "tp", "mpm_N", "mpm_ci_low_N", "mpm_ci_high_N")}
     if ret is not None:
         r = ret[ret["configuration"].astype(str) == config]
@@ -618,7 +426,7 @@ def _extremes(raw: dict, config: str) -> dict[str, Any] | None:
             row = {"return_period_years": p}
             for m in methods:
                 sel = r[(r["return_period_years"].astype(float) == p) & (r["method"].astype(str) == m)]
-                row[m] = _num(sel.iloc[0]["tension_N"]) if len(sel) else None
+                row[m] = as_number(sel.iloc[0]["tension_N"]) if len(sel) else None
             rows.append(row)
         names = {"long_term": "long-term distribution", "contour": "environmental contour (IFORM)"}
         cols = [column("return_period_years", "return period", "years")] + \
@@ -631,7 +439,7 @@ def _extremes(raw: dict, config: str) -> dict[str, Any] | None:
                 column("gamma_dyn", "γ dynamic", "-"), column("T_design_N", "design tension", "kN", scale=1e-3),
                 column("S_C_N", "characteristic strength", "kN", scale=1e-3),
                 column("utilisation", "utilisation", "-"), column("pass", "ULS", kind="pass")]
-        out["uls"] = _table(cols, u)
+        out["uls"] = table_of(cols, u)
         out["uls_sources"] = sorted({str(s) for s in u["source"].dropna()}) if "source" in u else []
     if excerpt is not None:
         ds = excerpt
@@ -640,22 +448,22 @@ def _extremes(raw: dict, config: str) -> dict[str, Any] | None:
             "tension": [float(v) for v in ds["tension_fairlead"].values],
             "stroke": [float(v) for v in ds["stroke"].values] if "stroke" in ds else None,
             "line_state": [float(v) for v in ds["line_state"].values] if "line_state" in ds else None,
-            "attrs": {k: _plain(ds.attrs.get(k)) for k in ("configuration", "sea_state", "tide", "seed")},
+            "attrs": {k: plain(ds.attrs.get(k)) for k in ("configuration", "sea_state", "tide", "seed")},
         }
     return out
 
 
 def _pivot(conf, row_key: str, col_key: str, metric: str) -> dict[str, Any]:
-    rows_v = list(dict.fromkeys(_plain(v) for v in conf[row_key]))
-    cols_v = list(dict.fromkeys(_plain(v) for v in conf[col_key]))
+    rows_v = list(dict.fromkeys(plain(v) for v in conf[row_key]))
+    cols_v = list(dict.fromkeys(plain(v) for v in conf[col_key]))
     cells = []
     for rv in rows_v:
         line = []
         for cv in cols_v:
-            sel = conf[(conf[row_key].map(_plain) == rv) & (conf[col_key].map(_plain) == cv)]
-            line.append({"value": _num(sel.iloc[0][metric]) if len(sel) else None,
+            sel = conf[(conf[row_key].map(plain) == rv) & (conf[col_key].map(plain) == cv)]
+            line.append({"value": as_number(sel.iloc[0][metric]) if len(sel) else None,
                          "configuration": str(sel.iloc[0]["configuration"]) if len(sel) else None,
-                         "pass": _bool(sel.iloc[0]["fatigue_pass"]) if len(sel) and "fatigue_pass" in sel else None})
+                         "pass": as_bool(sel.iloc[0]["fatigue_pass"]) if len(sel) and "fatigue_pass" in sel else None})
         cells.append(line)
     return {"row_key": row_key, "col_key": col_key, "rows": rows_v, "cols": cols_v, "cells": cells}
 
@@ -664,7 +472,7 @@ def _tradeoff(raw: dict, keys: list[str], verdict_config: str) -> dict[str, Any]
     study, conf, tides, opt = raw["study"], raw["configurations"], raw["tides"], raw["optimal_damping"]
     if len(conf) < 2 and opt is None:
         return None
-    keycols = _key_columns(keys, conf)
+    keycols = key_columns(keys, conf)
     first = [column("configuration", "config.", kind="text"), *keycols]
     energy = first + [c for c in (
         column("aep_MWh", "AEP effective", "MWh/year"), column("aep_absorbed_MWh", "AEP absorbed", "MWh/year"),
@@ -685,7 +493,7 @@ def _tradeoff(raw: dict, keys: list[str], verdict_config: str) -> dict[str, Any]
         column("uls_utilisation", "ULS utilisation", "-"), column("uls_pass", "ULS", kind="pass"),
         column("pareto", "Pareto", kind="bool"),
     ) if c["key"] in conf.columns]
-    out: dict[str, Any] = {"energy": _table(energy, conf), "fatigue": _table(fatigue, conf), "pivots": [],
+    out: dict[str, Any] = {"energy": table_of(energy, conf), "fatigue": table_of(fatigue, conf), "pivots": [],
                            "swept_keys": keys, "key_columns": keycols, "points": None, "tides": None,
                            "optimal_damping": None, "recommended": (study.get("recommended") or {}).get("configuration"),
                            "n_configurations": int(len(conf))}
@@ -702,54 +510,54 @@ def _tradeoff(raw: dict, keys: list[str], verdict_config: str) -> dict[str, Any]
                 out["pivots"].append(p)
     if len(conf) > 1 and "aep_MWh" in conf and "annual_damage" in conf:
         out["points"] = {"configuration": [str(v) for v in conf["configuration"]],
-                         "aep_MWh": [_num(v) for v in conf["aep_MWh"]],
-                         "annual_damage": [_num(v) for v in conf["annual_damage"]],
-                         "pareto": [bool(_bool(v)) for v in conf["pareto"]] if "pareto" in conf else None,
-                         "fatigue_pass": [_bool(v) for v in conf["fatigue_pass"]] if "fatigue_pass" in conf else None}
+                         "aep_MWh": [as_number(v) for v in conf["aep_MWh"]],
+                         "annual_damage": [as_number(v) for v in conf["annual_damage"]],
+                         "pareto": [bool(as_bool(v)) for v in conf["pareto"]] if "pareto" in conf else None,
+                         "fatigue_pass": [as_bool(v) for v in conf["fatigue_pass"]] if "fatigue_pass" in conf else None}
     if tides is not None and len(tides):
         cases = list(dict.fromkeys(int(t) for t in tides["tide"]))
         info = {int(t["tide"]): t for _, t in tides.drop_duplicates("tide").iterrows()}
         cols = [column("configuration", "configuration", kind="text")]
         for t in cases:
-            lv = _num(info[t]["tide_level"])
-            ref = " (reference)" if _bool(info[t].get("reference")) else ""
+            lv = as_number(info[t]["tide_level"])
+            ref = " (reference)" if as_bool(info[t].get("reference")) else ""
             cols.append(column(f"aep.{t}", f"AEP at {lv:+g} m{ref}", "MWh/year"))
         for t in cases:
             if "end_stop_hits_per_year" in tides:
-                lv = _num(info[t]["tide_level"])
+                lv = as_number(info[t]["tide_level"])
                 cols.append(column(f"hits.{t}", f"stop hits at {lv:+g} m", "1/year"))
         rows = []
         for c in dict.fromkeys(str(v) for v in tides["configuration"]):
             sel = tides[tides["configuration"].astype(str) == c]
             row: dict[str, Any] = {"configuration": c}
             for _, r in sel.iterrows():
-                row[f"aep.{int(r['tide'])}"] = _num(r.get("aep_MWh"))
-                row[f"hits.{int(r['tide'])}"] = _num(r.get("end_stop_hits_per_year"))
+                row[f"aep.{int(r['tide'])}"] = as_number(r.get("aep_MWh"))
+                row[f"hits.{int(r['tide'])}"] = as_number(r.get("end_stop_hits_per_year"))
             rows.append(row)
         out["tides"] = {"columns": cols, "rows": rows,
-                        "cases": [{"tide": t, "level": _num(info[t]["tide_level"]),
-                                   "fraction": _num(info[t]["tide_fraction"]),
-                                   "reference": _bool(info[t].get("reference"))} for t in cases]}
+                        "cases": [{"tide": t, "level": as_number(info[t]["tide_level"]),
+                                   "fraction": as_number(info[t]["tide_fraction"]),
+                                   "reference": as_bool(info[t].get("reference"))} for t in cases]}
     if opt is not None and len(opt):
         _need(opt, raw["dir"] / "optimal_damping.csv", ("step", "sea_state", "tide", "hm0", "period", "pto_damping"))
         scatter = raw["scatter"]
-        refs = [int(t["tide"]) for t in study.get("tides", []) if _bool(t.get("reference"))]
+        refs = [int(t["tide"]) for t in study.get("tides", []) if as_bool(t.get("reference"))]
         pairs = list(dict.fromkeys((str(a), int(b)) for a, b in zip(opt["step"], opt["tide"])))
         cols = [column("sea_state", "sea state", kind="int"), column("hm0", scatter.height_label, "m"),
                 column("period", scatter.period_label, "s")]
         cols += [column(f"{step}.{tide}", f"{step}, tide {tide}", "kN s/m", scale=1e-3) for step, tide in pairs]
         rows = []
         for ss, g in opt.groupby("sea_state", sort=True):
-            row = {"sea_state": int(ss), "hm0": _num(g["hm0"].iloc[0]), "period": _num(g["period"].iloc[0])}
+            row = {"sea_state": int(ss), "hm0": as_number(g["hm0"].iloc[0]), "period": as_number(g["period"].iloc[0])}
             for _, r in g.iterrows():
-                row[f"{r['step']}.{int(r['tide'])}"] = _num(r["pto_damping"])
+                row[f"{r['step']}.{int(r['tide'])}"] = as_number(r["pto_damping"])
             rows.append(row)
         maps = []
         for step in dict.fromkeys(str(a) for a in opt["step"]):
             tides_of = sorted({int(t) for t in opt[opt["step"].astype(str) == step]["tide"]})
             tide = next((t for t in refs if t in tides_of), tides_of[0])
             g = opt[(opt["step"].astype(str) == step) & (opt["tide"] == tide)]
-            maps.append({"step": step, "tide": tide, "grid": _grid(scatter, g, "pto_damping")})
+            maps.append({"step": step, "tide": tide, "grid": scatter_grid(scatter, g, "pto_damping")})
         out["optimal_damping"] = {"table": {"columns": cols, "rows": rows}, "maps": maps}
     return out
 
@@ -761,12 +569,12 @@ def _verification(raw: dict) -> dict[str, Any] | None:
     checks = []
     for c in v.get("checks", []):
         checks.append({"name": c.get("name"), "what": c.get("what"), "reference": c.get("reference"),
-                       "value": _num(c.get("value")), "expected": _num(c.get("expected")),
-                       "relative_error": _num(c.get("relative_error")), "tolerance": _num(c.get("tolerance")),
-                       "pass": _bool(c.get("pass")), "units": c.get("units") or ""})
+                       "value": as_number(c.get("value")), "expected": as_number(c.get("expected")),
+                       "relative_error": as_number(c.get("relative_error")), "tolerance": as_number(c.get("tolerance")),
+                       "pass": as_bool(c.get("pass")), "units": c.get("units") or ""})
     return {"checks": checks, "skipped": list(v.get("skipped", [])),
             "n_pass": sum(1 for c in checks if c["pass"]), "n_checks": len(checks),
-            "wall_seconds": _num(v.get("wall_seconds"))}
+            "wall_seconds": as_number(v.get("wall_seconds"))}
 
 
 # ============================================================================ the context
@@ -802,7 +610,7 @@ def build_context(directory: str | Path) -> dict[str, Any]:
         "name": study.get("name") or raw["dir"].name, "description": study.get("description") or "",
         "device": device.get("name") or "device", "device_description": device.get("description") or "",
         "created": study.get("created"), "moorfat_version": study.get("moorfat_version"),
-        "model_version": _plain(study.get("model_version")), "commit": study.get("commit"),
+        "model_version": plain(study.get("model_version")), "commit": study.get("commit"),
         "study_file": study.get("study_file"), "directory": raw["dir"].name,
         "n_configurations": int(len(conf)), "swept_keys": keys,
     }

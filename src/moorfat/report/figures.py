@@ -14,7 +14,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["plot_scatter_occurrence", "plot_sea_state_values", "plot_range_histogram", "plot_life",
+__all__ = ["decode_line_state", "plot_scatter_occurrence", "plot_sea_state_values", "plot_range_histogram", "plot_life",
            "plot_seed_spread", "plot_mpm", "plot_tension_excerpt", "plot_tradeoff"]
 
 
@@ -94,7 +94,7 @@ def plot_scatter_occurrence(heights: Sequence[float], periods: Sequence[float], 
 
 
 def plot_sea_state_values(heights: Sequence[float], periods: Sequence[float], grid, *, label: str,
-                          scale: float = 1.0, fmt: str = "{:.2g}", cmap: str = "magma_r", log: bool = False,
+                          scale: float = 1.0, fmt="{:.2g}", cmap: str = "magma_r", log: bool = False,
                           height_label: str = "Hm0", period_label: str = "Te", title: str | None = None, ax=None):
     """Values per sea state (damage, optimal damping, ...) as a heat map over the scatter bins.
 
@@ -109,8 +109,8 @@ def plot_sea_state_values(heights: Sequence[float], periods: Sequence[float], gr
         Colour-bar label with its unit (of the scaled values).
     scale : float
         Display factor applied to the values (e.g. 100 for percent, 1e-3 for kN).
-    fmt : str
-        Format of the numbers printed in the cells.
+    fmt : str or callable
+        Format of the numbers printed in the cells (``"{:.2g}"`` or ``f(value) -> str``).
     cmap : str
         Colour map.
     log : bool
@@ -142,7 +142,8 @@ def plot_sea_state_values(heights: Sequence[float], periods: Sequence[float], gr
                 frac = (v[i, j] - lo) / (hi - lo) if hi > lo else 0.0
                 if log and v[i, j] > 0 and hi > lo > 0:
                     frac = (math.log(v[i, j]) - math.log(max(lo, 1e-300))) / (math.log(hi) - math.log(max(lo, 1e-300)))
-                ax.text(h[j], t[i], fmt.format(v[i, j]), ha="center", va="center", fontsize=6,
+                text = fmt(v[i, j]) if callable(fmt) else fmt.format(v[i, j])
+                ax.text(h[j], t[i], text, ha="center", va="center", fontsize=6,
                         color="white" if frac > 0.6 else "black")
     _grid_axes(ax, h, t, height_label, period_label)
     ax.set_xlim(_edges(h)[0], _edges(h)[-1])
@@ -315,6 +316,43 @@ def plot_mpm(hm0: Sequence[float], tp: Sequence[float], mpm: Sequence[float], *,
     return ax
 
 
+def decode_line_state(line_state, *, stroke=None, tension=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Upper-stop, lower-stop and slack masks of a record's ``line_state``.
+
+    ``line_state`` is the stop flag (+1 upper, -1 lower, 0 none) plus 2 while the line is
+    slack, so 1 is either the upper stop with a taut line or the lower stop with a slack
+    one; the stroke (negative at the lower stop) or else the tension (zero when slack)
+    tells them apart.
+
+    Parameters
+    ----------
+    line_state : array_like
+        Shape (n,).
+    stroke : array_like, optional
+        PTO stroke [m], shape (n,).
+    tension : array_like, optional
+        Fairlead tension [N], shape (n,).
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+        Boolean masks ``upper``, ``lower``, ``slack``, shape (n,) each.
+    """
+    s = np.rint(np.asarray(line_state, float)).astype(int)
+    ambiguous = s == 1
+    if stroke is not None:
+        low_slack = ambiguous & (np.asarray(stroke, float) < 0)
+    elif tension is not None:
+        f = np.asarray(tension, float)
+        low_slack = ambiguous & (f <= 1e-9 * max(float(np.max(np.abs(f))), 1.0))
+    else:
+        low_slack = np.zeros_like(ambiguous)
+    upper = (ambiguous & ~low_slack) | (s == 3)
+    lower = (s == -1) | low_slack
+    slack = (s >= 2) | low_slack
+    return upper, lower, slack
+
+
 def plot_tension_excerpt(time: Sequence[float], tension: Sequence[float], *, stroke=None, line_state=None,
                          title: str | None = None, ax=None):
     """Tension around a snatch event, the end-stop contacts and slack shaded, the stroke on a second axis.
@@ -329,7 +367,7 @@ def plot_tension_excerpt(time: Sequence[float], tension: Sequence[float], *, str
         PTO stroke [m], shape (n,).
     line_state : sequence of float, optional
         Stop flag (+1 / -1 upper / lower stop engaged, 0 none) plus 2 while slack,
-        shape (n,); 1 and 3 are drawn as upper-stop contact, -1 as lower, >= 2 as slack.
+        shape (n,) (see :func:`decode_line_state`).
     title : str, optional
     ax : matplotlib.axes.Axes, optional
 
@@ -341,23 +379,20 @@ def plot_tension_excerpt(time: Sequence[float], tension: Sequence[float], *, str
     t = np.asarray(time, float)
     f = np.asarray(tension, float) * 1e-3
     if line_state is not None:
-        s = np.asarray(line_state, float)
-        for mask, color, name in (((s == 1) | (s == 3), "C3", "upper stop engaged"),
-                                  (s == -1, "C1", "lower stop engaged"),
-                                  (s >= 2, "0.5", "slack")):
+        upper, lower, slack = decode_line_state(line_state, stroke=stroke, tension=tension)
+        for mask, color, name in ((upper, "C3", "upper stop engaged"), (lower, "C1", "lower stop engaged"),
+                                  (slack, "0.5", "slack")):
             if mask.any():
-                ax.fill_between(t, 0, 1, where=mask, transform=ax.get_xaxis_transform(), color=color, alpha=0.18,
+                ax.fill_between(t, 0, 1, where=mask, transform=ax.get_xaxis_transform(), color=color, alpha=0.2,
                                 lw=0, label=name)
-    ax.plot(t, f, color="k", lw=0.9, label="fairlead tension")
-    if line_state is not None:
-        s = np.asarray(line_state, float)
-        contact = (s == 1) | (s == 3) | (s == -1)
+        contact = upper | lower
         onset = np.flatnonzero(contact[1:] & ~contact[:-1]) + 1
         if contact.size and contact[0]:
             onset = np.concatenate([[0], onset])
         if onset.size:
-            ax.plot(t[onset], np.full(onset.size, 0.97), "v", color="C3", ms=5, transform=ax.get_xaxis_transform(),
+            ax.plot(t[onset], np.full(onset.size, 1.0), "v", color="C3", ms=5, transform=ax.get_xaxis_transform(),
                     clip_on=False, label="stop contact starts")
+    ax.plot(t, f, color="k", lw=0.9, label="fairlead tension")
     if f.size:
         k = int(np.argmax(f))
         ax.annotate(f"{f[k]:.0f} kN at {t[k]:.1f} s", (t[k], f[k]), xytext=(6, -2), textcoords="offset points",
@@ -372,7 +407,8 @@ def plot_tension_excerpt(time: Sequence[float], tension: Sequence[float], *, str
         ax2.set_ylabel("stroke [m]", color="C0")
         handles.append(line)
         labels.append("PTO stroke")
-    ax.legend(handles, labels, fontsize=7, loc="upper left")
+    ax.legend(handles, labels, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=min(len(labels), 4),
+              frameon=False)
     if title:
         ax.set_title(title, fontsize=8)
     return ax
