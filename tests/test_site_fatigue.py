@@ -122,7 +122,12 @@ def test_site_cases_need_irregular_waves_and_name_a_cell_without_tp(toy):
         site_cases(spec.with_waves(kind="regular", amplitude=1.0, period=8.0), toy)
     douro = load_scatter_table("douro")
     with pytest.raises(InputError, match=r"douro\.csv.*cell Te = "):
-        site_cases(spec.with_waves(spectrum="torsethaugen"), douro)
+        site_cases(spec.with_waves(spectrum="torsethaugen"), douro, tp_method="moments")
+    # the default (moments-clipped) runs every cell and records the Te reached
+    _, clipped = site_cases(spec.with_waves(spectrum="torsethaugen"), douro, tides=[(0.0, 1.0)])
+    assert clipped["sea_state"].nunique() == 47 and clipped["clipped"].any()
+    exact = ~clipped["clipped"]
+    assert np.allclose(clipped.loc[exact, "te_achieved"], clipped.loc[exact, "period"], atol=1e-6)
     records, cases = site_cases(spec, douro, tp_method="ratio")
     assert len(records) == 47 * 2 and len(set(cases["label"])) == len(records)
     with pytest.raises(InputError, match="fatigue"):
@@ -191,3 +196,22 @@ def test_cli_interrupted_by_ctrl_c_keeps_every_finished_record(toy, tmp_path):
     assert again.returncode == 0, again.stderr
     summary = json.loads((out / "site_fatigue.json").read_text())
     assert summary["n_reused"] == len(rows) and summary["n_computed"] == 600 - len(rows)
+
+
+def test_mean_level_reference_is_reported_not_weighted(toy, tmp_path):
+    """A fraction-0 mean level: same weighted damage and energy as without it; tide loss from it."""
+    spec = short_spec(200.0)
+    plain = run_site_fatigue(spec, toy, n_workers=1)
+    ref = run_site_fatigue(spec, toy, n_workers=1, mean_level_reference=True, out=tmp_path / "ref")
+    assert ref.damage.sizes["tide"] == 3
+    assert ref.annual.loc["tether", "damage_per_year"] == pytest.approx(
+        plain.annual.loc["tether", "damage_per_year"], rel=1e-12)
+    assert ref.effective_energy_MWh_per_year == pytest.approx(plain.effective_energy_MWh_per_year, rel=1e-12)
+    t = ref.tides.set_index("tide_level")
+    assert bool(t.loc[0.0, "reference"]) and not bool(t.loc[0.5, "reference"])
+    weighted = float((t["effective_energy_MWh_per_year"] * t["tide_fraction"]).sum())
+    assert weighted == pytest.approx(ref.effective_energy_MWh_per_year, rel=1e-12)
+    assert ref.tide_loss == pytest.approx(1 - weighted / t.loc[0.0, "effective_energy_MWh_per_year"], rel=1e-12)
+    written = json.loads((tmp_path / "ref" / "site_fatigue.json").read_text())
+    assert written["tide_loss"] == pytest.approx(ref.tide_loss) and len(written["tides"]) == 3
+    assert (tmp_path / "ref" / "tides.csv").is_file()

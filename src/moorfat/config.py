@@ -42,7 +42,8 @@ SCHEMA: dict[str, dict[str, tuple[Any, bool, str]]] = {
         "profile": (list, False, "a list of [r, z] points [m], bottom to top"),
         "immersion": (_NUMBER, True, "depth of the floater centre below the calm surface [m], positive down"),
         "water_depth": (_NUMBER, True, "a positive water depth [m]"),
-        "tether_length": (_NUMBER, True, "a positive tether length [m]"),
+        "tether_length": ((int, float, str), True, 'a positive tether length [m] or "auto" (the water column from '
+                                                    'the power unit to the fairlead)'),
         "power_unit_height": (_NUMBER, False, "a height >= 0 [m]"),
         "fairlead_offset": (_NUMBER, False, "a distance >= 0 below the floater centre [m]"),
         "mass": (_NUMBER, False, "a positive mass [kg]"),
@@ -117,7 +118,7 @@ SCHEMA: dict[str, dict[str, tuple[Any, bool, str]]] = {
 }
 REQUIRED_SECTIONS = ("device", "waves", "simulation")
 
-HYDRO_DEFAULTS = {"omega_min": 0.1, "omega_max": 3.0, "n_omega": 59, "lid": True}
+from .record import HYDRO_DEFAULTS  # noqa: E402 (the defaults live with the record)
 
 
 @dataclass(frozen=True)
@@ -219,6 +220,14 @@ def build_device(section: dict, *, source: str = "<config>"):
     from .devices import Device
 
     d = dict(section)
+    if isinstance(d.get("tether_length"), str):
+        if d["tether_length"] != "auto":
+            raise InputError('must be a positive tether length [m] or "auto"', source=source,
+                             key="device.tether_length", value=d["tether_length"])
+        # the line spans the water column from the power unit to the fairlead (a swept
+        # immersion keeps the device consistent)
+        d["tether_length"] = float(d["water_depth"] - d["immersion"] - d.get("fairlead_offset", 0.0)
+                                   - d.get("power_unit_height", 0.0))
     for key in ("radius", "immersion", "water_depth", "tether_length", "pretension", "height"):
         if key in d and isinstance(d[key], _NUMBER) and d[key] < 0:
             raise InputError("must not be negative", source=source, key=f"device.{key}", value=d[key])
@@ -274,10 +283,13 @@ def build_waves(section: dict, *, duration: float, source: str = "<config>"):
         for key in ["hs", *periods]:
             if section[key] <= 0:
                 raise InputError("must be positive", source=source, key=f"waves.{key}", value=section[key])
-        spectrum = section.get("spectrum", "jonswap")
+        from .record import waves_from_section
+
+        sea = waves_from_section(section, source=source)  # the defaults of IrregularSea
+        spectrum = sea.spectrum
         kw = {periods[0]: float(section[periods[0]])}
-        if "gamma" in section:
-            kw["gamma"] = float(section["gamma"])
+        if sea.gamma is not None:
+            kw["gamma"] = float(sea.gamma)
 
         def density(omega):
             return spectral_density(omega, kind=spectrum, hm0=float(section["hs"]), **kw)
@@ -289,10 +301,10 @@ def build_waves(section: dict, *, duration: float, source: str = "<config>"):
         return irregular_wave(
             density,
             duration=duration,
-            seed=int(section.get("seed", 1)),
-            omega_min=float(section.get("omega_min", 0.1)),
-            omega_max=float(section.get("omega_max", 3.0)),
-            random_amplitudes=bool(section.get("random_amplitudes", False)),
+            seed=int(sea.seed),
+            omega_min=float(sea.omega_min),
+            omega_max=float(sea.omega_max),
+            random_amplitudes=bool(sea.random_amplitudes),
         )
     if kind == "record":
         from .waves import read_wave_record
