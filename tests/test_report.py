@@ -20,7 +20,7 @@ from study_fixture import build_study, single_configuration
 
 from moorfat.cli import main
 from moorfat.errors import InputError
-from moorfat.report import build_context, render_html, write_report
+from moorfat.report import build_context, build_report, render_html
 from moorfat.report.build import format_number
 from moorfat.verification import check_bem_hulme, check_spectral_vs_rainflow, make_check
 
@@ -201,7 +201,7 @@ def test_number_format():
 def test_pdf_has_a_page_per_section_with_the_verdict_and_no_blank_page(study_dir, tmp_path):
     import pypdfium2 as pdfium
 
-    paths = write_report(study_dir)
+    paths = build_report(study_dir)
     assert set(paths) == {"html", "pdf"} and paths["html"].read_text().startswith("<!DOCTYPE html>")
     pdf = pdfium.PdfDocument(str(paths["pdf"]))
     try:
@@ -297,3 +297,28 @@ def test_verification_checks_can_fail():
     assert [c["pass"] for c in checks] == [True, False]
     assert checks[1]["relative_error"] == pytest.approx(0.5)
     assert make_check("x", what="", reference="", value=1.0, expected=0.0, tolerance=0.1, units="1")["pass"] is False
+
+
+def test_the_runner_s_column_names_of_tides_and_optimal_damping_are_read_too(study_dir, tmp_path):
+    """The study runner names the tide energy ``effective_energy_MWh_per_year`` and the damping
+    ``device.pto_damping`` (with the base ``configuration``); the report reads either name."""
+    import shutil
+
+    import pandas as pd
+
+    alt = tmp_path / "alt"
+    shutil.copytree(study_dir, alt)
+    tides = pd.read_csv(alt / "tides.csv").rename(columns={"aep_MWh": "effective_energy_MWh_per_year",
+                                                           "aep_absorbed_MWh": "energy_MWh_per_year"})
+    tides.to_csv(alt / "tides.csv", index=False)
+    opt = pd.read_csv(alt / "optimal_damping.csv").rename(columns={"pto_damping": "device.pto_damping"})
+    opt.assign(configuration=3).to_csv(alt / "optimal_damping.csv", index=False)
+    ctx = build_context(alt)
+    want = pd.read_csv(study_dir / "tides.csv")
+    rows = {r["configuration"]: r for r in ctx["tradeoff"]["tides"]["rows"]}
+    for _, r in want.iterrows():
+        assert rows[str(r["configuration"])][f"aep.{r['tide']}"] == r["aep_MWh"]
+    od = ctx["tradeoff"]["optimal_damping"]
+    assert [c["key"] for c in od["table"]["columns"]][3:] == [f"3|step1|{t}" for t in sorted(opt["tide"].unique())]
+    assert od["maps"][0]["configuration"] == "3" and od["maps"][0]["tide"] == 2  # the reference tide case
+    assert "config. 3, step1" in render_html(ctx)

@@ -9,9 +9,9 @@ import argparse
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``moorfat report``; returns the exit status."""
-    from ..report import write_report
+    from ..report import build_report
 
-    paths = write_report(args.directory, pdf=not args.no_pdf)
+    paths = build_report(args.directory, pdf=not args.no_pdf)
     print(f"report: wrote {', '.join(str(p) for p in paths.values())}")
     return 0
 

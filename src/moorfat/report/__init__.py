@@ -2,16 +2,16 @@
 
 Two steps, each a plain function::
 
-    from moorfat.report import build_context, write_report
+    from moorfat.report import build_context, build_report
 
     ctx = build_context("moorfat-out/my-study")   # the study directory -> one plain dict
-    paths = write_report("moorfat-out/my-study")  # -> report.html and report.pdf in it
+    paths = build_report("moorfat-out/my-study")  # -> report.html and report.pdf in it
 
 :func:`build_context` (:mod:`moorfat.report.context`) reads only the files of the study
 output directory (``study.json``, ``configurations.csv``, ``annual.csv``, ...; see
 :data:`moorfat.report.context.FILES`) and returns a dict of plain Python data whose every
 number is a number of those files, in their SI units. :func:`render_html` and
-:func:`write_report` (:mod:`moorfat.report.build`) draw the figures
+:func:`build_report` (:func:`moorfat.report.build.write_report`) draw the figures
 (:mod:`moorfat.report.figures`, embedded as base64 PNG), fill the Jinja2 templates kept
 in ``moorfat/report/templates/`` and print the PDF from the same HTML with WeasyPrint.
 Unit conversions for display (N to kN, fractions to percent) happen in the templates only.
@@ -19,7 +19,7 @@ Unit conversions for display (N to kN, fractions to percent) happen in the templ
 
 from __future__ import annotations
 
-__all__ = ["build_context", "render_html", "write_report"]
+__all__ = ["build_context", "render_html", "build_report"]
 
 
 def build_context(directory):
@@ -36,8 +36,11 @@ def render_html(context):
     return _render(context)
 
 
-def write_report(directory, **kwargs):
-    """Write ``report.html`` and ``report.pdf`` into a study directory (see :func:`moorfat.report.build.write_report`)."""
+def build_report(directory, **kwargs):
+    """Write ``report.html`` and ``report.pdf`` into a study directory; returns their paths.
+
+    See :func:`moorfat.report.build.write_report` (``pdf=False``: the HTML only).
+    """
     from .build import write_report as _write
 
     return _write(directory, **kwargs)

@@ -66,6 +66,17 @@ def format_number(value: Any, scale: float = 1.0, digits: int = 4) -> str:
     return f"{mantissa}e{int(exponent):+03d}"
 
 
+def _date(text: str | None) -> str:
+    """ISO 8601 UTC time as ``2026-01-31 12:00:00 UTC``."""
+    if not text:
+        return "–"
+    text = text.replace("T", " ")
+    for suffix in ("+00:00", "Z"):
+        if text.endswith(suffix):
+            return text[: -len(suffix)] + " UTC"
+    return text
+
+
 def _environment():
     from jinja2 import Environment, PackageLoader, StrictUndefined, select_autoescape
     from markupsafe import Markup
@@ -89,7 +100,8 @@ def _environment():
     env.filters["num"] = format_number
     env.filters["verdict"] = verdict
     env.filters["raw"] = raw
-    env.filters["date"] = lambda s: (s or "–").replace("T", " ").replace("+00:00", " UTC")
+    env.filters["date"] = _date
+    env.filters["config_name"] = lambda v: v if not isinstance(v, str) else v.split("[")[0]
     return env
 
 
@@ -187,11 +199,12 @@ def figures_of(ctx: dict[str, Any]) -> dict[str, Any]:
             p = tr["points"]
             out["tradeoff"] = _figure(3.4, lambda ax: F.plot_tradeoff(
                 p["aep_MWh"], p["annual_damage"], labels=p["configuration"], pareto=p["pareto"],
-                passed=p["fatigue_pass"], recommended=tr["recommended"], ax=ax))
+                passed=p["fatigue_pass"], recommended=tr["recommended"], steps=p["step"], ax=ax))
         if tr is not None and tr.get("optimal_damping"):
-            for m in tr["optimal_damping"]["maps"][:4]:
-                title = f"{m['step']}, tide case {m['tide']}: optimal PTO damping"
-                out["optimal_damping"].append({"step": m["step"], "tide": m["tide"], "uri": _figure(
+            for m in tr["optimal_damping"]["maps"]:
+                title = (f"configuration {m['configuration']}, " if m["configuration"] else "") + \
+                    f"{m['step']}, tide case {m['tide']}: optimal PTO damping"
+                out["optimal_damping"].append({**{k: m[k] for k in ("configuration", "step", "tide")}, "uri": _figure(
                     grid_h, lambda ax, m=m, t=title: F.plot_sea_state_values(
                         sc["heights"], sc["periods"], m["grid"], label="PTO damping [kN s/m]", scale=1e-3,
                         fmt="{:.0f}", cmap="viridis", title=t, ax=ax, **labels))})

@@ -34,6 +34,8 @@ RANGES_FILE = "ranges_governing.csv"
 
 #: At most this many (sea state, tide) groups in the seed-spread figure (those of largest damage share).
 MAX_SEED_GROUPS = 24
+#: At most this many optimal-damping maps (the table holds them all).
+MAX_DAMPING_MAPS = 4
 
 
 def _read_csv(path: Path):
@@ -496,8 +498,10 @@ def _tradeoff(raw: dict, keys: list[str], verdict_config: str) -> dict[str, Any]
     out: dict[str, Any] = {"energy": table_of(energy, conf), "fatigue": table_of(fatigue, conf), "pivots": [],
                            "swept_keys": keys, "key_columns": keycols, "points": None, "tides": None,
                            "optimal_damping": None, "recommended": (study.get("recommended") or {}).get("configuration"),
-                           "n_configurations": int(len(conf))}
-    sweep = conf[conf[keys].notna().all(axis=1)] if keys and all(k in conf for k in keys) else conf.iloc[0:0]
+                           "n_configurations": int(study.get("n_configurations") or len(conf)),
+                           "n_rows": int(len(conf))}
+    numbered = conf["configuration"].astype(str).str.fullmatch(r"\d+")  # the sweep; not the damping steps
+    sweep = conf[numbered & conf[keys].notna().all(axis=1)] if keys and all(k in conf for k in keys) else conf.iloc[0:0]
     if len(keys) == 2 and len(sweep) > 1:
         labels = {"aep_MWh": ("AEP effective", "MWh/year", 1.0), "efficiency": ("efficiency", "-", 1.0),
                   "annual_damage": ("annual damage (governing component)", "1/year", 1.0),
@@ -513,8 +517,11 @@ def _tradeoff(raw: dict, keys: list[str], verdict_config: str) -> dict[str, Any]
                          "aep_MWh": [as_number(v) for v in conf["aep_MWh"]],
                          "annual_damage": [as_number(v) for v in conf["annual_damage"]],
                          "pareto": [bool(as_bool(v)) for v in conf["pareto"]] if "pareto" in conf else None,
-                         "fatigue_pass": [as_bool(v) for v in conf["fatigue_pass"]] if "fatigue_pass" in conf else None}
+                         "fatigue_pass": [as_bool(v) for v in conf["fatigue_pass"]] if "fatigue_pass" in conf else None,
+                         "step": [not bool(v) for v in numbered]}
     if tides is not None and len(tides):
+        # the effective energy per year at each tide level (either name of the column)
+        aep_column = next((c for c in ("aep_MWh", "effective_energy_MWh_per_year") if c in tides), None)
         cases = list(dict.fromkeys(int(t) for t in tides["tide"]))
         info = {int(t["tide"]): t for _, t in tides.drop_duplicates("tide").iterrows()}
         cols = [column("configuration", "configuration", kind="text")]
@@ -531,7 +538,7 @@ def _tradeoff(raw: dict, keys: list[str], verdict_config: str) -> dict[str, Any]
             sel = tides[tides["configuration"].astype(str) == c]
             row: dict[str, Any] = {"configuration": c}
             for _, r in sel.iterrows():
-                row[f"aep.{int(r['tide'])}"] = as_number(r.get("aep_MWh"))
+                row[f"aep.{int(r['tide'])}"] = as_number(r.get(aep_column))
                 row[f"hits.{int(r['tide'])}"] = as_number(r.get("end_stop_hits_per_year"))
             rows.append(row)
         out["tides"] = {"columns": cols, "rows": rows,
@@ -539,27 +546,43 @@ def _tradeoff(raw: dict, keys: list[str], verdict_config: str) -> dict[str, Any]
                                    "fraction": as_number(info[t]["tide_fraction"]),
                                    "reference": as_bool(info[t].get("reference"))} for t in cases]}
     if opt is not None and len(opt):
-        _need(opt, raw["dir"] / "optimal_damping.csv", ("step", "sea_state", "tide", "hm0", "period", "pto_damping"))
-        scatter = raw["scatter"]
-        refs = [int(t["tide"]) for t in study.get("tides", []) if as_bool(t.get("reference"))]
-        pairs = list(dict.fromkeys((str(a), int(b)) for a, b in zip(opt["step"], opt["tide"])))
-        cols = [column("sea_state", "sea state", kind="int"), column("hm0", scatter.height_label, "m"),
-                column("period", scatter.period_label, "s")]
-        cols += [column(f"{step}.{tide}", f"{step}, tide {tide}", "kN s/m", scale=1e-3) for step, tide in pairs]
-        rows = []
-        for ss, g in opt.groupby("sea_state", sort=True):
-            row = {"sea_state": int(ss), "hm0": as_number(g["hm0"].iloc[0]), "period": as_number(g["period"].iloc[0])}
-            for _, r in g.iterrows():
-                row[f"{r['step']}.{int(r['tide'])}"] = as_number(r["pto_damping"])
-            rows.append(row)
-        maps = []
-        for step in dict.fromkeys(str(a) for a in opt["step"]):
-            tides_of = sorted({int(t) for t in opt[opt["step"].astype(str) == step]["tide"]})
-            tide = next((t for t in refs if t in tides_of), tides_of[0])
-            g = opt[(opt["step"].astype(str) == step) & (opt["tide"] == tide)]
-            maps.append({"step": step, "tide": tide, "grid": scatter_grid(scatter, g, "pto_damping")})
-        out["optimal_damping"] = {"table": {"columns": cols, "rows": rows}, "maps": maps}
+        out["optimal_damping"] = _optimal_damping(raw, opt)
     return out
+
+
+def _optimal_damping(raw: dict, opt) -> dict[str, Any]:
+    """The optimal PTO damping per sea state: one column per (base configuration, step, tide), maps."""
+    path = raw["dir"] / "optimal_damping.csv"
+    _need(opt, path, ("step", "sea_state", "tide", "hm0", "period"))
+    damping = next((c for c in ("pto_damping", "device.pto_damping") if c in opt), None)
+    if damping is None:
+        raise InputError("missing column pto_damping (study output contract)", source=str(path), key="columns")
+    scatter = raw["scatter"]
+    refs = [int(t["tide"]) for t in raw["study"].get("tides", []) if as_bool(t.get("reference"))]
+    group = [str(g) for g in opt["configuration"]] if "configuration" in opt else [""] * len(opt)
+    opt = opt.assign(_group=group)
+    several_tides = opt["tide"].nunique() > 1
+    combos = list(dict.fromkeys((g, str(a), int(b)) for g, a, b in zip(opt["_group"], opt["step"], opt["tide"])))
+    cols = [column("sea_state", "sea state", kind="int"), column("hm0", scatter.height_label, "m"),
+            column("period", scatter.period_label, "s")]
+    for g, step, tide in combos:
+        label = (f"config. {g}, " if g else "") + step + (f", tide {tide}" if several_tides else "")
+        cols.append(column(f"{g}|{step}|{tide}", label, "kN s/m", scale=1e-3))
+    rows = []
+    for ss, sel in opt.groupby("sea_state", sort=True):
+        row = {"sea_state": int(ss), "hm0": as_number(sel["hm0"].iloc[0]), "period": as_number(sel["period"].iloc[0])}
+        for _, r in sel.iterrows():
+            row[f"{r['_group']}|{r['step']}|{int(r['tide'])}"] = as_number(r[damping])
+        rows.append(row)
+    maps = []
+    for g in dict.fromkeys(opt["_group"]):
+        sub = opt[opt["_group"] == g]
+        step = str(sub["step"].iloc[0])
+        tides_of = sorted({int(t) for t in sub[sub["step"].astype(str) == step]["tide"]})
+        tide = next((t for t in refs if t in tides_of), tides_of[0])
+        sel = sub[(sub["step"].astype(str) == step) & (sub["tide"] == tide)]
+        maps.append({"configuration": g, "step": step, "tide": tide, "grid": scatter_grid(scatter, sel, damping)})
+    return {"table": {"columns": cols, "rows": rows}, "maps": maps[:MAX_DAMPING_MAPS], "n_maps": len(maps)}
 
 
 def _verification(raw: dict) -> dict[str, Any] | None:
@@ -612,7 +635,8 @@ def build_context(directory: str | Path) -> dict[str, Any]:
         "created": study.get("created"), "moorfat_version": study.get("moorfat_version"),
         "model_version": plain(study.get("model_version")), "commit": study.get("commit"),
         "study_file": study.get("study_file"), "directory": raw["dir"].name,
-        "n_configurations": int(len(conf)), "swept_keys": keys,
+        "n_configurations": int(study.get("n_configurations") or len(conf)), "n_rows": int(len(conf)),
+        "swept_keys": keys,
     }
     return {
         "meta": meta,

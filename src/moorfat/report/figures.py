@@ -416,7 +416,7 @@ def plot_tension_excerpt(time: Sequence[float], tension: Sequence[float], *, str
 
 def plot_tradeoff(aep: Sequence[float], damage: Sequence[float], *, labels: Sequence[str],
                   pareto: Sequence[bool] | None = None, passed: Sequence[bool | None] | None = None,
-                  recommended: str | None = None, ax=None):
+                  recommended: str | None = None, steps: Sequence[bool] | None = None, ax=None):
     """Annual damage against energy yield of every design, the Pareto front and the recommendation.
 
     Parameters
@@ -433,6 +433,9 @@ def plot_tradeoff(aep: Sequence[float], damage: Sequence[float], *, labels: Sequ
         Fatigue verdict (filled marker: pass; open: fail).
     recommended : str, optional
         Label of the recommended design (a star).
+    steps : sequence of bool, optional
+        Rows that are damping steps (PTO damping chosen per sea state), drawn as squares
+        and not labelled (their names are long).
     ax : matplotlib.axes.Axes, optional
 
     Returns
@@ -443,19 +446,24 @@ def plot_tradeoff(aep: Sequence[float], damage: Sequence[float], *, labels: Sequ
     x = np.array([np.nan if v is None else v for v in aep], float)
     y = np.array([np.nan if v is None else v for v in damage], float)
     ok = [True if p is None else bool(p) for p in (passed if passed is not None else [None] * len(x))]
-    for xi, yi, good in zip(x, y, ok):
-        ax.plot(xi, yi, "o", ms=5, color="C0", mfc="C0" if good else "white")
+    step = [bool(v) for v in steps] if steps is not None else [False] * len(x)
+    for xi, yi, good, st in zip(x, y, ok, step):
+        ax.plot(xi, yi, "s" if st else "o", ms=5, color="C1" if st else "C0", mfc=("C1" if st else "C0") if good
+                else "white")
     if pareto is not None and any(pareto):
         idx = [i for i, p in enumerate(pareto) if p and np.isfinite(x[i]) and np.isfinite(y[i])]
         idx.sort(key=lambda i: x[i])
         ax.plot(x[idx], y[idx], "-", color="C2", lw=1.2, label="Pareto front")
-    for xi, yi, name in zip(x, y, labels):
-        ax.annotate(str(name), (xi, yi), xytext=(3, 3), textcoords="offset points", fontsize=6)
+    for xi, yi, name, st in zip(x, y, labels, step):
+        if not st:
+            ax.annotate(str(name), (xi, yi), xytext=(3, 3), textcoords="offset points", fontsize=6)
     if recommended is not None and str(recommended) in [str(v) for v in labels]:
         i = [str(v) for v in labels].index(str(recommended))
         ax.plot(x[i], y[i], "*", ms=14, color="C3", mfc="none", mew=1.5, label="recommended")
     ax.plot([], [], "o", color="C0", label="fatigue pass")
     ax.plot([], [], "o", color="C0", mfc="white", label="fatigue fail")
+    if any(step):
+        ax.plot([], [], "s", color="C1", label="damping step")
     if np.all(y[np.isfinite(y)] > 0) and np.isfinite(y).any():
         ax.set_yscale("log")
     ax.set_xlabel("effective energy yield AEP [MWh/year]")

@@ -130,12 +130,18 @@ def table_of(columns: list[dict], frame) -> dict[str, Any]:
 
 
 
+#: Shorter labels of device fields as swept keys (table headers, configuration names).
+_KEY_LABELS = {"immersion": "immersion", "equilibrium_immersion": "immersion at equilibrium",
+               "stroke_total": "stroke between stops", "spring_stiffness": "spring stiffness",
+               "loss_factor": "loss factor"}
+
+
 def key_label(key: str) -> tuple[str, str, float]:
     """Label, display unit and scale of a swept key (``device.pto_damping`` -> PTO damping, kN s/m)."""
     section, _, name = key.partition(".")
     if section == "device" and name in DEVICE_FIELDS:
         label, unit, scale = DEVICE_FIELDS[name]
-        return label, unit, 1.0 if scale is None else scale
+        return _KEY_LABELS.get(name, label), unit, 1.0 if scale is None else scale
     return key, "", 1.0
 
 
