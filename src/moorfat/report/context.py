@@ -415,7 +415,9 @@ def _extremes(raw: dict, config: str) -> dict[str, Any] | None:
                                                                                   scale=1e-3),
                 column("gumbel_seed_mpm_N", "Gumbel of seed maxima", "kN", scale=1e-3),
                 column("rayleigh_mpm_N", "Rayleigh MPM", "kN", scale=1e-3)]
-        out["mpm"] = table_of([c for c in cols if c["key"] in e.columns], e.head(12))
+        # columns the file leaves empty (no confidence interval, one seed) are left out
+        out["mpm"] = table_of([c for c in cols if c["key"] in e.columns and (c["key"] in ("sea_state", "tide")
+                                                                          or e[c["key"]].notna().any())], e.head(12))
         out["n_mpm_rows"] = int(len(e))
         out["mpm_points"] = {k: [as_number(v) for v in e[k]] if k in e else [None] * len(e)
                              for k in ("hm0", "tp", "mpm_N", "mpm_ci_low_N", "mpm_ci_high_N")}
