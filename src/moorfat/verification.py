@@ -268,7 +268,7 @@ def check_step_convergence(spec, hydro=None, *, hm0: float, tp: float, duration:
 
     Parameters
     ----------
-    spec : moorfat.batch.RecordSpec
+    spec : moorfat.record.RecordSpec
         The study's base record (irregular waves, ``[fatigue]`` components).
     hydro : moorfat.radiation.HydroModel, optional
         Its hydrodynamic model (default :func:`moorfat.batch.hydro_for_spec`).
@@ -382,7 +382,7 @@ def verify(spec, *, annual=None, sea_state: tuple[float, float] | None = None, h
 
     Parameters
     ----------
-    spec : moorfat.batch.RecordSpec
+    spec : moorfat.record.RecordSpec
         The study's base record (device at the mean level, BEM settings, simulation
         settings, fatigue components, irregular waves).
     annual : pandas.DataFrame, optional
