@@ -26,6 +26,7 @@ COMMANDS = [
     "site-fatigue",
     "study",
     "spectrum",
+    "report",
     "bench",
 ]
 
