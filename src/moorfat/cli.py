@@ -29,7 +29,9 @@ COMMANDS = [
     "fatigue",
     "site",
     "site-fatigue",
+    "study",
     "spectrum",
+    "report",
     "bench",
 ]
 

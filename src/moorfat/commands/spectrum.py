@@ -78,7 +78,7 @@ def register(subparsers) -> None:
     p.add_argument("--tz", type=number_option(low=0.0, high=1e3, low_open=True, what="a positive period [s]"), default=None, help="zero-crossing period T02 [s]")
     p.add_argument("--t01", type=number_option(low=0.0, high=1e3, low_open=True, what="a positive period [s]"), default=None, help="mean period T01 [s]")
     p.add_argument("--gamma", type=number_option(low=1.0, high=20.0, what="a peak enhancement factor"), default=None, help="JONSWAP peak enhancement (default DNV-RP-C205 3.5.5.5)")
-    p.add_argument("--tp-method", choices=("moments", "ratio"), default="moments",
+    p.add_argument("--tp-method", choices=("moments-clipped", "moments", "ratio"), default="moments-clipped",
                    help="Te -> Tp conversion: the shape's moments (default) or Tp = Te / ratio")
     p.add_argument("--ratio", type=number_option(low=0.0, high=10.0, low_open=True, what="a positive ratio Te/Tp"), default=0.9, help="Te/Tp of --tp-method ratio (default 0.9)")
     p.add_argument("--normalisation", choices=("exact", "dnv"), default="exact",
