@@ -26,7 +26,8 @@ from moorfat.cli import main
 from moorfat.datafiles import examples_folder
 from moorfat.errors import InputError
 
-EXAMPLES = {p.stem: tomllib.loads(p.read_text()) for p in sorted(examples_folder().glob("*.toml"))}
+EXAMPLES = {p.stem: data for p in sorted(examples_folder().glob("*.toml"))
+            if "device" in (data := tomllib.loads(p.read_text())) and "study" not in data}  # run configurations
 KEYS = [(s, k) for s in config.SCHEMA for k in config.SCHEMA[s]]
 #: Keys that leave the hull, its immersion, the depth and the BEM grid alone (the cached
 #: hydrodynamic model of the example still applies).
@@ -224,7 +225,7 @@ def _model_for(models, device, hydrodynamics):
     matter to these tests, whose point is that nothing crashes)."""
     from moorfat.simulation import SimulationSettings
 
-    key = RecordSpec(device=device, waves=(), settings=SimulationSettings(),
+    key = RecordSpec(device=device, waves={"kind": "calm"}, settings=SimulationSettings(),
                      hydrodynamics=tuple(sorted(hydrodynamics.items()))).hydro_key()
     if key in models:
         return models[key]

@@ -76,6 +76,12 @@ _VARIABLE = {"stress": "stress", "linear": "stress", "bilinear": "stress", "tens
 # parameters that may be zero or negative (log10 intercepts, mean-load slope >= 0)
 _ANY_SIGN = {"log10_a1", "log10_a2", "log10_K"}
 _NON_NEGATIVE = {"mean_load_slope"}
+#: Ranges of the parameters, far beyond published curves (inverse slopes 3 to 5,
+#: intercepts of 10 to 20 decades); they keep a typo from overflowing the formulas.
+_PARAMETER_RANGES = {"m": (0.1, 100.0), "m1": (0.1, 100.0), "m2": (0.1, 100.0), "M": (0.1, 100.0),
+                     "log10_a1": (-1000.0, 1000.0), "log10_a2": (-1000.0, 1000.0), "log10_K": (-1000.0, 1000.0),
+                     "a_D": (1e-300, 1e300), "K": (1e-300, 1e300), "n_switch": (1.0, 1e30),
+                     "mean_load_slope": (0.0, 1000.0)}
 
 
 @dataclass(frozen=True)
@@ -124,7 +130,8 @@ class SNCurve:
         """Range ``x`` at which a bilinear curve changes slope, or None [MPa or -]."""
         if self.n_switch is None or len(self.slopes) < 2:
             return None
-        return 10.0 ** ((self.log10_intercepts[0] - math.log10(self.n_switch)) / self.slopes[0])
+        with np.errstate(over="ignore"):
+            return float(np.power(10.0, (self.log10_intercepts[0] - math.log10(self.n_switch)) / self.slopes[0]))
 
     def cycles_to_failure(self, x, *, mean_load_ratio=None) -> np.ndarray:
         """Number of cycles to failure at range ``x``.
@@ -285,6 +292,10 @@ def _build_curve(name: str, params: Mapping, *, form: str, component: str | None
             except ValueError:
                 raise InputError("must be a number", source=source, key=f"{key}.{p}", value=params[p]) from None
         values[p] = _check_number(raw, source=source, key=f"{key}.{p}", allow=allow)
+        low, high = _PARAMETER_RANGES.get(p, (None, None))
+        if (low is not None and values[p] < low) or (high is not None and values[p] > high):
+            raise InputError(f"out of range: allowed {low:g} <= {p} <= {high:g}", source=source, key=f"{key}.{p}",
+                             value=values[p], rule="range")
     common = dict(name=name, variable=_VARIABLE[form], component=component, source=cite or source,
                   description=description)
     if form == "stress":
@@ -294,11 +305,13 @@ def _build_curve(name: str, params: Mapping, *, form: str, component: str | None
     if form == "bilinear":
         curve = SNCurve(slopes=(values["m1"], values["m2"]), log10_intercepts=(values["log10_a1"], values["log10_a2"]),
                         n_switch=values["n_switch"], **common)
-        s_sw = curve.switch_range
-        n2 = 10.0 ** (values["log10_a2"] - values["m2"] * math.log10(s_sw))
-        if abs(n2 / values["n_switch"] - 1.0) > CONTINUITY_TOLERANCE:
+        # continuity in log space (no overflow for extreme parameters)
+        log_s = (values["log10_a1"] - math.log10(values["n_switch"])) / values["m1"]
+        diff = values["log10_a2"] - values["m2"] * log_s - math.log10(values["n_switch"])
+        if not (abs(diff) < 1.0 and abs(10.0**diff - 1.0) <= CONTINUITY_TOLERANCE):
+            n2 = f"10^{diff + math.log10(values['n_switch']):.4g}"
             raise InputError(
-                f"the two segments disagree at n_switch (second gives {n2:.4g} cycles); "
+                f"the two segments disagree at n_switch (second gives {n2} cycles); "
                 f"allowed mismatch {CONTINUITY_TOLERANCE:.0%}", source=source, key=f"{key}.log10_a2",
                 value=values["log10_a2"])
         return curve

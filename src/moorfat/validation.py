@@ -181,6 +181,10 @@ def check_value(value: Any, field: Field, *, key: str, source: str | None = None
     allowed = field.allowed or _KIND_TEXT[field.kind]
     bad_type = Problem(f"must be {allowed} (got {type(value).__name__})", key, value, "type", source)
     if field.kind in ("number", "integer"):
+        if isinstance(value, str) and field.choices is not None:  # a number or a keyword ("auto")
+            if value in field.choices:
+                return None
+            return Problem(f"must be {allowed}{suggest(value, field.choices)}", key, value, "choice", source)
         if isinstance(value, bool) or not isinstance(value, (int, float) if field.kind == "number" else int):
             return bad_type
         if isinstance(value, float) and not math.isfinite(value):
@@ -297,6 +301,10 @@ RANGES: dict[str, tuple[float | None, float | None, bool]] = {
 }
 
 
+#: Keywords a number key also accepts (``tether_length = "auto"``).
+KEYWORDS: dict[str, tuple[str, ...]] = {"device.tether_length": ("auto",)}
+
+
 @functools.lru_cache(maxsize=1)
 def _choices() -> dict[str, tuple[str, ...]]:
     from .devices import CONTROLS, END_STOP_LAWS, HYDROSTATICS_MODELS, LOCK_MODELS, TETHER_MODELS
@@ -331,8 +339,10 @@ def run_schema() -> dict[str, dict[str, Field]]:
             kind = ("number" if float in kinds else "integer" if int in kinds else "string" if str in kinds else
                     "bool" if bool in kinds else "list" if list in kinds else "table")
             lo, hi, lo_open = RANGES.get(f"{section}.{key}", (None, None, False))
-            out[section][key] = Field(kind, bool(required), allowed, lo, hi, lo_open, False,
-                                      choices.get(f"{section}.{key}"))
+            words = choices.get(f"{section}.{key}")
+            if kind == "number" and str in kinds:  # a number or a keyword
+                words = KEYWORDS.get(f"{section}.{key}", ("auto",))
+            out[section][key] = Field(kind, bool(required), allowed, lo, hi, lo_open, False, words)
     return out
 
 
@@ -494,6 +504,12 @@ def check_waves(waves: Any, *, source: str | None = None) -> list[Problem]:
     if kind not in _WAVE_KINDS:
         return [Problem(f"allowed: {', '.join(_WAVE_KINDS)}{suggest(kind, _WAVE_KINDS)}", "waves.kind", kind,
                         "choice", source)]
+    from .record import waves_from_section
+
+    try:  # the typed waves: keys of the kind, required keys (the record chain's own check)
+        waves_from_section(waves, source=source or "<config>")
+    except InputError as exc:
+        return [Problem(exc.reason, exc.key, exc.value, exc.rule or "waves", source)]
     if kind == "regular":
         for key in ("amplitude", "period"):
             if key not in waves:
