@@ -7,6 +7,7 @@ import pytest
 from conftest import harmonic_amplitude
 
 from moorfat import fatigue
+from moorfat.counting import tension_history
 from moorfat.simulation import SimulationSettings, simulate, summarize
 from moorfat.sites import load_scatter_table
 from moorfat.spectra import spectral_density
@@ -28,7 +29,11 @@ def _damage_m3(tension):
 
 @pytest.mark.parametrize("law", ["spring_damper", "damper"])
 def test_halving_step_converges_with_frequent_stop_contact(cylinder_device, cylinder_hydro, law):
-    """Cylinder, Hm0 4.25 m: dt 0.1 -> 0.05 s changes max tension < 2 %, damage (m = 3) < 5 %."""
+    """Cylinder, Hm0 4.25 m: dt 0.1 -> 0.05 s changes max tension < 2 %, damage (m = 3) < 5 %.
+
+    The damage is counted on the record's tension history (the 0.1 s samples merged with
+    the turning points of every sub-step), so the damper law's ~100 MN spikes, a few ms
+    long, count at their height too (measured: 0.15 % spring-damper, 7e-6 damper)."""
     dev = cylinder_device.with_(**{**STOPS, "end_stop_law": law})
     waves = _sea()
     runs = [simulate(dev, cylinder_hydro, waves, SimulationSettings(duration=1800.0, dt=dt, output_step=0.1))
@@ -36,11 +41,8 @@ def test_halving_step_converges_with_frequent_stop_contact(cylinder_device, cyli
     s = [summarize(r) for r in runs]
     assert s[0]["end_stop_hits_upper"] > 20 and s[0]["end_stop_hits_lower"] > 20
     assert abs(s[0]["max_tension_N"] / s[1]["max_tension_N"] - 1) < 0.02
-    if law == "spring_damper":
-        # the damper law's ~100 MN spikes last a few ms: sampled on the 0.1 s output grid they
-        # do not converge (the issue's warning), so its damage is not step-converged
-        d = [_damage_m3(r.tension_fairlead.sel(time=slice(s[0]["summary_start_s"], None)).values) for r in runs]
-        assert abs(d[0] / d[1] - 1) < 0.05
+    d = [_damage_m3(tension_history(r, start=s[0]["summary_start_s"]).value) for r in runs]
+    assert abs(d[0] / d[1] - 1) < 0.05
     assert abs(s[0]["mean_power_W"] / s[1]["mean_power_W"] - 1) < 0.01
 
 

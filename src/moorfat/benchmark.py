@@ -12,7 +12,12 @@ the compiled one on the same record.
 The benchmark record is the bundled ``sphere-irregular.toml`` example (half-immersed 7.5 m
 sphere, 60 m depth, JONSWAP Hs 2 m Tp 8 s, 30 minutes, ``dt = 0.1`` s, no end stops): one
 record is :func:`moorfat.batch.run_record` (wave synthesis, RK4 loop, output assembly and
-summary), timed after a JIT warm-up, in this single-threaded process (one core).
+summary), timed after a JIT warm-up, in this single-threaded process (one core). The
+end-stop figures time the bundled ``cylinder-endstops.toml`` record the same way, with its
+buffer stops and with the study's damper law (:func:`damper_spec`); the step-convergence
+check (:func:`step_convergence`) runs that record at dt 0.1, 0.05 and 0.025 s and reports
+its tether damage and peak tension, so a change that lets the snatch peaks depend on the
+step shows as a miss.
 """
 
 from __future__ import annotations
@@ -46,6 +51,8 @@ LOG = logging.getLogger(__name__)
 TARGETS: dict[str, tuple[str, Any]] = {
     "sim_realtime_factor": (">=", 20000.0),
     "sim_realtime_factor_endstops": (">=", 10000.0),
+    "sim_realtime_factor_damper": (">=", 10000.0),
+    "endstop_damage_step_change": ("<=", 0.02),
     "reference_ratio": (">=", 10.0),
     "batch_records_per_second": (">=", 15.0),
     "peak_rss_MB": ("<=", 2048.0),
@@ -57,6 +64,8 @@ TARGETS: dict[str, tuple[str, Any]] = {
 FIGURES: dict[str, tuple[str, str]] = {
     "sim_realtime_factor": ("-", "simulated s per wall s, sphere, 30 min, Hs 2 m, no end stops, one core"),
     "sim_realtime_factor_endstops": ("-", "the same for the chamfered cylinder with end stops engaged"),
+    "sim_realtime_factor_damper": ("-", "the same cylinder record with the study's damper end stops (located crossings)"),
+    "endstop_damage_step_change": ("-", "relative change of the end-stop record's tether damage, dt 0.1 s against 0.025 s"),
     "reference_ratio": ("-", "wall time of the plain-Python reference integrator / compiled, same record"),
     "batch_records_per_second": ("1/s", "48 records of 30 min (24 sea states x 2 dampings), all cores"),
     "bem_seconds_per_frequency": ("s", "capytaine solve of the default sphere mesh, per frequency"),
@@ -126,6 +135,59 @@ def endstop_spec(duration: float = 1800.0, *, hydrodynamics: dict | None = None)
     overrides = [f"simulation.duration={float(duration)!r}"]
     overrides += [f"hydrodynamics.{k}={json.dumps(v)}" for k, v in (hydrodynamics or {}).items()]
     return RecordSpec.from_file(path, overrides, label="cylinder with end stops").with_fatigue(())
+
+
+def damper_spec(duration: float = 1800.0, *, hydrodynamics: dict | None = None) -> RecordSpec | None:
+    """The end-stop record with the study's damper end-stop law (``end_stop_law = "damper"``)."""
+    spec = endstop_spec(duration, hydrodynamics=hydrodynamics)
+    return None if spec is None else replace(spec.with_device(end_stop_law="damper"), label="cylinder, damper stops")
+
+
+#: Time steps of the step-convergence check [s].
+CONVERGENCE_STEPS: tuple[float, ...] = (0.1, 0.05, 0.025)
+
+
+def step_convergence(duration: float = 1800.0, *, hydrodynamics: dict | None = None,
+                     steps: tuple[float, ...] = CONVERGENCE_STEPS) -> dict | None:
+    """Damage and peak tension of the end-stop record at several time steps.
+
+    The bundled :data:`ENDSTOP_EXAMPLE` with its ``[fatigue]`` tether, run at each ``dt``
+    (output step = ``dt``): rainflow damage of the record as the run's ``fatigue.json``
+    counts it (:func:`moorfat.batch.fatigue_columns`: samples merged with the turning
+    points of every sub-step) and the summary's ``max_tension_N``. A regression that lets
+    the snatch peaks depend on the step shows here.
+
+    Returns
+    -------
+    dict or None
+        ``dt`` [s], ``damage`` [-] (the first component's, per record), ``max_tension_N``
+        [N] (lists over ``steps``), ``component`` and the relative changes of damage and
+        peak of each step against the finest; ``None`` without the example.
+    """
+    from .batch import fatigue_columns
+    from .datafiles import examples_folder
+
+    path = examples_folder() / ENDSTOP_EXAMPLE
+    if not path.is_file():
+        return None
+    overrides = [f"simulation.duration={float(duration)!r}"]
+    overrides += [f"hydrodynamics.{k}={json.dumps(v)}" for k, v in (hydrodynamics or {}).items()]
+    base = RecordSpec.from_file(path, overrides, label="step convergence")
+    if not base.fatigue:
+        return None
+    name = base.fatigue[0][0].name
+    hydro = hydro_for_spec(base)
+    damage, peak = [], []
+    for dt in steps:
+        spec = base.with_settings(dt=float(dt), output_step=None)
+        ds = run_record(spec, hydro)
+        damage.append(fatigue_columns(ds, spec)[f"fatigue.{name}.damage_per_record"])
+        peak.append(json.loads(ds.attrs["summary"])["max_tension_N"])
+    return {
+        "dt": list(steps), "damage": damage, "max_tension_N": peak, "component": name,
+        "damage_change": [abs(d / damage[-1] - 1.0) for d in damage],
+        "peak_change": [abs(x / peak[-1] - 1.0) for x in peak],
+    }
 
 
 def sea_states(n: int) -> list[tuple[float, float]]:
@@ -485,6 +547,27 @@ def run_benchmark(*, quick: bool = False, progress: Callable[[str], None] | None
         details["endstop_seconds"] = t_end
         details["sim_realtime_factor_endstops_note"] = f"bundled example {ENDSTOP_EXAMPLE}"
 
+        say("damper end-stop record (chamfered cylinder, the study's damper law)")
+        damp_spec = damper_spec(size["duration"], hydrodynamics=hydro_kw)
+        run_record(damp_spec.with_settings(duration=10.0), end_hydro)
+        t_damp, ds_damp = _timed(lambda: run_record(damp_spec, end_hydro), repeats=size["repeats"])
+        damp_summary = json.loads(ds_damp.attrs["summary"])
+        details["damper_summary"] = {k: damp_summary.get(k) for k in (
+            "end_stop_hits_upper", "end_stop_hits_lower", "slack_events", "end_stop_engaged_fraction",
+            "max_tension_N", "mean_power_W")}
+        w_exc = damp_summary["excitation_work_J"]
+        details["damper_energy_balance"] = ((damp_summary["pto_energy_J"] + damp_summary["stop_and_lock_dissipation_J"]
+                                             + damp_summary["radiated_energy_J"]) / w_exc) if w_exc else None
+        fig["sim_realtime_factor_damper"] = damp_spec.settings.duration / min(t_damp)
+        medians["sim_realtime_factor_damper"] = damp_spec.settings.duration / statistics.median(t_damp)
+        details["damper_seconds"] = t_damp
+
+        say("step convergence of the end-stop record (dt 0.1, 0.05, 0.025 s)")
+        conv = step_convergence(size["duration"], hydrodynamics=hydro_kw)
+        if conv is not None:
+            details["step_convergence"] = conv
+            fig["endstop_damage_step_change"] = conv["damage_change"][0]
+
     say("plain-Python reference integrator on the same record")
     ref_spec = spec.with_settings(duration=size["reference_duration"])
     t_ref, ds_ref = _timed(lambda: reference_record(ref_spec, hydro))
@@ -672,7 +755,11 @@ def _miss_reason(key: str, result: dict) -> str:
           f"outside {target[0]}-{target[1]}")
     share = m.get("other_cpu_share")
     busy = f"; other processes used {share * 100:.0f} % of the machine during the run" if share else ""
-    if key in ("sim_realtime_factor", "sim_realtime_factor_endstops", "reference_ratio"):
+    if key == "endstop_damage_step_change":
+        conv = d.get("step_convergence", {})
+        why = ("damage " + " / ".join(f"{x:.4g}" for x in conv.get("damage", [])) + " at dt "
+               + " / ".join(f"{x:g}" for x in conv.get("dt", [])) + " s: the count misses snatch peaks")
+    elif key in ("sim_realtime_factor", "sim_realtime_factor_endstops", "sim_realtime_factor_damper", "reference_ratio"):
         why = (f"the compiled RK4 loop is {d['integrate_share'] * 100:.0f} % of a record"
                if d.get("integrate_share") else "see the profile in the details")
     elif key == "batch_records_per_second":
@@ -742,6 +829,21 @@ def render_report(result: dict) -> str:
          f"{d['endstop_summary']['end_stop_engaged_fraction'] * 100:.1f} % of the time; best "
          f"{min(d['endstop_seconds']) * 1e3:.1f} ms, median {statistics.median(d['endstop_seconds']) * 1e3:.1f} ms."
          if "endstop_summary" in d else f"- end-stop record: {d.get('sim_realtime_factor_endstops_note')}."),
+        (f"- damper end-stop record: the same with `end_stop_law = \"damper\"` (stop crossings, slack onsets and "
+         f"re-tightenings located in the step, contact state held between them), "
+         f"{d['damper_summary']['end_stop_hits_upper']} upper and {d['damper_summary']['end_stop_hits_lower']} lower "
+         f"stop contacts, {d['damper_summary']['slack_events']} slack events, peak tension "
+         f"{d['damper_summary']['max_tension_N'] / 1e6:.2f} MN, energy balance {d['damper_energy_balance']:.4f}; best "
+         f"{min(d['damper_seconds']) * 1e3:.1f} ms, median {statistics.median(d['damper_seconds']) * 1e3:.1f} ms."
+         if "damper_summary" in d else "- damper end-stop record: not measured."),
+        (f"- step convergence of the end-stop record ({d['step_convergence']['component']} damage per record and "
+         f"peak tension, counted on the samples merged with every sub-step's turning points) at dt "
+         + " / ".join(f"{x:g}" for x in d["step_convergence"]["dt"]) + " s: damage "
+         + " / ".join(f"{x:.4g}" for x in d["step_convergence"]["damage"]) + ", peak "
+         + " / ".join(f"{x / 1e6:.3f}" for x in d["step_convergence"]["max_tension_N"]) + " MN (changes against the "
+         f"finest: damage {d['step_convergence']['damage_change'][0] * 100:.2f} %, peak "
+         f"{d['step_convergence']['peak_change'][0] * 100:.2f} % at dt {d['step_convergence']['dt'][0]:g} s)."
+         if "step_convergence" in d else "- step convergence: not measured."),
         "- `reference_ratio`: the reference integrator is the compiled RK4 loop's own source run by the "
         "interpreter (same state-space model, plain loops on NumPy arrays, "
         f"`moorfat.benchmark.uncompiled_integrator`), {d['reference_record_s']:.0f} s record, "

@@ -1,6 +1,10 @@
 """Fatigue of mooring tension histories: counting, Miner damage, annual weighting, life, DEL,
 spectral fatigue and the reference study's load bands.
 
+The counting layer (turning points, rainflow, histograms, and the tension history of a
+simulated record that every count and extreme is taken from) lives in
+:mod:`moorfat.counting` and is re-exported here.
+
 Plain functions on plain data (numpy arrays, pandas, xarray), each usable alone. A
 ``curve`` argument can be:
 
@@ -48,6 +52,17 @@ import pandas as pd
 import xarray as xr
 
 from .constants import SECONDS_PER_YEAR
+from .counting import (  # noqa: F401  (re-exported: the counting layer lives in moorfat.counting)
+    COUNTERS,
+    History,
+    count_cycles,
+    range_histogram,
+    range_mean_matrix,
+    rainflow_cycles,
+    record_window,
+    tension_history,
+    turning_points,
+)
 from .curves import Component, SNCurve, load_curve, make_component
 from .errors import InputError
 
@@ -80,6 +95,7 @@ __all__ = [
     "assess_components",
     "assess_run",
     "record_window",
+    "tension_history",
     "result_fields",
     "components_from_config",
     "SIGNALS",
@@ -91,184 +107,6 @@ CurveLike = Component | SNCurve | str | Path | Callable
 
 #: Tension signals of a simulated record that components can be assessed on.
 SIGNALS = ("tension_fairlead", "tension_pto")
-
-
-# ----------------------------------------------------------------------------- counting
-def turning_points(signal) -> np.ndarray:
-    """Peaks and valleys of a history (first and last samples included).
-
-    Repeated values (plateaus) are collapsed; the input is not modified.
-
-    Parameters
-    ----------
-    signal : array_like
-        History, shape (n_time,) [any unit, e.g. N].
-
-    Returns
-    -------
-    numpy.ndarray
-        Turning-point values, shape (n_turning,), alternating peak / valley.
-    """
-    x = np.asarray(signal, dtype=float).ravel()
-    if x.size < 2:
-        return x.copy()
-    if not np.all(np.isfinite(x)):
-        raise InputError("the signal holds NaN or infinite values", key="signal")
-    keep = np.concatenate(([True], np.diff(x) != 0.0))
-    x = x[keep]
-    if x.size < 3:
-        return x.copy()
-    d = np.diff(x)
-    turn = np.concatenate(([True], d[1:] * d[:-1] < 0.0, [True]))
-    return x[turn]
-
-
-def rainflow_cycles(signal) -> pd.DataFrame:
-    """Rainflow cycles of a history (ASTM E1049-85 5.4.4, ``rainflow`` package) [1]_.
-
-    Parameters
-    ----------
-    signal : array_like
-        History, shape (n_time,) [e.g. N]; counted on its turning points.
-
-    Returns
-    -------
-    pandas.DataFrame
-        One row per counted (half) cycle, columns ``range`` (peak-to-trough *range*, unit
-        of the signal), ``mean`` (cycle mean, unit of the signal) and ``count`` (1.0 for a
-        full cycle, 0.5 for a half cycle).
-    """
-    import rainflow
-
-    tp = turning_points(signal)
-    rows = [(r, m, c) for r, m, c, _, _ in rainflow.extract_cycles(tp)]
-    return pd.DataFrame(rows, columns=["range", "mean", "count"], dtype=float)
-
-
-#: Cycle counters by name.
-COUNTERS: dict[str, Callable] = {"rainflow": rainflow_cycles}
-
-
-def count_cycles(signal, *, counter: str | Callable = "rainflow") -> pd.DataFrame:
-    """Count cycles with a named or user counter.
-
-    Parameters
-    ----------
-    signal : array_like
-        History, shape (n_time,).
-    counter : str or callable
-        ``"rainflow"`` or ``f(signal) -> DataFrame(range, mean, count)``.
-
-    Returns
-    -------
-    pandas.DataFrame
-        Columns ``range``, ``mean``, ``count`` (see :func:`rainflow_cycles`).
-    """
-    if callable(counter):
-        out = counter(np.array(signal, dtype=float, copy=True))
-    elif counter in COUNTERS:
-        out = COUNTERS[counter](signal)
-    else:
-        raise InputError(f"unknown counter; allowed: {sorted(COUNTERS)} or a callable", key="counter", value=counter)
-    out = pd.DataFrame(out)
-    missing = {"range", "count"} - set(out.columns)
-    if missing:
-        raise InputError(f"counter output lacks columns {sorted(missing)}", key="counter")
-    if "mean" not in out:
-        out = out.assign(mean=np.nan)
-    return out[["range", "mean", "count"]]
-
-
-def _edges(values: np.ndarray, *, bin_width=None, n_bins=None, edges=None) -> np.ndarray:
-    given = sum(v is not None for v in (bin_width, n_bins, edges))
-    if given != 1:
-        raise InputError("give exactly one of bin_width, n_bins, edges", key="bins")
-    if edges is not None:
-        e = np.asarray(edges, dtype=float)
-        if e.ndim != 1 or e.size < 2 or np.any(np.diff(e) <= 0):
-            raise InputError("edges must increase strictly", key="edges", value=e.tolist())
-        return e
-    top = float(values.max()) if values.size else 1.0
-    if n_bins is not None:
-        if int(n_bins) < 1:
-            raise InputError("must be >= 1", key="n_bins", value=n_bins)
-        return np.linspace(0.0, top if top > 0 else 1.0, int(n_bins) + 1)
-    if bin_width <= 0:
-        raise InputError("must be > 0", key="bin_width", value=bin_width)
-    n = max(1, int(math.ceil(top / bin_width)))
-    if n * bin_width <= top:
-        n += 1
-    return np.arange(n + 1) * float(bin_width)
-
-
-def range_histogram(cycles: pd.DataFrame, *, bin_width: float | None = None, n_bins: int | None = None,
-                    edges=None, representative: str = "midpoint") -> pd.DataFrame:
-    """Histogram of cycle ranges.
-
-    Parameters
-    ----------
-    cycles : pandas.DataFrame
-        Columns ``range`` and ``count`` (from :func:`count_cycles`).
-    bin_width, n_bins, edges
-        Exactly one: bin width [unit of range], number of bins from 0 to the largest
-        range, or explicit increasing edges, shape (n_bins + 1,).
-    representative : {"midpoint", "upper"}
-        Value standing for each bin in later damage sums: midpoint (default) or upper
-        edge (conservative). Cycles on an edge fall in the upper bin; the last edge is
-        included in the last bin.
-
-    Returns
-    -------
-    pandas.DataFrame
-        One row per bin: ``lower``, ``upper``, ``representative`` [unit of range],
-        ``count`` [cycles, half cycles as 0.5].
-    """
-    r = cycles["range"].to_numpy(dtype=float)
-    c = cycles["count"].to_numpy(dtype=float)
-    e = _edges(r, bin_width=bin_width, n_bins=n_bins, edges=edges)
-    counts, _ = np.histogram(r, bins=e, weights=c)
-    if representative == "midpoint":
-        rep = 0.5 * (e[:-1] + e[1:])
-    elif representative == "upper":
-        rep = e[1:].copy()
-    else:
-        raise InputError("allowed: 'midpoint', 'upper'", key="representative", value=representative)
-    outside = c[(r < e[0]) | (r > e[-1])].sum()
-    if outside:
-        logger.warning("%g cycles fall outside the histogram edges and are dropped", outside)
-    return pd.DataFrame({"lower": e[:-1], "upper": e[1:], "representative": rep, "count": counts})
-
-
-def range_mean_matrix(cycles: pd.DataFrame, *, range_edges, mean_edges) -> xr.DataArray:
-    """Range-mean ("Markov") matrix of counted cycles.
-
-    Parameters
-    ----------
-    cycles : pandas.DataFrame
-        Columns ``range``, ``mean``, ``count``.
-    range_edges : array_like
-        Increasing range-bin edges, shape (n_range + 1,) [unit of the signal].
-    mean_edges : array_like
-        Increasing mean-bin edges, shape (n_mean + 1,) [unit of the signal].
-
-    Returns
-    -------
-    xarray.DataArray
-        Cycle counts, dims (``range``, ``mean``), coordinates the bin midpoints, with
-        ``range_lower`` / ``range_upper`` / ``mean_lower`` / ``mean_upper`` coordinates.
-    """
-    re_ = _edges(np.empty(0), edges=range_edges)
-    me = _edges(np.empty(0), edges=mean_edges)
-    h, _, _ = np.histogram2d(cycles["range"].to_numpy(float), cycles["mean"].to_numpy(float), bins=[re_, me],
-                             weights=cycles["count"].to_numpy(float))
-    return xr.DataArray(
-        h, dims=("range", "mean"),
-        coords={"range": 0.5 * (re_[:-1] + re_[1:]), "mean": 0.5 * (me[:-1] + me[1:]),
-                "range_lower": ("range", re_[:-1]), "range_upper": ("range", re_[1:]),
-                "mean_lower": ("mean", me[:-1]), "mean_upper": ("mean", me[1:])},
-        attrs={"long_name": "cycle count", "units": "cycles", "bin_value": "midpoint"},
-        name="cycles",
-    )
 
 
 # ----------------------------------------------------------------------------- damage
@@ -872,7 +710,8 @@ def assess_record(tension, *, duration: float, curve: CurveLike, counter: str | 
 
 def assess_components(signals: Mapping[str, Any] | xr.Dataset, components: Sequence[tuple[Component, str]], *,
                       duration: float, counter: str | Callable = "rainflow", n_ref: float | None = None,
-                      m: float | None = None, spectral: bool = False) -> pd.DataFrame:
+                      m: float | None = None, spectral: bool = False,
+                      histories: Mapping[str, Any] | None = None) -> pd.DataFrame:
     """Assess several components at once (e.g. the tether and a chain near the anchor).
 
     Parameters
@@ -880,6 +719,11 @@ def assess_components(signals: Mapping[str, Any] | xr.Dataset, components: Seque
     signals : mapping or xarray.Dataset
         Tension histories by name (``"tension_fairlead"``, ``"tension_pto"``), each
         shape (n_time,) [N], uniformly sampled over ``duration``.
+    histories : mapping, optional
+        The histories to *count* by signal name, shape (n_points,) [N], e.g. the
+        :func:`moorfat.counting.tension_history` of a simulated record (its samples merged
+        with the turning points between them); default: count ``signals`` themselves.
+        The spectral estimates always use the uniformly sampled ``signals``.
     components : sequence of (Component, str)
         Each component with the name of the signal that loads it.
     duration : float
@@ -906,7 +750,8 @@ def assess_components(signals: Mapping[str, Any] | xr.Dataset, components: Seque
             raise InputError(f"no signal {signal!r}; available: {sorted(map(str, signals.keys()))}",
                              key=f"{comp.name}.signal", value=signal)
         x = np.asarray(signals[signal], dtype=float)
-        res = assess_record(x, duration=duration, curve=comp, counter=counter, n_ref=n_ref, m=m)
+        counted = x if histories is None or signal not in histories else np.asarray(histories[signal], dtype=float)
+        res = assess_record(counted, duration=duration, curve=comp, counter=counter, n_ref=n_ref, m=m)
         row = {"component": comp.name, "signal": signal, "curve": comp.curve.name, **res}
         if spectral:
             nb = dk = float("nan")
@@ -941,45 +786,22 @@ def result_fields(row: Mapping[str, Any]) -> dict[str, float | None]:
     return out
 
 
-def record_window(time, *, start: float = 0.0) -> tuple[np.ndarray, float]:
-    """Samples of a record kept for fatigue and the length they represent.
-
-    Parameters
-    ----------
-    time : array_like
-        Sample times, shape (n_time,) [s], strictly increasing.
-    start : float
-        Transient discarded from the first sample [s].
-
-    Returns
-    -------
-    keep : numpy.ndarray of bool
-        Shape (n_time,): samples at ``time >= time[0] + start``.
-    duration : float
-        Length the kept samples stand for, ``n_kept x`` the median step [s] (each
-        sample stands for one step, so records join without gaps or overlaps).
-    """
-    t = np.asarray(time, dtype=float)
-    if start < 0:
-        raise InputError("must be >= 0", key="skip", value=start)
-    keep = t >= t[0] + start if t.size else np.zeros(0, bool)
-    if keep.sum() < 3:
-        raise InputError("record too short after the transient", key="time", value=int(keep.sum()))
-    step = np.diff(t[keep])
-    if np.any(step <= 0):
-        raise InputError("time must increase", key="time")
-    return keep, float(keep.sum() * np.median(step))
-
-
 def assess_run(ds: xr.Dataset, components: Sequence[tuple[Component, str]], *, start: float | None = None,
                n_ref: float | None = None, m: float | None = None, spectral: bool = True) -> pd.DataFrame:
     """Fatigue of a simulated record for several components.
+
+    The cycles are counted on :func:`moorfat.counting.tension_history` (the samples from
+    ``start`` merged with the turning points the integrator found between them, so the
+    snatch peaks count at their height whatever the output step); the record's length
+    is that of its samples (:func:`moorfat.counting.record_window`). The same function
+    gives the same numbers on a record read back from ``timeseries.nc``.
 
     Parameters
     ----------
     ds : xarray.Dataset
         A record of :func:`moorfat.simulation.simulate` (``tension_fairlead``,
-        ``tension_pto`` [N] over ``time`` [s]).
+        ``tension_pto`` [N] over ``time`` [s], and their turning-point series), or any
+        dataset with a ``time`` coordinate and these signals.
     components : sequence of (Component, str)
         Components and the signal each is assessed on (see
         :func:`components_from_config`).
@@ -1005,8 +827,11 @@ def assess_run(ds: xr.Dataset, components: Sequence[tuple[Component, str]], *, s
             start = 0.0
     time = ds["time"].to_numpy().astype(float)
     keep, duration = record_window(time, start=start)
-    signals = {name: ds[name].to_numpy()[keep] for name in SIGNALS if name in ds}
-    df = assess_components(signals, components, duration=duration, n_ref=n_ref, m=m, spectral=spectral)
+    names = dict.fromkeys([*SIGNALS, *(signal for _, signal in components)])
+    signals = {name: ds[name].to_numpy()[keep] for name in names if name in ds}
+    histories = {signal: tension_history(ds, signal, start=start).value for _, signal in components if signal in ds}
+    df = assess_components(signals, components, duration=duration, n_ref=n_ref, m=m, spectral=spectral,
+                           histories=histories)
     df["record_start_s"] = float(time[keep][0])
     df["duration_s"] = duration
     return df

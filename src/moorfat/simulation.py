@@ -44,6 +44,11 @@ LOG = logging.getLogger(__name__)
 
 RADIATION_METHODS = ("state_space", "convolution")
 
+#: Sub-step of the damper end stop while engaged, as ``lambda h`` with ``lambda = (C_stop +
+#: C_pto) / m_eff`` its decay rate: 1 / DAMPER_STOP_RATE (RK4's amplification error at
+#: ``lambda h = 0.5`` is 5e-4 per sub-step).
+DAMPER_STOP_RATE = 4.0
+
 #: Output variables of a record: name -> (units, long name).
 OUTPUT_VARIABLES = {
     "eta": ("m", "free-surface elevation at the floater axis (unramped)"),
@@ -188,10 +193,10 @@ def _contact_parameters(p: np.ndarray, device: Device, settings: SimulationSetti
     # sub-step: RK4 with lambda h <= 0.25 for the stiffest damping and >= 40 steps per contact period
     rates = [settings.dt ** -1]
     if law == 1.0:
-        # the damper law switches a 100 MN-scale force on and off at the stop position: the
-        # switch is taken at sub-step ends, so resolve it 8x finer than stability needs
-        # (energy balance of a regular-wave run 1 % instead of 9 %)
-        rates.append(32.0 * (device.end_stop_damping + device.pto_damping) / m_eff)
+        # the damper law switches a 100 MN-scale force on and off at the stop position; the
+        # integrator locates each crossing and holds the contact state between them, so the
+        # sub-step only has to follow the engaged motion (time constant m / (C_stop + C_pto))
+        rates.append(DAMPER_STOP_RATE * (device.end_stop_damping + device.pto_damping) / m_eff)
     if law == 2.0:
         rates.append(40.0 * math.sqrt(k_c / m_eff) / (2 * math.pi))
         rates.append(4.0 * (c_c + device.pto_damping) / m_eff)
@@ -358,14 +363,16 @@ def simulate(
     out = np.zeros((n_out, integrator.N_OUT))
     stats = np.zeros(integrator.N_STATS)
     events = np.zeros((settings.max_events, integrator.N_EVENT_COLS))
+    tp = np.empty((n_steps // 4 + 64, 2))  # grown by the integrator if a record needs more
     if settings.radiation == "state_space":
-        status = integrator.integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_every, stats,
-                                      lock, events)
+        status, tp, n_tp = integrator.integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_every,
+                                                stats, lock, events, tp)
     else:
         if device.end_stop_law != "none" or device.control != "none":
             raise ValueError("radiation = 'convolution' (the reference) supports neither end stops nor latching")
         kernel = integrator.kernel_on_grid(hydro, 0.5 * dt, n_steps)
-        status = integrator.integrate_convolution(n_steps, dt, fex, y0[:4], p, kernel, vol, out, out_every, stats)
+        status, tp, n_tp = integrator.integrate_convolution(n_steps, dt, fex, y0[:4], p, kernel, vol, out, out_every,
+                                                            stats, tp)
     if status >= 0:
         t_fail = status * dt
         raise SimulationError(
@@ -397,6 +404,7 @@ def simulate(
         "event_peak_tension": ("event", ev[:, 3], {"units": "N", "long_name": "peak tension from the start to 2 s after the end"}),
         "event_rise_time": ("event", ev[:, 4] - ev[:, 1], {"units": "s", "long_name": "time from the event start to its peak tension"}),
     }
+    tp_vars = _turning_point_variables(tp[:n_tp])
     # one constructor call (``time``, named after its dimension, becomes the index coordinate
     # in this position): merging the event variables in afterwards re-aligns the whole
     # dataset (1-3 ms per record, a tenth to a fifth of a 600 s record); same dataset
@@ -406,9 +414,12 @@ def simulate(
                for k, v in data.items()},
             "time": ("time", time, {"units": "s", "long_name": "time"}),
             **ev_vars,
+            **tp_vars,
         }
     )
     summary = _summary_from_stats(stats, device=device, events=ev)
+    summary.update(_extremes({"time": time, "tension_fairlead": data["tension_fairlead"],
+                              **{k: v[1] for k, v in tp_vars.items()}}, start=summary_from * dt))
     summary["ramp_duration_s"] = ramp
     summary["summary_start_s"] = summary_from * dt
     import json
@@ -420,6 +431,40 @@ def simulate(
         "massless power unit and inextensible tether: tension after the PTO equals the fairlead tension"
     )
     return ds
+
+
+def _turning_point_variables(tp: np.ndarray) -> dict:
+    """The integrator's turning points as dataset variables over ``turning_point``.
+
+    ``tp`` has shape (n_tp, 2): time [s] and fairlead tension [N]. The tension after the
+    PTO equals the fairlead tension in this model (massless power unit), so both signals
+    get the same series.
+    """
+    from .counting import TURNING_POINT_DIM, TURNING_POINT_TIME, turning_point_variable
+
+    dim = TURNING_POINT_DIM
+    note = ("turning points (local maxima and minima) of the tension evaluated at every integration step and "
+            "sub-step, whatever the output step, plus the first and last points and the point at the summary "
+            "start; merged with the sampled series they give the history counts and extremes see "
+            "(moorfat.counting.tension_history)")
+    out = {TURNING_POINT_TIME: (dim, tp[:, 0].copy(), {"units": "s", "long_name": "time of the turning point"})}
+    for name in ("tension_fairlead", "tension_pto"):
+        out[turning_point_variable(name)] = (dim, tp[:, 1].copy(), {
+            "units": "N", "long_name": f"{OUTPUT_VARIABLES[name][1]}: {note}", "sampled_series": name})
+    return out
+
+
+def _extremes(record, *, start: float) -> dict:
+    """Maximum and minimum fairlead tension after ``start`` [s] and the time of the maximum,
+    from the record's :func:`moorfat.counting.tension_history` (the one origin of a record's
+    extremes; ``record``: the record's arrays by variable name)."""
+    from .counting import tension_history
+
+    h = tension_history(record, "tension_fairlead", start=start)
+    i_max = int(np.argmax(h.value))
+    i_min = int(np.argmin(h.value))
+    return {"max_tension_N": float(h.value[i_max]), "min_tension_N": float(h.value[i_min]),
+            "time_of_max_tension_s": float(h.time[i_max])}
 
 
 def _summary_from_stats(stats, *, device, events) -> dict:
