@@ -9,7 +9,7 @@ import json
 import numpy as np
 import pytest
 
-from moorfat import cli, config, counting, integrator, simulation
+from moorfat import cli, config, counting, simulation, tracking
 from moorfat.commands.simulate import record_fatigue
 from moorfat.datafiles import examples_folder
 from moorfat.fatigue import assess_run, rainflow_cycles
@@ -77,12 +77,12 @@ def test_history_without_turning_points_is_the_sampled_series_and_ties_keep_thei
 
 
 def test_integrator_tracker_stores_the_turning_points_of_the_evaluated_sequence():
-    """`integrator._tp_track` fed point by point equals the turning points of the sequence
+    """`tracking.track_turning_point` fed point by point equals the turning points of the sequence
     (`counting.turning_points`), forced points added; the buffer grows when full."""
     rng = np.random.default_rng(1)
     x = np.round(rng.normal(size=500).cumsum(), 1)  # plateaus included
     buf, n, state = np.empty((4, 2)), 0, np.zeros(4)
-    track = integrator._tp_track.py_func
+    track = tracking.track_turning_point.py_func
     for i, v in enumerate(x):
         buf, n = track(buf, n, state, float(i), float(v), i == len(x) - 1)
     assert buf.shape[0] >= n > 4
@@ -107,9 +107,9 @@ def _cubic_root(coeffs, level, lo, hi):
     (0.0, 2.0, 2.0, 2.0, 0.0, 1.0, -1.0),                                 # starts on the level: no new crossing
 ])
 def test_crossing_of_the_hermite_cubic(q0, qd0, q1, qd1, level, sign, expected):
-    """`integrator._crossing`: first crossing of the cubic Hermite interpolant of the stroke
+    """`tracking.first_crossing`: first crossing of the cubic Hermite interpolant of the stroke
     (exact for polynomials up to degree 3; a graze within the step is found)."""
-    u = integrator._crossing.py_func(q0, qd0, q1, qd1, 1.0, level, sign)
+    u = tracking.first_crossing.py_func(q0, qd0, q1, qd1, 1.0, level, sign)
     if expected < 0:
         assert u == -1.0
     else:

@@ -223,9 +223,11 @@ def many_records(base: RecordSpec, n: int, duration: float) -> list[RecordSpec]:
 def uncompiled_integrator() -> dict[str, Any]:
     """Plain-Python twins of the compiled functions of :mod:`moorfat.integrator`.
 
-    Every numba dispatcher of the module (``integrate``, ``_deriv``, ``forces``,
-    ``_record`` ...) is replaced by its Python source (``py_func``) bound to a copy of the
-    module's globals, so that the uncompiled ``integrate`` calls the uncompiled helpers: the
+    Every numba dispatcher in the module's namespace (``integrate`` and the model and event
+    helpers it imports from :mod:`moorfat.dynamics` and :mod:`moorfat.tracking`:
+    ``derivative``, ``forces``, ``track_turning_point`` ...) is replaced by its Python source
+    (``py_func``) bound to a copy of the module's globals, so that the uncompiled
+    ``integrate`` calls the uncompiled helpers: the
     same loops, the same physics and the same arithmetic, run by the interpreter on NumPy
     arrays. It follows any change of the compiled code by construction.
 
@@ -295,7 +297,7 @@ def reference_record(spec: RecordSpec, hydro: Any, *, method: str = "state_space
         ``"state_space"``: the record of :func:`moorfat.batch.run_record` with the compiled
         RK4 loop replaced by its own source run uncompiled (:func:`uncompiled_integrator`:
         same model, plain loops); ``"convolution"``: the radiation memory by direct
-        convolution of the kernel (:func:`moorfat.integrator.integrate_convolution`, the
+        convolution of the kernel (:func:`moorfat.reference_integrator.integrate_convolution`, the
         package's own reference; slightly different radiation model).
 
     Returns
@@ -850,7 +852,7 @@ def render_report(result: dict) -> str:
         f"{d['reference_seconds']:.2f} s wall; its outputs are "
         + ("bit-identical to the compiled loop's." if d.get("reference_bit_identical") else
            f"within {d['reference_max_rel_diff']:.1e} (relative) of the compiled loop's."),
-        "- the package's direct-convolution reference (`moorfat.integrator.integrate_convolution`, "
+        "- the package's direct-convolution reference (`moorfat.reference_integrator.integrate_convolution`, "
         f"NumPy dot products over the kernel history) on a {d['convolution_record_s']:.0f} s record: "
         f"{d['convolution_seconds']:.2f} s wall, {_fmt(d['convolution_ratio'])} x the compiled loop; its "
         f"summary is within {d['convolution_max_rel_diff']:.1e} of the state-space model's.",

@@ -370,8 +370,10 @@ def simulate(
     else:
         if device.end_stop_law != "none" or device.control != "none":
             raise ValueError("radiation = 'convolution' (the reference) supports neither end stops nor latching")
-        kernel = integrator.kernel_on_grid(hydro, 0.5 * dt, n_steps)
-        status, tp, n_tp = integrator.integrate_convolution(n_steps, dt, fex, y0[:4], p, kernel, vol, out, out_every,
+        from .reference_integrator import integrate_convolution, kernel_on_grid
+
+        kernel = kernel_on_grid(hydro, 0.5 * dt, n_steps)
+        status, tp, n_tp = integrate_convolution(n_steps, dt, fex, y0[:4], p, kernel, vol, out, out_every,
                                                             stats, tp)
     if status >= 0:
         t_fail = status * dt
