@@ -24,7 +24,9 @@ COMMANDS = [
     "fatigue",
     "site",
     "site-fatigue",
+    "study",
     "spectrum",
+    "report",
     "bench",
 ]
 
