@@ -242,3 +242,27 @@ def test_damper_stops_with_located_crossings_match_a_fine_reference(monkeypatch)
     # between the window's ends, about 1 % of this 900 s record); the trapezoidal stop
     # dissipation over the coarser engaged sub-step adds 0.25 % (measured)
     assert abs(run["balance"] - 1) < 0.02 and abs(run["balance"] - ref["balance"]) < 0.005
+
+
+def test_record_peaks_for_extremes_see_the_snatch_peaks():
+    """The extremes reducer (`batch.threshold_columns`) takes its peaks from the same
+    history: the record maximum is the summary's; a record without contacts keeps the
+    peaks of its sampled series exactly."""
+    from dataclasses import replace
+
+    from moorfat.batch import RecordSpec, hydro_for_spec, run_record, threshold_columns
+    from moorfat.extremes import record_peaks
+
+    for path, contacts in ((ENDSTOPS, True), (SPHERE, False)):
+        spec = replace(RecordSpec.from_file(path, ["simulation.duration=600.0"]), peak_threshold=1.0e6, extremes=True)
+        ds = run_record(spec, hydro_for_spec(spec))
+        peaks = threshold_columns(ds, spec)["peaks"]
+        s = json.loads(ds.attrs["summary"])
+        keep = ds.time.values >= s["summary_start_s"]
+        sampled = record_peaks(ds.tension_fairlead.values[keep], time=ds.time.values[keep]).to_dict()
+        assert peaks["record_maxima_N"] == [s["max_tension_N"]]
+        if contacts:
+            assert sampled["record_maxima_N"][0] < s["max_tension_N"]
+            assert max(peaks["excess_N"]) > max(sampled["excess_N"])
+        else:
+            assert peaks == sampled

@@ -173,7 +173,10 @@ def threshold_columns(ds: Any, spec: RecordSpec) -> dict[str, Any]:
     """Peaks and threshold statistics of one record's fairlead tension after the transient.
 
     Peaks are the maxima between successive up-crossings of the mean
-    (:func:`moorfat.extremes.record_peaks`).
+    (:func:`moorfat.extremes.record_peaks`), taken on the record's tension history
+    (:func:`moorfat.counting.tension_history`: the samples merged with the turning points
+    of every sub-step, so snatch peaks between samples count at their height); the mean
+    level, the spread, the record length and the low-tension fraction are the samples'.
 
     Returns
     -------
@@ -185,16 +188,20 @@ def threshold_columns(ds: Any, spec: RecordSpec) -> dict[str, Any]:
     """
     import numpy as np
 
+    from .counting import tension_history
     from .extremes import peaks_over_threshold, record_peaks
 
     summary = json.loads(ds.attrs["summary"])
     t = ds["time"].values
-    keep = t >= float(summary.get("summary_start_s", 0.0))
+    start = float(summary.get("summary_start_s", 0.0))
+    keep = t >= start
     tension = np.asarray(ds["tension_fairlead"].values[keep], dtype=float)
     out: dict[str, Any] = {}
     if len(tension) < 3:
         return out
-    sample = record_peaks(tension, time=t[keep])
+    history = tension_history(ds, "tension_fairlead", start=start - float(t[0]))
+    sample = record_peaks(history.value, duration=tension.size * float(np.median(np.diff(t[keep]))),
+                          level=float(np.mean(tension)), std=float(np.std(tension)))
     if spec.peak_threshold is not None:
         out["peaks_over_threshold"] = peaks_over_threshold(sample, pretension=summary["pretension_N"],
                                                            threshold=float(spec.peak_threshold))
