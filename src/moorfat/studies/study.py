@@ -165,7 +165,8 @@ class Study:
 
     # ------------------------------------------------------------------ run
     def run(self, out: str | Path | None = None, *, executor: str | Any = "local", n_workers: int | None = None,
-            scheduler: str | None = None, progress: bool = False, report: bool = False) -> StudyResult:
+            scheduler: str | None = None, progress: bool = False, report: bool = False,
+            evidence: bool | None = None) -> StudyResult:
         """Run the study (resumable with ``out``) and fold its tables.
 
         Parameters
@@ -183,6 +184,9 @@ class Study:
             Progress bar on a terminal.
         report : bool
             Also write ``report.html`` and ``report.pdf`` (needs ``out``).
+        evidence : bool, optional
+            Write the report's evidence (:mod:`moorfat.studies.evidence`: verification,
+            the governing records' ranges, the snatch excerpt); default with ``report``.
 
         Returns
         -------
@@ -194,6 +198,7 @@ class Study:
         from .tradeoffs import add_tradeoffs, pareto_front
 
         t0 = time.perf_counter()
+        evidence = report if evidence is None else evidence
         records, cases, parts = self.expand()
         if isinstance(executor, str):
             ctx = executor_for(executor, n_workers=n_workers, scheduler=scheduler)
@@ -232,6 +237,10 @@ class Study:
                              sites=sites, **loads)
         if out is not None:
             write_study(result, out, self.table)
+            if evidence:
+                from .evidence import write_evidence
+
+                write_evidence(self, result, records, out)
             if report:
                 from ..report import build_report
 
