@@ -34,7 +34,7 @@ from moorfat.batch import RecordSpec, simulate_batch
 from moorfat.constants import SECONDS_PER_YEAR
 from moorfat.datafiles import examples_folder
 from moorfat.fatigue import components_from_config, count_cycles
-from moorfat.output import _atomic_write, write_json
+from moorfat.output import atomic_write, write_json
 from moorfat.site_fatigue import run_site_fatigue, site_cases
 from moorfat.sites import load_scatter_table
 
@@ -73,7 +73,7 @@ def _sha256(path: Path) -> str:
 
 
 def _csv(path: Path, frame: pd.DataFrame) -> None:
-    _atomic_write(path, lambda tmp: frame.to_csv(tmp, index=False))
+    atomic_write(path, lambda tmp: frame.to_csv(tmp, index=False))
 
 
 def _json_safe(obj):
@@ -292,7 +292,7 @@ def build_study(out: str | Path, *, duration: float = 200.0, seeds=(1, 2), n_wor
             t_peak = float(ds["event_start"].values[j] + ds["event_rise_time"].values[j])
             ex = ds[["tension_fairlead", "stroke", "line_state"]].sel(time=slice(t_peak - 20.0, t_peak + 20.0))
             ex.attrs = {"configuration": n, "sea_state": i, "tide": k, "seed": seed}
-            _atomic_write(out / "excerpt.nc", lambda tmp: ex.to_netcdf(tmp, engine="h5netcdf"))
+            atomic_write(out / "excerpt.nc", lambda tmp: ex.to_netcdf(tmp, engine="h5netcdf"))
 
     # ---- the tables
     _csv(out / "cases.csv", cases)

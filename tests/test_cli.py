@@ -132,19 +132,33 @@ def test_integration_failure_is_one_line_naming_time_and_state(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
-def test_demo_runs_to_a_damage_number_consistent_with_the_fatigue_command(tmp_path):
-    """`moorfat demo` chains BEM -> simulation -> rainflow damage; `moorfat fatigue` on its
-    output gives the same damage."""
+@pytest.mark.slow
+def test_demo_runs_the_default_study_to_its_report(tmp_path):
+    """`moorfat demo`: the demo study's tables and report; the governing records' counted
+    ranges (ranges_governing.csv) give, by Miner's sum, the damage the workers journaled."""
+    import pandas as pd
+
+    from moorfat.fatigue import components_from_config, miner_sum
+
     out = tmp_path / "demo"
     assert main(["demo", "--out", str(out)]) == 0
-    demo = json.loads((out / "fatigue.json").read_text())["components"]["tether"]
-    assert demo["damage_per_record"] > 0 and demo["n_cycles"] > 100
-    assert main(["fatigue", str(out), "--curve", "dnv-studless-chain", "--diameter", "0.076", "--grade", "R4",
-                 "--json", str(tmp_path / "f.json")]) == 0
-    cli = json.loads((tmp_path / "f.json").read_text())
-    for key in ("n_cycles", "damage_per_record", "damage_per_year", "del_N", "damage_dirlik"):
-        assert cli[key] == pytest.approx(demo[key], rel=1e-12), key
-    assert (out / "record.png").is_file() and (out / "summary.json").is_file()
+    conf = pd.read_csv(out / "configurations.csv")
+    numeric = conf[~conf["configuration"].astype(str).str.startswith("step")]
+    assert len(numeric) == 12 and numeric["aep_MWh"].gt(0).all()
+    meta = json.loads((out / "study.json").read_text())
+    gov = meta["governing"]
+    cases = pd.read_csv(out / "cases.csv")
+    sel = cases[(cases["configuration"] == gov["configuration"]) & (cases["sea_state"] == gov["sea_state"])
+                & (cases["tide"] == gov["tide"])]
+    ranges = pd.read_csv(out / "ranges_governing.csv")
+    (comp, _), = components_from_config(tomllib.loads((examples_folder() / "demo.toml").read_text())["fatigue"])
+    for _, rec in sel.iterrows():
+        r = ranges[(ranges["component"] == comp.name) & (ranges["seed"] == rec["seed"])]
+        assert miner_sum(r["range_N"], r["count"], curve=comp) == pytest.approx(
+            rec[f"fatigue.{comp.name}.damage_per_record"], rel=1e-9)
+    for name in ("report.html", "report.pdf", "verification.json", "uls.csv", "extremes.csv"):
+        assert (out / name).is_file(), name
+    assert (out / "report.pdf").read_bytes()[:4] == b"%PDF"
 
 
 def test_fatigue_section_assesses_several_components_like_the_fatigue_command(tmp_path):

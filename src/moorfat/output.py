@@ -13,10 +13,35 @@ import tempfile
 from pathlib import Path
 
 
-def _atomic_write(path: Path, write) -> None:
+def _umask() -> int:
+    """The process umask, read without changing it (Linux ``/proc``; else the usual 022)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    except OSError:
+        pass
+    return 0o022
+
+
+def atomic_write(path: str | Path, write) -> None:
+    """Write a file atomically: ``write(tmp)`` fills a temporary file beside ``path``, renamed when done.
+
+    An interrupted or failed write leaves no partial file; the file gets the usual
+    permissions (``0666`` less the umask), not ``mkstemp``'s private ``0600``.
+
+    Parameters
+    ----------
+    path : path
+        Destination (its directory is created).
+    write : callable
+        ``write(tmp_path)`` writes the content to ``tmp_path`` (a str).
+    """
+    path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".part")
     os.close(fd)
+    os.chmod(tmp, 0o666 & ~_umask())
     try:
         write(tmp)
         os.replace(tmp, path)
@@ -29,14 +54,14 @@ def _atomic_write(path: Path, write) -> None:
 def write_json(path: str | Path, data: dict) -> Path:
     """Write ``data`` as indented JSON, atomically; returns the path."""
     path = Path(path)
-    _atomic_write(path, lambda tmp: Path(tmp).write_text(json.dumps(data, indent=2, sort_keys=False) + "\n"))
+    atomic_write(path, lambda tmp: Path(tmp).write_text(json.dumps(data, indent=2, sort_keys=False) + "\n"))
     return path
 
 
 def write_timeseries(path: str | Path, ds) -> Path:
     """Write an xarray Dataset to NetCDF-4 (h5netcdf engine), atomically; returns the path."""
     path = Path(path)
-    _atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"))
+    atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"))
     return path
 
 

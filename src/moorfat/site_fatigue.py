@@ -101,10 +101,10 @@ def run_site_fatigue(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[S
 
 def write_site(result: SiteFatigue, out: str | os.PathLike) -> None:
     """Write ``cases.csv``, ``tides.csv``, ``damage.nc`` and ``site_fatigue.json`` into ``out``, atomically."""
-    from .output import _atomic_write, write_json
+    from .output import atomic_write, write_json
 
     out_dir = Path(out)
-    _atomic_write(out_dir / "cases.csv", lambda tmp: result.cases.to_csv(tmp, index=False))
-    _atomic_write(out_dir / "tides.csv", lambda tmp: result.tides.to_csv(tmp, index=False))
-    _atomic_write(out_dir / "damage.nc", lambda tmp: result.damage.to_netcdf(tmp, engine="h5netcdf"))
+    atomic_write(out_dir / "cases.csv", lambda tmp: result.cases.to_csv(tmp, index=False))
+    atomic_write(out_dir / "tides.csv", lambda tmp: result.tides.to_csv(tmp, index=False))
+    atomic_write(out_dir / "damage.nc", lambda tmp: result.damage.to_netcdf(tmp, engine="h5netcdf"))
     write_json(out_dir / "site_fatigue.json", result.to_dict())

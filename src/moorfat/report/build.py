@@ -250,11 +250,11 @@ def write_pdf(html: str, path: str | Path) -> Path:
     """Print an HTML report to PDF with WeasyPrint (A4, atomic write); returns the path."""
     from weasyprint import HTML
 
-    from ..output import _atomic_write
+    from ..output import atomic_write
 
     path = Path(path)
     document = HTML(string=html, url_fetcher=_offline_fetcher(), base_url=str(path.parent))
-    _atomic_write(path, lambda tmp: document.write_pdf(tmp))
+    atomic_write(path, lambda tmp: document.write_pdf(tmp))
     return path
 
 
@@ -281,14 +281,14 @@ def write_report(directory: str | Path, *, pdf: bool = True, html_name: str = "r
     moorfat.errors.InputError
         If ``directory`` is not a study output directory.
     """
-    from ..output import _atomic_write
+    from ..output import atomic_write
     from .context import build_context
 
     d = Path(directory)
     ctx = build_context(d)
     html = render_html(ctx)
     out = {"html": d / html_name}
-    _atomic_write(out["html"], lambda tmp: Path(tmp).write_text(html, encoding="utf-8"))
+    atomic_write(out["html"], lambda tmp: Path(tmp).write_text(html, encoding="utf-8"))
     if pdf:
         out["pdf"] = write_pdf(html, d / pdf_name)
     logger.info("report of %s: %s", d, ", ".join(str(p) for p in out.values()))

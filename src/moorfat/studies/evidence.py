@@ -52,7 +52,7 @@ def write_evidence(study, result, records, out: str | Path) -> None:
     """
     from ..batch import hydro_for_spec, run_record
     from ..fatigue import count_cycles
-    from ..output import _atomic_write, write_json
+    from ..output import atomic_write, write_json
     from ..verification import verify
 
     out = Path(out)
@@ -72,7 +72,7 @@ def write_evidence(study, result, records, out: str | Path) -> None:
                          for r, c in zip(cyc["range"], cyc["count"])]
     if rows:
         ranges = pd.DataFrame(rows)
-        _atomic_write(out / "ranges_governing.csv", lambda tmp: ranges.to_csv(tmp, index=False))
+        atomic_write(out / "ranges_governing.csv", lambda tmp: ranges.to_csv(tmp, index=False))
     # the excerpt around the largest snatch event of the weighted records
     weighted = frame[(frame["tide_fraction"] > 0) & frame["max_snatch_tension_N"].notna()] \
         if "max_snatch_tension_N" in frame else frame.iloc[:0]
@@ -88,7 +88,7 @@ def write_evidence(study, result, records, out: str | Path) -> None:
             ex.attrs = {"configuration": int(row["configuration"]), "sea_state": int(row["sea_state"]),
                         "tide": int(row["tide"]), "seed": int(row["seed"]), "event_kind": str(ds["event_kind"].values[j]),
                         "event_peak_tension_N": float(ds["event_peak_tension"].values[j])}
-            _atomic_write(out / "excerpt.nc", lambda tmp: ex.to_netcdf(tmp, engine="h5netcdf"))
+            atomic_write(out / "excerpt.nc", lambda tmp: ex.to_netcdf(tmp, engine="h5netcdf"))
             snatch_ss = (float(row["hm0"]), float(row["tp"]))
     # verification of the first configuration's base record
     if snatch_ss is None and gov:

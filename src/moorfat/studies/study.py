@@ -564,13 +564,13 @@ def write_study(result: StudyResult, out: str | Path, table) -> None:
     """Write the study's files into ``out`` (each atomically; the journal is already there)."""
     import shutil
 
-    from ..output import _atomic_write, write_json
+    from ..output import atomic_write, write_json
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
 
     def csv(name: str, frame: pd.DataFrame) -> None:
-        _atomic_write(out / name, lambda tmp: frame.to_csv(tmp, index=False))
+        atomic_write(out / name, lambda tmp: frame.to_csv(tmp, index=False))
 
     csv("cases.csv", result.cases)
     csv("configurations.csv", result.configurations)
@@ -583,7 +583,7 @@ def write_study(result: StudyResult, out: str | Path, table) -> None:
                         ("uls.csv", result.uls)):
         if frame is not None and len(frame):
             csv(name, frame)
-    _atomic_write(out / "study.nc", lambda tmp: result.dataset.to_netcdf(tmp, engine="h5netcdf"))
+    atomic_write(out / "study.nc", lambda tmp: result.dataset.to_netcdf(tmp, engine="h5netcdf"))
     if table.path:
-        _atomic_write(out / "scatter.csv", lambda tmp: shutil.copyfile(table.path, tmp))
+        atomic_write(out / "scatter.csv", lambda tmp: shutil.copyfile(table.path, tmp))
     write_json(out / "study.json", result.meta)
