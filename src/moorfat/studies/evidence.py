@@ -51,7 +51,7 @@ def write_evidence(study, result, records, out: str | Path) -> None:
     out : path
     """
     from ..batch import hydro_for_spec, run_record
-    from ..fatigue import count_cycles
+    from ..counting import count_cycles, tension_history
     from ..output import atomic_write, write_json
     from ..verification import verify
 
@@ -65,9 +65,9 @@ def write_evidence(study, result, records, out: str | Path) -> None:
         for seed, spec in _records_of(records, frame, gov["configuration"], gov["sea_state"], gov["tide"]):
             ds = run_record(spec, hydro_for_spec(spec))
             start = float(json.loads(ds.attrs["summary"])["summary_start_s"])
-            win = ds.sel(time=slice(start, None))
             for comp, signal in spec0.fatigue:
-                cyc = count_cycles(win[signal].values)
+                # the history the workers count: samples and snatch turning points
+                cyc = count_cycles(tension_history(ds, signal, start=start).value)
                 rows += [{"component": comp.name, "seed": seed, "range_N": float(r), "count": float(c)}
                          for r, c in zip(cyc["range"], cyc["count"])]
     if rows:
