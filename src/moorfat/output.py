@@ -13,28 +13,50 @@ import tempfile
 from pathlib import Path
 
 
-def _atomic_write(path: Path, write) -> None:
-    """Write through ``write(tmp)`` to a temporary file beside ``path``, then rename.
+def _umask() -> int:
+    """The process umask, read without changing it (Linux ``/proc``; else the usual 022)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    except OSError:
+        pass
+    return 0o022
+
+
+def atomic_write(path: str | Path, write) -> None:
+    """Write a file atomically: ``write(tmp)`` fills a temporary file beside ``path``, renamed when done.
+
+    An interrupted or failed write leaves no partial file; the file gets the usual
+    permissions (``0666`` less the umask), not ``mkstemp``'s private ``0600``.
+
+    Parameters
+    ----------
+    path : path
+        Destination (its directory is created).
+    write : callable
+        ``write(tmp_path)`` writes the content to ``tmp_path`` (a str).
 
     Raises
     ------
     moorfat.errors.InputError
-        If the file cannot be written (a path under a file, no permission, disk full):
-        names the path; nothing is left behind.
+        If the file cannot be written (rule ``output-path``, the path named).
     """
     from .errors import InputError
 
+    path = Path(path)
     tmp = None
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".part")
         os.close(fd)
+        os.chmod(tmp, 0o666 & ~_umask())
         write(tmp)
         os.replace(tmp, path)
     except BaseException as exc:
         if tmp is not None and os.path.exists(tmp):
             os.unlink(tmp)
-        if isinstance(exc, OSError):
+        if isinstance(exc, OSError):  # a path under a file, no permission, disk full: the user's to fix
             reason = exc.strerror or type(exc).__name__
             raise InputError(f"cannot write this output file ({reason})", key=str(path), rule="output-path") from None
         raise
@@ -62,7 +84,7 @@ def write_json(path: str | Path, data: dict, *, default=None) -> Path:
     """
     path = Path(path)
     text = json.dumps(_strict(data, "$"), indent=2, sort_keys=False, default=default, allow_nan=False) + "\n"
-    _atomic_write(path, lambda tmp: Path(tmp).write_text(text))
+    atomic_write(path, lambda tmp: Path(tmp).write_text(text))
     return path
 
 
@@ -83,14 +105,14 @@ def write_figure(path: str | Path, fig, *, dpi: int = 110) -> Path:
     if fmt not in supported:
         raise InputError(f"unknown image format {fmt!r}; allowed extensions: {', '.join(sorted(supported))}",
                          key=str(path), rule="output-path")
-    _atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt))
+    atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt))
     return path
 
 
 def write_timeseries(path: str | Path, ds) -> Path:
     """Write an xarray Dataset to NetCDF-4 (h5netcdf engine), atomically; returns the path."""
     path = Path(path)
-    _atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"))
+    atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"))
     return path
 
 
