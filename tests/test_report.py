@@ -15,6 +15,7 @@ from html.parser import HTMLParser
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 from study_fixture import build_study, single_configuration
 
@@ -282,8 +283,19 @@ def test_verification_of_the_fixture_passes_and_has_every_family(study_dir):
         assert set(c) == {"name", "what", "reference", "value", "expected", "relative_error", "tolerance", "pass",
                           "units"}
         assert c["relative_error"] == pytest.approx(abs(c["value"] - c["expected"]) / abs(c["expected"]))
+        if c["name"].startswith("spectral."):
+            continue  # a linear estimate; every fixture configuration meets a stop (see below)
         assert c["pass"], c
     assert any(n == "step.max_snatch_tension" for n in names)  # the record hits the stops
+    # Dirlik against rainflow holds for a linear response only: the snatch peaks of the stop
+    # hits (counted since the turning points enter the count) put the rainflow damage above
+    # it; the check reports that instead of hiding it
+    conf = pd.read_csv(study_dir / "configurations.csv")
+    for c in (c for c in v["checks"] if c["name"].startswith("spectral.")):
+        n = int(c["what"].split("configuration ")[1].split(":")[0])
+        hits = float(conf.loc[conf["configuration"].astype(str) == str(n), "end_stop_hits_per_year"].iloc[0])
+        assert c["pass"] or hits > 0, c
+        assert c["value"] <= c["expected"] * 1.02  # the linear estimate does not see the snatch cycles
 
 
 def test_verification_checks_can_fail():

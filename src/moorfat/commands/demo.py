@@ -26,7 +26,7 @@ def run(args: argparse.Namespace) -> int:
 
     path = examples_folder() / "demo.toml"
     ns = argparse.Namespace(study=str(path), out=args.out, set=[], executor="local", workers=args.workers,
-                            scheduler=None, no_report=args.no_report)
+                            scheduler=None, no_report=args.no_report, max_memory=None)
     print(f"moorfat demo: {path.name} (the study's 7.5 m sphere, 2 immersions x 3 dampings x 2 controls over the "
           "6 most frequent Douro sea states, 10-minute records)")
     return study_cmd.run(ns)

@@ -81,13 +81,22 @@ def print_study(result, out) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``moorfat study``; returns the exit status."""
+    from ..batch import default_workers
     from ..studies import Study
+    from ..studies.checks import check_study, estimate_study
+    from ..validation import raise_problems
+    from .simulate import check_outputs, max_memory
 
+    check_outputs(args.out)
     study = Study.from_toml(args.study, args.set)
     n = len(study.spec.configurations)
-    n_records = len(study.expand()[0])
+    records = study.expand()[0]
+    workers = args.workers if args.workers is not None else default_workers()
+    raise_problems(check_study(study, records, max_memory=max_memory(args), workers=workers))
+    est = estimate_study(records)
     print(f"study {study.spec.name}: {n} configuration(s) x {len(study.cells)} sea states over {study.table.site} "
-          f"= {n_records} records -> {args.out} ({args.executor})")
+          f"= {len(records)} records ({est.n_steps:.3g} steps, about {est.seconds / max(workers, 1):.0f} s on "
+          f"{workers} worker(s) before reuse) -> {args.out} ({args.executor})")
     result = study.run(out=args.out, executor=args.executor, n_workers=args.workers, scheduler=args.scheduler,
                        progress=True, report=not args.no_report and _report_available())
     print_study(result, args.out)
@@ -124,4 +133,6 @@ def register(subparsers) -> None:
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="address of a running dask scheduler (tcp://HOST:PORT); with --executor dask")
     p.add_argument("--no-report", action="store_true", help="do not write report.html / report.pdf")
+    p.add_argument("--max-memory", default=None, metavar="SIZE",
+                   help="refuse a study whose workers would need more memory than this (e.g. 2G)")
     p.set_defaults(func=run)

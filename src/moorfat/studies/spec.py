@@ -62,6 +62,10 @@ STUDY_KEYS: dict[str, tuple[Any, str]] = {
 RUN_SECTIONS = ("device", "hydrodynamics", "waves", "simulation", "fatigue")
 OTHER_SECTIONS = ("study", "sweep", "configurations", "uls", "extremes")
 TP_METHODS = ("moments-clipped", "moments", "ratio")
+#: Bounds that keep a study file from asking for more records than any machine holds.
+MAX_SEEDS = 1000
+MAX_CONFIGURATIONS = 100_000
+MAX_RECORDS = 10_000_000
 
 
 def _unknown(key: str, allowed, *, source: str, where: str, value: Any = None) -> InputError:
@@ -227,11 +231,13 @@ def parse_study(data: Mapping[str, Any], *, source: str = "<study>", overrides: 
                 or len(set(seeds)) != len(seeds):
             raise InputError("must be a non-empty list of distinct integers", source=source, key="study.seeds",
                              value=seeds)
+        if len(seeds) > MAX_SEEDS:
+            raise InputError(f"at most {MAX_SEEDS} seeds", source=source, key="study.seeds", value=len(seeds))
         seeds = tuple(int(x) for x in seeds)
     else:
         n = study.get("n_seeds", 1)
-        if n < 1:
-            raise InputError("must be >= 1", source=source, key="study.n_seeds", value=n)
+        if not 1 <= n <= MAX_SEEDS:
+            raise InputError(f"must be between 1 and {MAX_SEEDS}", source=source, key="study.n_seeds", value=n)
         seeds = tuple(range(1, n + 1))
     tide = study.get("tide", "table")
     if isinstance(tide, str):
@@ -270,10 +276,17 @@ def parse_study(data: Mapping[str, Any], *, source: str = "<study>", overrides: 
         from .sweep import expand_sweep
 
         sweep = {}
+        if not isinstance(data["sweep"], dict):
+            raise InputError("must be a table of dotted keys to lists of values", source=source, key="sweep")
+        n_conf = 1
         for key, value in data["sweep"].items():
             _check_dotted(key, SCHEMA, source=source, where="sweep.")
             sweep[key] = _sweep_values(key, value, source=source)
             swept.append(key)
+            n_conf *= len(sweep[key])
+        if n_conf > MAX_CONFIGURATIONS:
+            raise InputError(f"the sweep has {n_conf} configurations, more than {MAX_CONFIGURATIONS}", source=source,
+                             key="sweep", value=n_conf)
         configurations = expand_sweep(sweep)
     elif "configurations" in data:
         items = data["configurations"]

@@ -106,6 +106,13 @@ class Study:
         if not self.cells:
             raise InputError("no sea state above the threshold", source=spec.source, key="study.min_probability",
                              value=spec.min_probability)
+        from .spec import MAX_RECORDS
+
+        n_tides = 1 if spec.tide == "none" else len(self.table.tide or [0]) if spec.tide == "table" else len(spec.tide)
+        n_records = len(spec.configurations) * len(self.cells) * len(spec.seeds) * (n_tides + spec.mean_level_reference)
+        if n_records > MAX_RECORDS:
+            raise InputError(f"the study has about {n_records:.3g} records, more than {MAX_RECORDS:.3g}; reduce the sweep, "
+                             "the seeds or the sea states", source=spec.source, key="study", value=n_records)
         self.records_by_configuration = []
         for conf in spec.configurations:
             cfg = validate(apply_config(spec.base, conf), source=spec.base_source)
