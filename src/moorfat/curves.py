@@ -76,6 +76,12 @@ _VARIABLE = {"stress": "stress", "linear": "stress", "bilinear": "stress", "tens
 # parameters that may be zero or negative (log10 intercepts, mean-load slope >= 0)
 _ANY_SIGN = {"log10_a1", "log10_a2", "log10_K"}
 _NON_NEGATIVE = {"mean_load_slope"}
+#: Ranges of the parameters, far beyond published curves (inverse slopes 3 to 5,
+#: intercepts of 10 to 20 decades); they keep a typo from overflowing the formulas.
+_PARAMETER_RANGES = {"m": (0.1, 100.0), "m1": (0.1, 100.0), "m2": (0.1, 100.0), "M": (0.1, 100.0),
+                     "log10_a1": (-1000.0, 1000.0), "log10_a2": (-1000.0, 1000.0), "log10_K": (-1000.0, 1000.0),
+                     "a_D": (1e-300, 1e300), "K": (1e-300, 1e300), "n_switch": (1.0, 1e30),
+                     "mean_load_slope": (0.0, 1000.0)}
 
 
 @dataclass(frozen=True)
@@ -124,7 +130,8 @@ class SNCurve:
         """Range ``x`` at which a bilinear curve changes slope, or None [MPa or -]."""
         if self.n_switch is None or len(self.slopes) < 2:
             return None
-        return 10.0 ** ((self.log10_intercepts[0] - math.log10(self.n_switch)) / self.slopes[0])
+        with np.errstate(over="ignore"):
+            return float(np.power(10.0, (self.log10_intercepts[0] - math.log10(self.n_switch)) / self.slopes[0]))
 
     def cycles_to_failure(self, x, *, mean_load_ratio=None) -> np.ndarray:
         """Number of cycles to failure at range ``x``.
@@ -285,6 +292,10 @@ def _build_curve(name: str, params: Mapping, *, form: str, component: str | None
             except ValueError:
                 raise InputError("must be a number", source=source, key=f"{key}.{p}", value=params[p]) from None
         values[p] = _check_number(raw, source=source, key=f"{key}.{p}", allow=allow)
+        low, high = _PARAMETER_RANGES.get(p, (None, None))
+        if (low is not None and values[p] < low) or (high is not None and values[p] > high):
+            raise InputError(f"out of range: allowed {low:g} <= {p} <= {high:g}", source=source, key=f"{key}.{p}",
+                             value=values[p], rule="range")
     common = dict(name=name, variable=_VARIABLE[form], component=component, source=cite or source,
                   description=description)
     if form == "stress":
@@ -294,11 +305,13 @@ def _build_curve(name: str, params: Mapping, *, form: str, component: str | None
     if form == "bilinear":
         curve = SNCurve(slopes=(values["m1"], values["m2"]), log10_intercepts=(values["log10_a1"], values["log10_a2"]),
                         n_switch=values["n_switch"], **common)
-        s_sw = curve.switch_range
-        n2 = 10.0 ** (values["log10_a2"] - values["m2"] * math.log10(s_sw))
-        if abs(n2 / values["n_switch"] - 1.0) > CONTINUITY_TOLERANCE:
+        # continuity in log space (no overflow for extreme parameters)
+        log_s = (values["log10_a1"] - math.log10(values["n_switch"])) / values["m1"]
+        diff = values["log10_a2"] - values["m2"] * log_s - math.log10(values["n_switch"])
+        if not (abs(diff) < 1.0 and abs(10.0**diff - 1.0) <= CONTINUITY_TOLERANCE):
+            n2 = f"10^{diff + math.log10(values['n_switch']):.4g}"
             raise InputError(
-                f"the two segments disagree at n_switch (second gives {n2:.4g} cycles); "
+                f"the two segments disagree at n_switch (second gives {n2} cycles); "
                 f"allowed mismatch {CONTINUITY_TOLERANCE:.0%}", source=source, key=f"{key}.log10_a2",
                 value=values["log10_a2"])
         return curve
@@ -397,7 +410,7 @@ def load_curve_file(path: str | Path) -> dict[str, SNCurve]:
     """
     path = Path(path)
     if not path.is_file():
-        raise FileNotFoundError(f"curve file {str(path)!r} not found")
+        raise InputError("curve file not found", source=str(path), rule="file")
     if path.suffix.lower() == ".toml":
         return _read_toml(path)
     if path.suffix.lower() == ".csv":
@@ -516,8 +529,12 @@ def chain_mbs(*, diameter: float, grade: str, grades_file: str | Path | None = N
     key = str(grade).upper()
     if key not in grades:
         raise InputError(f"unknown chain grade; allowed: {sorted(grades)}", key="grade", value=grade)
-    d = diameter * 1000.0
-    return grades[key] * d**2 * (a - b * d) * 1000.0
+    d = float(diameter) * 1000.0
+    mbs = grades[key] * d**2 * (a - b * d) * 1000.0 if math.isfinite(d) and 0 < d < 1e7 else math.nan
+    if not (math.isfinite(mbs) and mbs > 0):
+        raise InputError(f"outside the range of the grade formula (MBS = c d^2 ({a:g} - {b:g} d) is positive only for "
+                         f"d < {a / b:g} mm)", key="diameter", value=diameter, rule="range")
+    return mbs
 
 
 def make_component(*, curve: str | Path | SNCurve, diameter: float, grade: str | None = None,
@@ -565,20 +582,34 @@ def make_component(*, curve: str | Path | SNCurve, diameter: float, grade: str |
         Non-positive diameter, MBS disagreeing with the grade formula by more than
         ``mbs_tolerance``, corroded fraction outside 0..1.
     """
+    if not isinstance(curve, (str, Path, SNCurve)):
+        raise InputError("must be a curve name or file", source=source, key="curve", value=curve, rule="type")
+    for key, text in (("name", name), ("grade", grade), ("kind", kind)):
+        if text is not None and not isinstance(text, str):
+            raise InputError("must be a string", source=source, key=key, value=text, rule="type")
     c = load_curve(curve)
     label = name or c.name
     diameter = _check_number(diameter, source=source, key=f"{label}.diameter")
     if mbs is not None:
         mbs = _check_number(mbs, source=source, key=f"{label}.mbs")
+    if area is not None:
+        area = _check_number(area, source=source, key=f"{label}.area")
+    corroded_fraction = _check_number(corroded_fraction, source=source, key=f"{label}.corroded_fraction",
+                                      allow="non-negative")
     if not 0.0 <= corroded_fraction <= 1.0:
         raise InputError("must be within 0..1", source=source, key=f"{label}.corroded_fraction", value=corroded_fraction)
-    _check_number(corrosion_allowance, source=source, key=f"{label}.corrosion_allowance", allow="non-negative")
+    corrosion_allowance = _check_number(corrosion_allowance, source=source, key=f"{label}.corrosion_allowance",
+                                        allow="non-negative")
     if corroded_fraction * corrosion_allowance >= diameter:
         raise InputError("corroded allowance consumes the whole diameter", source=source,
                          key=f"{label}.corrosion_allowance", value=corrosion_allowance)
     kind = kind or c.component or "structural"
     if grade is not None:
-        formula = chain_mbs(diameter=diameter, grade=grade, grades_file=grades_file)
+        try:
+            formula = chain_mbs(diameter=diameter, grade=grade, grades_file=grades_file)
+        except InputError as exc:
+            raise InputError(exc.reason, source=source, key=f"{label}.{exc.key}", value=exc.value,
+                             rule=exc.rule) from None
         if mbs is None:
             mbs = formula
         elif abs(mbs / formula - 1.0) > mbs_tolerance:

@@ -36,25 +36,76 @@ def atomic_write(path: str | Path, write) -> None:
         Destination (its directory is created).
     write : callable
         ``write(tmp_path)`` writes the content to ``tmp_path`` (a str).
+
+    Raises
+    ------
+    moorfat.errors.InputError
+        If the file cannot be written (rule ``output-path``, the path named).
     """
+    from .errors import InputError
+
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".part")
-    os.close(fd)
-    os.chmod(tmp, 0o666 & ~_umask())
+    tmp = None
     try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".part")
+        os.close(fd)
+        os.chmod(tmp, 0o666 & ~_umask())
         write(tmp)
         os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
+    except BaseException as exc:
+        if tmp is not None and os.path.exists(tmp):
             os.unlink(tmp)
+        if isinstance(exc, OSError):  # a path under a file, no permission, disk full: the user's to fix
+            reason = exc.strerror or type(exc).__name__
+            raise InputError(f"cannot write this output file ({reason})", key=str(path), rule="output-path") from None
         raise
 
 
-def write_json(path: str | Path, data: dict) -> Path:
-    """Write ``data`` as indented JSON, atomically; returns the path."""
+def _strict(value, where: str):
+    """``value`` with infinite floats as ``None`` (valid JSON); a NaN is a bug and raises."""
+    if isinstance(value, float):
+        if value != value:
+            raise ValueError(f"NaN in an output at {where}")
+        return None if value in (float("inf"), float("-inf")) else value
+    if isinstance(value, dict):
+        return {k: _strict(v, f"{where}.{k}") for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_strict(v, f"{where}[{i}]") for i, v in enumerate(value)]
+    return value
+
+
+def write_json(path: str | Path, data: dict, *, default=None) -> Path:
+    """Write ``data`` as indented, strictly valid JSON, atomically; returns the path.
+
+    Infinite values (no rated-power cap, an infinite fatigue life) are written as
+    ``null``; a NaN raises ``ValueError`` (a bug: outputs never hold NaN). ``default`` is
+    passed to :func:`json.dumps` (e.g. ``str`` for non-JSON values).
+    """
     path = Path(path)
-    atomic_write(path, lambda tmp: Path(tmp).write_text(json.dumps(data, indent=2, sort_keys=False) + "\n"))
+    text = json.dumps(_strict(data, "$"), indent=2, sort_keys=False, default=default, allow_nan=False) + "\n"
+    atomic_write(path, lambda tmp: Path(tmp).write_text(text))
+    return path
+
+
+def write_figure(path: str | Path, fig, *, dpi: int = 110) -> Path:
+    """Save a matplotlib figure atomically, the format from the file's extension.
+
+    Raises
+    ------
+    moorfat.errors.InputError
+        For an image format matplotlib cannot write (names the allowed ones) or a path
+        that cannot be written.
+    """
+    from .errors import InputError
+
+    path = Path(path)
+    fmt = path.suffix.lower().lstrip(".") or "png"
+    supported = fig.canvas.get_supported_filetypes()
+    if fmt not in supported:
+        raise InputError(f"unknown image format {fmt!r}; allowed extensions: {', '.join(sorted(supported))}",
+                         key=str(path), rule="output-path")
+    atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt))
     return path
 
 
