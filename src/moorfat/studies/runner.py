@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..errors import InputError
 from ..record import RecordSpec, record_key
 from .store import ResultStore, json_safe
 
@@ -95,7 +96,14 @@ def run_records(records: Sequence[RecordSpec], *, out: str | Path | None = None,
                 row = json_safe({**row, "index": i, "label": records[i].label})
                 results[keys[i]] = row
                 if store is not None:
-                    store.append(keys[i], row)
+                    try:
+                        store.append(keys[i], row)
+                    except OSError as exc:  # disk full, lost mount: stop, keep what is journaled
+                        kept = len(store.read(set(keys)))
+                        raise InputError(
+                            f"cannot write the result store ({exc.strerror or exc}); the {kept} records finished so "
+                            "far are kept: free space and rerun with the same output directory to compute the rest",
+                            source=str(store.path), key="--out") from exc
                 if bar is not None:
                     bar.update(1)
         finally:

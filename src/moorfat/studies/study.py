@@ -235,6 +235,7 @@ class Study:
                                                 configurations["aep_MWh"].to_numpy(dtype=float))
         loads = self._loads(frame, run, configurations, executor, n_workers, scheduler, out, progress)
         configurations = loads.pop("configurations")
+        frame = loads.pop("cases")
         dataset = _dataset(frame, self.spec)
         meta = self._meta(run, sites, configurations, time.perf_counter() - t0)
         meta["uls"] = loads.pop("uls_meta")
@@ -259,7 +260,7 @@ class Study:
         """Extremes per cell, return tension (long term, contour), ULS; columns into ``configurations``."""
         spec = self.spec
         res = {"extremes": None, "return_tension": None, "uls": None, "uls_meta": None,
-               "configurations": configurations}
+               "configurations": configurations, "cases": frame}
         if spec.extremes is None:
             return res
         from .loads import cell_extremes, contour_points, contour_records, contour_tensions, return_tensions, \
@@ -315,7 +316,13 @@ class Study:
             res["uls_meta"] = {"gamma_mean": factors.gamma_mean, "gamma_dyn": factors.gamma_dyn,
                                "consequence_class": factors.consequence_class, "source": factors.source,
                                "factor_set": factors.factor_set, "return_period_years": rp}
-        res.update(extremes=table, return_tension=returns, uls=uls, configurations=conf)
+        # the cell's MPM on every record of the cell (cases.csv, study.nc)
+        cases = frame.copy()
+        if len(table):
+            mpm = table.set_index(["configuration", "sea_state", "tide"])["mpm_N"]
+            idx = pd.MultiIndex.from_frame(cases[["configuration", "sea_state", "tide"]])
+            cases["mpm_N"] = mpm.reindex(idx).to_numpy()
+        res.update(extremes=table, return_tension=returns, uls=uls, configurations=conf, cases=cases)
         return res
 
     # ------------------------------------------------------------------ tables
@@ -485,6 +492,11 @@ def _cases_table(cases: pd.DataFrame, run, sites, spec: StudySpec) -> pd.DataFra
                                                                                 ".del_N"))]
     frame = pd.concat([cases.reset_index(drop=True), rows[keep + fat].reset_index(drop=True)], axis=1)
     frame["key"] = run.keys
+    from .. import __version__
+    from ..record import MODEL_VERSION
+
+    frame["moorfat_version"] = __version__
+    frame["model_version"] = MODEL_VERSION
     frame["error"] = rows["error"] if "error" in rows else None
     return frame
 
@@ -508,7 +520,7 @@ def _damage_by_sea_state(sites) -> pd.DataFrame:
 def _dataset(frame: pd.DataFrame, spec: StudySpec):
     """Per-record numbers over (configuration, sea_state, tide, seed)."""
     numeric = [c for c in frame.columns if c not in ("configuration", "sea_state", "tide", "seed", "label", "key",
-                                                     "error", *spec.swept_keys)
+                                                     "error", "model_version", *spec.swept_keys)
                and pd.api.types.is_numeric_dtype(frame[c])]
     ds = frame.set_index(["configuration", "sea_state", "tide", "seed"])[numeric].to_xarray()
     for key in spec.swept_keys:
