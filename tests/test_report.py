@@ -334,3 +334,109 @@ def test_the_runner_s_column_names_of_tides_and_optimal_damping_are_read_too(stu
     assert [c["key"] for c in od["table"]["columns"]][3:] == [f"3|step1|{t}" for t in sorted(opt["tide"].unique())]
     assert od["maps"][0]["configuration"] == "3" and od["maps"][0]["tide"] == 2  # the reference tide case
     assert "config. 3, step1" in render_html(ctx)
+
+
+# ====================================================================== looked at
+def _need(tool: str) -> str:
+    import os
+    import shutil
+
+    path = shutil.which(tool)
+    if path is None:
+        if os.environ.get("MOORFAT_REQUIRE_VIEWERS"):  # .ci/run installs them: fail loudly there
+            pytest.fail(f"{tool} is not installed (.ci/run installs chromium and poppler-utils)")
+        pytest.skip(f"{tool} not installed")
+    return path
+
+
+def _not_blank(png_path) -> None:
+    from PIL import Image
+
+    im = np.asarray(Image.open(png_path).convert("L"), dtype=float)
+    assert im.size > 10_000 and im.std() > 3.0, f"{png_path} looks blank (std {im.std():.2f})"
+    body = im[int(0.08 * im.shape[0]):int(0.92 * im.shape[0])]  # without the running head and page number
+    assert (body < 200).mean() > 0.001, f"{png_path}: nothing between the running head and the page number"
+
+
+def _hosts(requests) -> set[str]:
+    """Hosts of the proxy requests seen (``GET http://host/...`` or ``CONNECT host:443``)."""
+    out = set()
+    for r in requests:
+        parts = r.decode("latin-1").split()
+        if len(parts) >= 2:
+            target = parts[1]
+            out.add(target.split("//", 1)[-1].split("/", 1)[0].split(":", 1)[0])
+    return out
+
+
+def _browse(chromium: str, url: str, shot, profile) -> set[str]:
+    """Screenshot ``url`` in headless Chromium with every request sent to a proxy of ours;
+    returns the hosts asked for."""
+    import socket
+    import subprocess
+    import threading
+
+    proxy = socket.socket()
+    proxy.bind(("127.0.0.1", 0))
+    proxy.listen(16)
+    proxy.settimeout(0.2)
+    seen, stop = [], threading.Event()
+
+    def accept():
+        while not stop.is_set():
+            try:
+                conn, _ = proxy.accept()
+                seen.append(conn.recv(200))
+                conn.close()
+            except OSError:
+                pass
+
+    t = threading.Thread(target=accept, daemon=True)
+    t.start()
+    cmd = [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+           "--disable-background-networking", "--disable-component-update", "--disable-sync",
+           "--disable-features=NetworkTimeServiceQuerying,OptimizationHints,Translate,MediaRouter",
+           "--no-pings", "--disable-domain-reliability", "--disable-client-side-phishing-detection",
+           f"--user-data-dir={profile}", f"--proxy-server=127.0.0.1:{proxy.getsockname()[1]}",
+           "--proxy-bypass-list=<-loopback>", "--window-size=1240,1754", f"--screenshot={shot}", url]
+    subprocess.run(cmd, capture_output=True, timeout=120, check=False)
+    stop.set()
+    t.join(2)
+    proxy.close()
+    return _hosts(seen)
+
+
+def test_report_in_a_headless_browser_loads_nothing_and_is_not_blank(study_dir, tmp_path):
+    """Chromium screenshots report.html with every request routed to a proxy of ours: the
+    page renders (not blank) and asks for no host beyond those Chromium itself asks for on
+    an empty page (its own services), so the report fetches nothing."""
+    chromium = _need("chromium")
+    paths = build_report(study_dir, pdf=False)
+    empty = tmp_path / "empty.html"
+    empty.write_text("<!doctype html><title>empty</title><p>empty</p>")
+    own = _browse(chromium, empty.resolve().as_uri(), tmp_path / "empty.png", tmp_path / "p0")
+    shot = tmp_path / "report.png"
+    asked = _browse(chromium, Path(paths["html"]).resolve().as_uri(), shot, tmp_path / "p1")
+    assert shot.is_file(), "chromium wrote no screenshot"
+    _not_blank(shot)
+    chromium_own = own | {"accounts.google.com", "clients2.google.com", "www.google.com", "update.googleapis.com",
+                          "safebrowsingohttpgateway.googleapis.com"}
+    assert not (asked - chromium_own), asked - chromium_own
+    # the check can fail: the same report with one remote image asks for its host
+    leaky = tmp_path / "leaky.html"
+    leaky.write_text(Path(paths["html"]).read_text().replace(
+        "</body>", '<img src="https://example.org/pixel.png" alt=""></body>', 1))
+    assert "example.org" in _browse(chromium, leaky.resolve().as_uri(), tmp_path / "leaky.png", tmp_path / "p2")
+
+
+def test_pdf_pages_rendered_by_poppler_are_not_blank(study_dir, tmp_path):
+    import subprocess
+
+    pdftoppm = _need("pdftoppm")
+    paths = build_report(study_dir)
+    subprocess.run([pdftoppm, "-r", "60", "-png", str(paths["pdf"]), str(tmp_path / "page")], check=True,
+                   timeout=300)
+    pages = sorted(tmp_path.glob("page*.png"))
+    assert len(pages) >= 6
+    for p in pages:
+        _not_blank(p)

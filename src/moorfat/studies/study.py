@@ -400,8 +400,8 @@ class Study:
             "name": spec.name, "description": spec.description,
             "created": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
             "moorfat_version": __version__, "model_version": MODEL_VERSION, "commit": _commit(),
-            "study_file": spec.source, "input_hashes": files,
-            "site": {"name": self.table.site, "source": self.table.source, "table": self.table.path or spec.site,
+            "study_file": _shown_path(spec.source), "input_hashes": files,
+            "site": {"name": self.table.site, "source": self.table.source, "table": spec.site if "/" not in spec.site else _shown_path(self.table.path or spec.site),
                      "period_type": self.table.period_type,
                      "covered_probability": float(sum(c.probability for c in self.cells)),
                      "n_cells_total": int(self.table.n_non_empty), "n_cells_simulated": len(self.cells),
@@ -562,6 +562,19 @@ def _plain(value: Any) -> Any:
     if isinstance(value, float) and not math.isfinite(value):
         return None
     return value
+
+
+def _shown_path(path: str) -> str:
+    """A bundled example by its name ("demo.toml (bundled)"), any other file as given."""
+    from ..datafiles import examples_folder
+
+    p = Path(path)
+    try:
+        if p.resolve().parent == examples_folder().resolve():
+            return f"{p.name} (bundled example)"
+    except OSError:
+        pass
+    return str(path)
 
 
 def _sha256(path: str | Path) -> str:
