@@ -104,6 +104,29 @@ def _fit(samples: list, opts: dict):
                                n_bootstrap=int(opts["n_bootstrap"]), **kw)
 
 
+def _fit_job(job):
+    samples, opts = job
+    try:
+        return _fit(samples, opts), None
+    except (InputError, ValueError, FloatingPointError) as exc:
+        return None, str(exc)
+
+
+def _fit_all(jobs: list) -> list:
+    """The cells' fits, on all cores when there are many (each is independent)."""
+    from ..batch import default_workers
+
+    n = default_workers()
+    if len(jobs) < 200 or n < 2:
+        return [_fit_job(j) for j in jobs]
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    ctx = multiprocessing.get_context("fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn")
+    with ProcessPoolExecutor(n, mp_context=ctx) as pool:
+        return list(pool.map(_fit_job, jobs, chunksize=max(1, len(jobs) // (8 * n))))
+
+
 def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple = ("configuration", "sea_state",
                                                                                    "tide")) -> tuple[pd.DataFrame, dict]:
     """Short-term extremes of every cell from the records' peaks.
@@ -128,16 +151,14 @@ def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple =
     """
     out, fits = [], {}
     idx = frame.groupby(list(group), sort=True).indices
-    for key, where in idx.items():
-        samples = [rows[i]["peaks"] for i in where if rows[i].get("peaks")]
-        if not samples:
+    jobs = [(key, where, [rows[i]["peaks"] for i in where if rows[i].get("peaks")]) for key, where in idx.items()]
+    jobs = [j for j in jobs if j[2]]
+    results = _fit_all([(samples, opts) for _, _, samples in jobs])
+    for (key, where, _), (ext, error) in zip(jobs, results):
+        if ext is None:
+            logger.warning("extremes of cell %s not fitted: %s", key, error)
             continue
         first = frame.iloc[where[0]]
-        try:
-            ext = _fit(samples, opts)
-        except (InputError, ValueError, FloatingPointError) as exc:
-            logger.warning("extremes of cell %s not fitted: %s", key, exc)
-            continue
         fits[key] = ext
         row = dict(zip(group, key))
         row.update({"hm0": float(first["hm0"]), "tp": float(first["tp"]),
