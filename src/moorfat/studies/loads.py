@@ -105,11 +105,19 @@ def _fit(samples: list, opts: dict):
 
 
 def _fit_job(job):
+    import warnings
+
     samples, opts = job
     try:
-        return _fit(samples, opts), None
-    except (InputError, ValueError, FloatingPointError) as exc:
-        return None, str(exc)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # overflow of a runaway fit: judged below
+            ext = _fit(samples, opts)
+    except (InputError, ValueError, ArithmeticError) as exc:  # a cell whose peaks no Weibull fits
+        return None, f"{type(exc).__name__}: {exc}"
+    if not (math.isfinite(ext.mpm) and math.isfinite(ext.q90)):
+        return None, (f"the fitted Weibull (shape {ext.weibull.shape:.3g}) extrapolates to an unbounded storm "
+                      "maximum (a snatch mixture: fit the upper tail, extremes.tail_quantile)")
+    return ext, None
 
 
 def _fit_all(jobs: list) -> list:
@@ -155,10 +163,17 @@ def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple =
     jobs = [j for j in jobs if j[2]]
     results = _fit_all([(samples, opts) for _, _, samples in jobs])
     for (key, where, _), (ext, error) in zip(jobs, results):
-        if ext is None:
-            logger.warning("extremes of cell %s not fitted: %s", key, error)
-            continue
         first = frame.iloc[where[0]]
+        if ext is None:  # listed with the reason, never dropped silently
+            logger.warning("extremes of cell %s not fitted: %s", key, error)
+            row = dict(zip(group, key))
+            row.update({"hm0": float(first["hm0"]), "tp": float(first["tp"]),
+                        "probability": float(first.get("probability", np.nan)),
+                        "tide_fraction": float(first.get("tide_fraction", np.nan)), "mpm_N": np.nan,
+                        "warnings": f"not fitted: {error}"})
+            row["exposure_s"] = row["probability"] * row["tide_fraction"] * SECONDS_PER_YEAR
+            out.append(row)
+            continue
         fits[key] = ext
         row = dict(zip(group, key))
         row.update({"hm0": float(first["hm0"]), "tp": float(first["tp"]),
@@ -183,7 +198,7 @@ def return_tensions(table: pd.DataFrame, fits: dict, opts: dict) -> pd.DataFrame
 
     out = []
     for c, g in table.groupby("configuration"):
-        g = g[g["exposure_s"] > 0]
+        g = g[(g["exposure_s"] > 0) & g["mpm_N"].notna()]  # cells that could not be fitted are left out
         if g.empty:
             continue
         storms = [fits[(c, int(r["sea_state"]), int(r["tide"]))].storm for _, r in g.iterrows()]
@@ -267,12 +282,14 @@ def contour_tensions(cases: pd.DataFrame, rows: list, opts: dict, contour) -> pd
     out = []
     for c, g in table.groupby("configuration"):
         per_point = []
-        for pnt, gp in g.groupby("point", sort=True):
+        for pnt, gp in g[g["mpm_N"].notna()].groupby("point", sort=True):
             best = gp.loc[gp["mpm_N"].idxmax()]
             per_point.append(fits[(c, int(pnt), int(best["tide"]))])
+        if not per_point:
+            continue
         res = contour_return_tension(per_point, contour=contour)
         j = int(res["governing_point"])
-        row = g.drop_duplicates("point").sort_values("point").iloc[j]
+        row = g[g["mpm_N"].notna()].drop_duplicates("point").sort_values("point").iloc[j]
         out.append({"configuration": c, "return_period_years": float(opts["design_return_period"]),
                     "method": "contour", "tension_N": float(res["tension_N"]),
                     "point": int(row["point"]), "hs": float(row["hm0"]), "tp": float(row["tp"])})
@@ -292,12 +309,15 @@ def uls_table(configurations: pd.DataFrame, extremes: pd.DataFrame, returns: pd.
     out = []
     rp = float(opts["design_return_period"])
     for c in sorted(extremes["configuration"].unique()):
-        cells = extremes[(extremes["configuration"] == c) & (extremes["exposure_s"] > 0)]
+        cells = extremes[(extremes["configuration"] == c) & (extremes["exposure_s"] > 0) & extremes["mpm_N"].notna()]
         if cells.empty:
             continue
         gov = cells.loc[cells["mpm_N"].idxmax()]
         lt = returns[(returns["configuration"] == c) & (np.isclose(returns["return_period_years"], rp))]
         t_c = float(lt["tension_N"].iloc[0]) if len(lt) else float(gov["mpm_N"])
+        if not math.isfinite(t_c):
+            logger.warning("configuration %s: no finite %g-year tension; ULS not assessed", c, rp)
+            continue
         names, strength = [], []
         for comp, _signal in components:
             if comp.mbs is None:
