@@ -343,6 +343,33 @@ def _hydro_job(spec: RecordSpec) -> HydroModel:
     return hydro_for_spec(spec)
 
 
+def distinct_geometries(specs: Sequence[RecordSpec]) -> tuple[list[str], dict[str, RecordSpec], dict[str, str]]:
+    """Hydro key of every spec, the first spec of each distinct geometry, and invalid devices.
+
+    Returns
+    -------
+    keys : list of str
+        :meth:`RecordSpec.hydro_key` per spec (a placeholder for an invalid device).
+    first : dict
+        Key -> the first spec with it.
+    errors : dict
+        Placeholder key -> error text.
+    """
+    keys: list[str] = []
+    first: dict[str, RecordSpec] = {}
+    errors: dict[str, str] = {}
+    for spec in specs:
+        try:
+            key = spec.hydro_key()
+        except Exception as exc:  # noqa: BLE001 - reported in the rows of that record
+            key = f"<invalid device {id(spec)}>"
+            errors[key] = f"{type(exc).__name__}: {exc}"
+        keys.append(key)
+        if key not in errors:
+            first.setdefault(key, spec)
+    return keys, first, errors
+
+
 def prepare_hydro(specs: Sequence[RecordSpec], *, n_workers: int = 1, mp_context: str | None = None
                   ) -> tuple[list[str], dict[str, HydroModel], dict[str, str]]:
     """One hydrodynamic model per distinct geometry of ``specs``, the BEM solves spread over workers.
@@ -360,18 +387,7 @@ def prepare_hydro(specs: Sequence[RecordSpec], *, n_workers: int = 1, mp_context
     errors : dict
         Key -> error text for geometries that failed.
     """
-    keys: list[str] = []
-    first: dict[str, RecordSpec] = {}
-    errors: dict[str, str] = {}
-    for spec in specs:
-        try:
-            key = spec.hydro_key()
-        except Exception as exc:  # noqa: BLE001
-            key = f"<invalid device {id(spec)}>"
-            errors[key] = f"{type(exc).__name__}: {exc}"
-        keys.append(key)
-        if key not in errors:
-            first.setdefault(key, spec)
+    keys, first, errors = distinct_geometries(specs)
     models: dict[str, HydroModel] = {k: _HYDRO_MEMO[k] for k in first if k in _HYDRO_MEMO}
     todo = [k for k in first if k not in models]
     if len(todo) >= 2 and n_workers > 1:

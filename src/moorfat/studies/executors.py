@@ -125,18 +125,9 @@ class DaskExecutor:
         self._client = self._cluster = None
 
     def prepare_hydro(self, specs):
-        keys: list[str] = []
-        first: dict[str, RecordSpec] = {}
-        errors: dict[str, str] = {}
-        for spec in specs:
-            try:
-                key = spec.hydro_key()
-            except Exception as exc:  # noqa: BLE001
-                key = f"<invalid device {id(spec)}>"
-                errors[key] = f"{type(exc).__name__}: {exc}"
-            keys.append(key)
-            if key not in errors:
-                first.setdefault(key, spec)
+        from ..batch import distinct_geometries
+
+        keys, first, errors = distinct_geometries(specs)
         futures = {k: self._client.submit(_dask_hydro, s, pure=False) for k, s in first.items()}
         models = {}
         for k, fut in futures.items():
