@@ -339,10 +339,6 @@ def _run_pool(ctx, n_workers, models, errors, warm_up, keep, limit, tasks, carry
     return broken
 
 
-def _hydro_job(spec: RecordSpec) -> HydroModel:
-    return hydro_for_spec(spec)
-
-
 def distinct_geometries(specs: Sequence[RecordSpec]) -> tuple[list[str], dict[str, RecordSpec], dict[str, str]]:
     """Hydro key of every spec, the first spec of each distinct geometry, and invalid devices.
 
@@ -372,11 +368,14 @@ def distinct_geometries(specs: Sequence[RecordSpec]) -> tuple[list[str], dict[st
 
 def prepare_hydro(specs: Sequence[RecordSpec], *, n_workers: int = 1, mp_context: str | None = None
                   ) -> tuple[list[str], dict[str, HydroModel], dict[str, str]]:
-    """One hydrodynamic model per distinct geometry of ``specs``, the BEM solves spread over workers.
+    """One hydrodynamic model per distinct geometry of ``specs``, in this process.
 
-    Models already memoised in this process are reused; with two or more geometries
-    still to build and ``n_workers > 1`` they are built in a process pool (each solve
-    reads or fills the BEM disk cache), else one after another here.
+    Models already memoised here are reused; the others are solved (or read from the BEM
+    disk cache) one after another. Each capytaine solve already runs on every core (its
+    threads): two geometries take the same 12.9 s solved in one process or in two, and
+    solving them in forked pool workers can deadlock once the parent has started its
+    OpenMP threads, so no process pool is used here (the dask executor solves on its own
+    workers). ``n_workers`` and ``mp_context`` are accepted for the callers' symmetry.
 
     Returns
     -------
@@ -389,24 +388,12 @@ def prepare_hydro(specs: Sequence[RecordSpec], *, n_workers: int = 1, mp_context
     """
     keys, first, errors = distinct_geometries(specs)
     models: dict[str, HydroModel] = {k: _HYDRO_MEMO[k] for k in first if k in _HYDRO_MEMO}
-    todo = [k for k in first if k not in models]
-    if len(todo) >= 2 and n_workers > 1:
-        ctx = multiprocessing.get_context(mp_context or _default_context())
-        with ProcessPoolExecutor(min(n_workers, len(todo)), mp_context=ctx) as pool:
-            futures = {k: pool.submit(_hydro_job, first[k]) for k in todo}
-            for k, fut in futures.items():
-                try:
-                    models[k] = fut.result()
-                    _HYDRO_MEMO[k] = models[k]
-                except Exception as exc:  # noqa: BLE001 - reported in the rows of that geometry
-                    errors[k] = f"{type(exc).__name__}: {exc}"
-    else:
-        for k in todo:
-            try:
-                models[k] = hydro_for_spec(first[k])
-            except Exception as exc:  # noqa: BLE001 - reported in the rows of that geometry
-                errors[k] = f"{type(exc).__name__}: {exc}"
-                LOG.warning("hydrodynamic model failed for %s: %s", first[k].label or first[k].device.name, exc)
+    for k in (k for k in first if k not in models):
+        try:
+            models[k] = hydro_for_spec(first[k])
+        except Exception as exc:  # noqa: BLE001 - reported in the rows of that geometry
+            errors[k] = f"{type(exc).__name__}: {exc}"
+            LOG.warning("hydrodynamic model failed for %s: %s", first[k].label or first[k].device.name, exc)
     return keys, models, errors
 
 

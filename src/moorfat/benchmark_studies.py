@@ -2,7 +2,7 @@
 
 Each campaign runs as ``moorfat study`` in a fresh process with a fresh, empty BEM cache
 and output directory, so the figure is what a user meets on a new machine: BEM solves
-(spread over the workers), every record with its fatigue reduced in the workers, the
+(each on every core, capytaine's threads), every record with its fatigue reduced in the workers, the
 fold into the study's tables. The BEM and simulation shares come from the study's own
 ``study.json`` (``bem_seconds``).
 """

@@ -1,7 +1,7 @@
 """Executors: where the records run, behind one small interface.
 
 An executor prepares the hydrodynamic models of a set of records (one per distinct
-geometry, the BEM solves spread over its workers) and maps records to their result rows,
+geometry; the dask executor solves them on its workers) and maps records to their result rows,
 yielding each row as it finishes::
 
     with executor_for("local", n_workers=2) as ex:
