@@ -50,25 +50,29 @@ def _kill_after(journal, n_lines: int, kill) -> threading.Thread:
 
 
 @pytest.mark.slow
-def test_worker_killed_by_the_os(reference, tmp_path):
+def test_worker_killed_by_the_os(reference, tmp_path, monkeypatch):
+    """One record's worker process dies (SIGKILL, as the OOM killer does) while it runs."""
+    from moorfat import batch
+
     tmp, path, whole = reference
     out = tmp_path / "killed"
-    me = psutil.Process()
+    real = batch.evaluate_record
+    target = "c001-ss001-tide0-seed3"
 
-    def kill():
-        workers = [c for c in me.children(recursive=True) if c.is_running()]
-        if workers:
-            os.kill(workers[0].pid, signal.SIGKILL)
+    def dying(spec, hydro):
+        if spec.label == target:  # runs in the forked pool worker: the OS takes it down
+            os.kill(os.getpid(), signal.SIGKILL)
+        return real(spec, hydro)
 
-    watcher = _kill_after(out / "records.jsonl", 3, kill)
+    monkeypatch.setattr(batch, "evaluate_record", dying)
     first = Study.from_toml(path).run(out=out, n_workers=2)
-    watcher.join(5)
-    n = len(first.cases)
+    monkeypatch.setattr(batch, "evaluate_record", real)
     failed = first.cases["error"].notna()
     # the records in flight when the worker died are error rows, named, not dropped
-    assert failed.any(), "the worker was not killed mid-study"
-    assert first.meta["n_failed"] == int(failed.sum()) and len(first.cases) == n
+    assert failed.any() and first.cases.loc[failed, "label"].eq(target).any()
+    assert first.meta["n_failed"] == int(failed.sum()) and len(first.cases) == len(whole)
     assert first.cases.loc[failed, "error"].str.contains("BrokenProcessPool|worker pool").all()
+    assert int(failed.sum()) < len(whole) // 2  # the pool was restarted for the rest
     again = Study.from_toml(path).run(out=out, n_workers=2)
     assert again.meta["n_failed"] == 0 and again.meta["n_computed"] == int(failed.sum())
     pd.testing.assert_frame_equal(pd.read_csv(out / "cases.csv"), whole)
