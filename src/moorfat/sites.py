@@ -512,10 +512,20 @@ def load_scatter_table(name_or_path) -> ScatterTable:
     )
 
 
+#: Largest bin values a scatter table may hold: no sea state on Earth comes near them
+#: (a sanity bound that keeps the resource and the spectra finite, not a design value).
+MAX_BIN = {"height": 50.0, "period": 100.0}
+
+
 def _check_bins_named(values: np.ndarray, what: str, source: str, where: str) -> None:
+    top = MAX_BIN.get(what, math.inf)
+    unit = "m" if what == "height" else "s"
     for v in values:
         if not (math.isfinite(v) and v > 0):
             raise InputError(f"{what} bins must be positive finite numbers", source=source,
+                             key=f"{where}: {what} bin", value=float(v))
+        if v > top:
+            raise InputError(f"{what} bins must be at most {top:g} {unit} (a sea state)", source=source,
                              key=f"{where}: {what} bin", value=float(v))
     d = np.diff(values)
     if np.any(d <= 0):
