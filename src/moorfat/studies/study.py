@@ -456,20 +456,33 @@ def fatigue_pass(life: float, design_life: float | None) -> bool | None:
     return bool(life >= design_life)
 
 
+def _grid(cases: pd.DataFrame, values: pd.Series):
+    """A per-record column over (sea_state, tide, seed), and the exposure over (sea_state, tide) [s/year]."""
+    keys = ["sea_state", "tide", "seed"]
+    grid = pd.DataFrame({**{k: cases[k] for k in keys}, "v": values.astype(float)}).set_index(keys)["v"].to_xarray()
+    cell = cases.drop_duplicates(["sea_state", "tide"]).set_index(["sea_state", "tide"])
+    exposure = (cell["probability"] * cell["tide_fraction"] * SECONDS_PER_YEAR).to_xarray()
+    return grid, exposure
+
+
 def _time_per_year(cases: pd.DataFrame, column: str) -> float:
-    """Seconds per year of a per-record fraction of time, weighted like the damage [s/year]."""
-    g = pd.DataFrame({"ss": cases["sea_state"], "tide": cases["tide"], "f": cases[column].astype(float),
-                      "w": cases["probability"] * cases["tide_fraction"]})
-    cell = g.groupby(["ss", "tide"]).agg(f=("f", "mean"), w=("w", "first"))
-    return float((cell["f"] * cell["w"]).sum() * SECONDS_PER_YEAR)
+    """Seconds per year of a per-record fraction of time, weighted like the damage [s/year]
+    (:func:`moorfat.long_term.time_per_year`)."""
+    from ..long_term import time_per_year
+
+    fraction, exposure = _grid(cases, cases[column])
+    return float(time_per_year(fraction, exposure=exposure)["total"])
 
 
 def per_year(cases: pd.DataFrame, column: str) -> float:
     """Occurrences per year of a per-record count, weighted like the damage [1/year].
 
-    ``sum_ss sum_tide mean_seeds(count) / T_record * p_ss * p_tide * SECONDS_PER_YEAR``;
-    ``column = "end_stop_hits"`` adds the upper and lower hits. NaN when absent.
+    ``sum_ss sum_tide mean_seeds(count) / T_record * p_ss * p_tide * SECONDS_PER_YEAR``
+    (:func:`moorfat.long_term.events_per_year`); ``column = "end_stop_hits"`` adds the
+    upper and lower hits. NaN when absent.
     """
+    from ..long_term import events_per_year
+
     if column == "end_stop_hits":
         if "end_stop_hits_upper" not in cases:
             return float("nan")
@@ -478,11 +491,9 @@ def per_year(cases: pd.DataFrame, column: str) -> float:
         if column not in cases or cases[column].isna().all():
             return float("nan")
         counts = cases[column].astype(float)
-    rate = counts / cases["fatigue_duration_s"].astype(float)
-    g = pd.DataFrame({"ss": cases["sea_state"], "tide": cases["tide"], "rate": rate,
-                      "w": cases["probability"] * cases["tide_fraction"]})
-    cell = g.groupby(["ss", "tide"]).agg(rate=("rate", "mean"), w=("w", "first"))
-    return float((cell["rate"] * cell["w"]).sum() * SECONDS_PER_YEAR)
+    grid, exposure = _grid(cases, counts)
+    duration, _ = _grid(cases, cases["fatigue_duration_s"])
+    return float(events_per_year(grid, duration=duration.mean("seed"), exposure=exposure)["total"])
 
 
 def _cases_table(cases: pd.DataFrame, run, sites, spec: StudySpec) -> pd.DataFrame:
