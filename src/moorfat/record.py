@@ -393,15 +393,6 @@ class RecordSpec:
             "low_tension_threshold": self.low_tension_threshold,
         })
 
-    def to_run_config(self) -> Any:
-        """The :class:`moorfat.config.RunConfig` of this record (what ``moorfat simulate`` would run)."""
-        from .config import RunConfig
-
-        options = {"n_ref": None, "del_m": None, **_thaw(self.fatigue_options)}
-        return RunConfig(source=self.source, data={"waves": self.waves_section, "hydrodynamics": self.hydro_section},
-                         device=self.device, waves=self.waves_section, settings=self.settings,
-                         hydrodynamics=self.hydro_section, fatigue=self.fatigue, fatigue_options=options)
-
 
 def _file_hash(path: str, source: str) -> str:
     from pathlib import Path
