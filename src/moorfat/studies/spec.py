@@ -109,6 +109,8 @@ class StudySpec:
         The ``[uls]`` table (partial factors and their source), validated.
     extremes : dict or None
         The ``[extremes]`` table with its defaults (:func:`moorfat.studies.loads.check_extremes`).
+    uls_factors : moorfat.uls.UlsFactors or None
+        The partial factors of ``[uls]`` (resolved once, with their source).
     """
 
     source: str
@@ -129,6 +131,7 @@ class StudySpec:
     swept_keys: tuple
     uls: dict | None = None
     extremes: dict | None = None
+    uls_factors: Any = None
 
 
 def load_study(path: str | Path, overrides: list[str] | None = None) -> StudySpec:
@@ -315,7 +318,7 @@ def parse_study(data: Mapping[str, Any], *, source: str = "<study>", overrides: 
         if not isinstance(data["extremes"], dict):
             raise InputError("must be a table", source=source, key="extremes")
         extremes = check_extremes(data["extremes"], source=source)
-    uls = None
+    uls = uls_factors = None
     if "uls" in data:
         from ..uls import uls_factors_from_config
 
@@ -323,14 +326,14 @@ def parse_study(data: Mapping[str, Any], *, source: str = "<study>", overrides: 
             raise InputError("a ULS check needs the extreme loads: add an [extremes] table", source=source,
                              key="uls")
         uls = dict(data["uls"])
-        uls_factors_from_config(uls, source=source)  # validated now
+        uls_factors = uls_factors_from_config(uls, source=source)  # validated now, used by the run
     return StudySpec(
         source=source, name=str(study.get("name", Path(source).stem)), description=str(study.get("description", "")),
         base=base, base_source=base_source, site=site_ref, min_probability=None if min_p is None else float(min_p),
         tp_method=tp_method, seeds=seeds, tide=tide, mean_level_reference=bool(study.get("mean_level_reference", False)),
         design_life_years=None if life is None else float(life), dff=dff,
         peak_threshold=None if thr is None else float(thr), configurations=tuple(configurations),
-        swept_keys=tuple(swept), uls=uls, extremes=extremes,
+        swept_keys=tuple(swept), uls=uls, extremes=extremes, uls_factors=uls_factors,
     )
 
 

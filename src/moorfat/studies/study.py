@@ -21,6 +21,7 @@ first configuration only, the cross-check of the rainflow result the report show
 
 from __future__ import annotations
 
+import contextlib
 import datetime as _dt
 import hashlib
 import logging
@@ -200,9 +201,7 @@ class Study:
         StudyResult
         """
         from .executors import executor_for
-        from .postprocess import fold_site
         from .runner import run_records
-        from .tradeoffs import add_tradeoffs, pareto_front
 
         t0 = time.perf_counter()
         evidence = report if evidence is None else evidence
@@ -211,8 +210,17 @@ class Study:
             ctx = executor_for(executor, n_workers=n_workers, scheduler=scheduler)
         else:
             ctx = _Borrowed(executor)
-        with ctx as ex:
+        with contextlib.ExitStack() as stack:  # one executor (one dask cluster) for the records and the contour's
+            ex = stack.enter_context(ctx)
             run = run_records(records, out=out, executor=ex, progress=progress)
+            return self._fold(run, cases, parts, records, ex, out=out, progress=progress, report=report,
+                              evidence=evidence, t0=t0)
+
+    def _fold(self, run, cases, parts, records, ex, *, out, progress, report, evidence, t0) -> StudyResult:
+        """The tables of a run (and the contour's records on the same executor ``ex``)."""
+        from .postprocess import fold_site
+        from .tradeoffs import add_tradeoffs, pareto_front
+
         sites = []
         start = 0
         for c, (rs, recs, cc) in enumerate(parts):
@@ -233,7 +241,7 @@ class Study:
         configurations, optimal = add_tradeoffs(configurations, frame, by_ss, self.spec, sites)
         configurations["pareto"] = pareto_front(configurations["annual_damage"].to_numpy(dtype=float),
                                                 configurations["aep_MWh"].to_numpy(dtype=float))
-        loads = self._loads(frame, run, configurations, executor, n_workers, scheduler, out, progress)
+        loads = self._loads(frame, run, configurations, ex, out, progress)
         configurations = loads.pop("configurations")
         frame = loads.pop("cases")
         dataset = _dataset(frame, self.spec)
@@ -256,7 +264,7 @@ class Study:
         return result
 
     # ------------------------------------------------------------------ loads
-    def _loads(self, frame, run, configurations, executor, n_workers, scheduler, out, progress) -> dict:
+    def _loads(self, frame, run, configurations, ex, out, progress) -> dict:
         """Extremes per cell, return tension (long term, contour), ULS; columns into ``configurations``."""
         spec = self.spec
         res = {"extremes": None, "return_tension": None, "uls": None, "uls_meta": None,
@@ -271,7 +279,6 @@ class Study:
         returns = return_tensions(table, fits, opts)
         if opts["contour"]:
             from ..tide import tide_devices
-            from .executors import executor_for
             from .runner import run_records
 
             rs0 = self.records_by_configuration[0]
@@ -280,10 +287,7 @@ class Study:
             tides = self.tides if self.tides is not None else (self.table.tide or [(0.0, 1.0)])
             configs = [(c, tide_devices(rs.device, tides), rs) for c, rs in enumerate(self.records_by_configuration)]
             records, ccases = contour_records(configs, points, tides, spec.seeds)
-            ctx = executor_for(executor, n_workers=n_workers, scheduler=scheduler) if isinstance(executor, str) \
-                else _Borrowed(executor)
-            with ctx as ex:
-                crun = run_records(records, out=out, executor=ex, progress=progress)
+            crun = run_records(records, out=out, executor=ex, progress=progress)
             returns = pd.concat([returns, contour_tensions(ccases, crun.rows, opts, contour)], ignore_index=True)
         conf = configurations.copy()
         mpm = table.groupby("configuration")["mpm_N"].max() if len(table) else pd.Series(dtype=float)
@@ -302,9 +306,7 @@ class Study:
                 if isinstance(c, (int, np.integer)) else np.nan)
         uls = None
         if spec.uls is not None:
-            from ..uls import uls_factors_from_config
-
-            factors = uls_factors_from_config(spec.uls, source=spec.source)
+            factors = spec.uls_factors
             uls = uls_table(conf, table, returns, factors, self.records_by_configuration[0].fatigue, opts)
             if len(uls):
                 worst = uls.groupby("configuration")["utilisation"].max()
