@@ -135,6 +135,32 @@ def test_tail_fit_recovers_parameters():
         ex.fit_weibull(x, n_parameters=3, method="mle", threshold=u)
 
 
+def test_tail_fit_is_the_likelihood_maximum_and_refuses_a_tail_without_one():
+    """The profiled tail MLE against a general search of the conditional likelihood
+    (Nelder-Mead on (ln b, ln k) from the truth); a tail heavier than any Weibull, whose
+    likelihood grows towards k -> 0 (here ln(x/u) the square of an exponential variate:
+    heavier than a Pareto tail), is refused, not given the boundary value at which a general
+    search stops."""
+    rng = np.random.default_rng(5)
+    x = stats.weibull_min.rvs(2.2, scale=3.0e6, size=400, random_state=rng)
+    u = float(np.quantile(x, 0.9))
+    w = ex.fit_weibull(x, n_parameters=2, method="mle", location=0.0, threshold=u)
+    z = x[x > u]
+
+    def nll(p):
+        b, k = math.exp(p[0]), math.exp(p[1])
+        return -(np.sum(np.log(k / b) + (k - 1) * np.log(z / b) - (z / b) ** k) + z.size * (u / b) ** k)
+
+    ref = optimize.minimize(nll, [math.log(3.0e6), math.log(2.2)], method="Nelder-Mead",
+                            options={"xatol": 1e-12, "fatol": 1e-14, "maxiter": 40000})
+    assert w.scale == pytest.approx(math.exp(ref.x[0]), rel=1e-6)
+    assert w.shape == pytest.approx(math.exp(ref.x[1]), rel=1e-6)
+    assert nll([math.log(w.scale), math.log(w.shape)]) <= ref.fun + 1e-9 * abs(ref.fun)
+    heavy = np.concatenate([x[x <= u], u * np.exp(rng.exponential(1.0, 200) ** 2)])
+    with pytest.raises(InputError, match="no maximum"):
+        ex.fit_weibull(heavy, n_parameters=2, method="mle", location=0.0, threshold=u)
+
+
 def test_fit_input_errors():
     with pytest.raises(InputError, match="n_parameters"):
         ex.fit_weibull(np.arange(1.0, 20.0), n_parameters=4)

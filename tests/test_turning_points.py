@@ -224,9 +224,9 @@ def _damper(dt, *, duration=900.0):
 
 def test_damper_stops_with_located_crossings_match_a_fine_reference(monkeypatch):
     """The damper law at dt 0.1 s (crossings located, engaged motion sub-stepped at
-    lambda h = 1/4) against dt 0.025 s with an 8x finer engaged sub-step: the same events,
-    power, peak tension and damage (measured: the same event counts; power 0.02 %, peak
-    3e-7, entry tension 1e-9, damage 1e-5)."""
+    lambda h = 1/2) against dt 0.025 s with a 16x finer engaged sub-step: the same events,
+    power, peak tension and damage (measured: the same event counts; power 2e-5, peak
+    3e-7, entry tension 2e-8, damage 9e-6, energy balance 1.00653 against 1.00634)."""
     run = _damper(0.1)
     monkeypatch.setattr(simulation, "DAMPER_STOP_RATE", 32.0)
     ref = _damper(0.025)
@@ -239,9 +239,10 @@ def test_damper_stops_with_located_crossings_match_a_fine_reference(monkeypatch)
     assert run["damage"] == pytest.approx(ref["damage"], rel=1e-2)
     assert run["end_stop_engaged_fraction"] == pytest.approx(ref["end_stop_engaged_fraction"], rel=1e-2)
     # energy: excitation work = PTO + stops + radiated (+ the change of the stored energy
-    # between the window's ends, about 1 % of this 900 s record); the trapezoidal stop
-    # dissipation over the coarser engaged sub-step adds 0.25 % (measured)
-    assert abs(run["balance"] - 1) < 0.02 and abs(run["balance"] - ref["balance"]) < 0.005
+    # between the window's ends, about 1 % of this 900 s record); the energies are RK4's
+    # stage quadrature, so the coarser engaged sub-step changes the balance by 2e-4
+    assert abs(run["balance"] - 1) < 0.02 and abs(run["balance"] - ref["balance"]) < 1e-3
+    assert run["mean_tension_N"] == pytest.approx(ref["mean_tension_N"], rel=1e-4)
 
 
 def test_record_peaks_for_extremes_see_the_snatch_peaks():

@@ -39,7 +39,7 @@ P_KT = 32  # elastic tether: axial stiffness EA / L [N/m]; 0 = inextensible
 N_PARAMS = 33
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def pto_force(p, qd):
     """PTO damper force ``C |q'|^n sign(q')`` [N] at stroke rate ``qd`` [m/s]."""
     if p[P_N] == 1.0:
@@ -47,7 +47,7 @@ def pto_force(p, qd):
     return p[P_C] * math.copysign(abs(qd) ** p[P_N], qd)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def stop_force(p, q, qd, contact):
     """End-stop force on the translator (adds to the line tension) and engaged flag.
 
@@ -73,7 +73,7 @@ def stop_force(p, q, qd, contact):
     return 0.0, 0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def line_resistance(p, q, qd, lock, contact):
     """Force of the power unit on the line beyond the pretension: spring, PTO, stops, lock."""
     fstop, engaged = stop_force(p, q, qd, contact)
@@ -81,7 +81,7 @@ def line_resistance(p, q, qd, lock, contact):
     return p[P_K] * q + pto_force(p, qd) + fstop + flock, fstop, engaged
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def slack_rate(p, s, lock, tension, contact):
     """Translator speed: F_p + K s + PTO + stops + lock = T (massless translator).
 
@@ -119,7 +119,7 @@ def slack_rate(p, s, lock, tension, contact):
     return 0.5 * (lo + hi)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def forces(x, z, vx, vz, s, mu_x, mu_z, fx, fz, slack, lock, contact, p, vol):
     """Accelerations and line quantities for one state.
 
@@ -217,7 +217,7 @@ def forces(x, z, vx, vz, s, mu_x, mu_z, fx, fz, slack, lock, contact, p, vol):
     return ax, az, sd, q, qd, tension, power, fstop, engaged
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def derivative(y, fx, fz, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, dy, extra):
     """State derivative ``dy`` of ``y = (x, z, x', z', s, radiation states...)`` (filled in place).
 
@@ -262,20 +262,52 @@ def derivative(y, fx, fz, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, d
     extra[8] = f_unit * qd - power
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
+def stage_quadrature(acc, extra, p, w):
+    """Add ``w`` times one RK4 stage's powers and tension moments to ``acc``.
+
+    ``acc`` (shape (7,)): PTO power [W], effective power ``min(loss P, rated)`` [W],
+    excitation, radiated and stop/lock powers [W], tension [N] and its square [N^2],
+    weighted so that after the four stages of a step it holds their integrals over the
+    step (RK4's own quadrature, Simpson's rule on the stages).
+    """
+    pe = p[P_LOSS] * extra[3]
+    if pe > p[P_RATED]:
+        pe = p[P_RATED]
+    acc[0] += w * extra[3]
+    acc[1] += w * pe
+    acc[2] += w * extra[6]
+    acc[3] += w * extra[7]
+    acc[4] += w * extra[8]
+    acc[5] += w * extra[2]
+    acc[6] += w * extra[2] * extra[2]
+
+
+@numba.njit(cache=True, error_model="numpy")
 def rk4_step(y, h, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, k2, k3, k4, tmp, extra,
-         scratch):
-    """One RK4 step of length h; k1 (and extra) must already hold the derivative at y."""
+         scratch, acc):
+    """One RK4 step of length h; k1 (and extra) must already hold the derivative at y.
+
+    ``acc`` (shape (7,)) is set to the step's integrals of the powers and tension moments
+    (:func:`stage_quadrature`): the energies follow the motion to RK4's order, also
+    across a damper-stop spike that decays within a few sub-steps.
+    """
     n = y.shape[0]
+    for i in range(7):
+        acc[i] = 0.0
+    stage_quadrature(acc, extra, p, h / 6.0)
     for i in range(n):
         tmp[i] = y[i] + 0.5 * h * k1[i]
     derivative(tmp, fmx, fmz, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k2, scratch)
+    stage_quadrature(acc, scratch, p, h / 3.0)
     for i in range(n):
         tmp[i] = y[i] + 0.5 * h * k2[i]
     derivative(tmp, fmx, fmz, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k3, scratch)
+    stage_quadrature(acc, scratch, p, h / 3.0)
     for i in range(n):
         tmp[i] = y[i] + h * k3[i]
     derivative(tmp, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k4, scratch)
+    stage_quadrature(acc, scratch, p, h / 6.0)
     bad = False
     for i in range(n):
         y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
@@ -284,7 +316,7 @@ def rk4_step(y, h, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c
     return bad
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def plastic_stop(y, p):
     """Stop the stroke rate at once (a kinematic lock engaging, or the line snapping tight
     on a locked translator): remove the velocity along the line with the impulse of a
@@ -305,7 +337,7 @@ def plastic_stop(y, p):
     return 0.5 * vn * impulse
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def elongation(y, p):
     """Line elongation ``ell`` [m] and its rate [m/s] from the floater state."""
     if p[P_TETHER] == 0.0:
@@ -315,7 +347,7 @@ def elongation(y, p):
     return y[1], y[3]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def force_rate(p, y, dy, elld, lock, contact):
     """Time derivative of the unit's force ``K ell + f(ell')`` on a taut line [N/s].
 
@@ -338,7 +370,7 @@ def force_rate(p, y, dy, elld, lock, contact):
     return p[P_K] * elld + slope * elldd
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def stroke_state(y, p, slack, lock, contact):
     """PTO stroke and its rate from the state alone (as :func:`forces` defines them)."""
     s = y[4]

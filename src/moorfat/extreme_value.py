@@ -156,23 +156,70 @@ def _fit_pwm(x: np.ndarray, n_parameters: int) -> tuple[float, float, float]:
     return a, (m0 - a) / gamma(1.0 + 1.0 / k), k
 
 
-def _fit_tail_mle(x: np.ndarray, u: float, start: tuple[float, float]) -> tuple[float, float]:
+def _tail_mle_shape(x: np.ndarray, u: float) -> float | None:
+    """Shape ``k`` of the conditional (left-truncated at ``u``) Weibull likelihood, profiled.
+
+    For a given ``k`` the likelihood is maximal at ``b^k = mean(x^k - u^k)``; with it the
+    likelihood equation in ``k`` alone is
+    ``1/k + mean(ln x) - sum(x^k ln x - u^k ln u) / sum(x^k - u^k) = 0`` (invariant to the
+    scale of ``x``, so it is solved on ``x / max(x)``). Root found by bracketing on a
+    log grid of ``k`` in [0.02, 500] and Brent's method; ``None`` when the equation has no
+    root there (the maximum lies on the boundary), for the general search to judge.
+    """
+    from scipy.optimize import brentq
+
+    s = float(x.max())
+    xs = x / s
+    us = u / s
+    lx = np.log(xs)
+    mlx = float(lx.mean())
+    lu = math.log(us) if us > 0 else 0.0
+
+    def g(logk: float) -> float:
+        k = math.exp(logk)
+        xk = xs**k
+        uk = us**k if us > 0 else 0.0
+        den = float(np.sum(xk)) - xs.size * uk
+        if not den > 0:
+            return math.nan
+        return 1.0 / k + mlx - (float(np.sum(xk * lx)) - xs.size * uk * lu) / den
+
+    grid = np.linspace(math.log(0.02), math.log(500.0), 41)
+    prev_lk, prev_g = None, None
+    for lk in grid:
+        gv = g(lk)
+        if not math.isfinite(gv):
+            prev_lk, prev_g = None, None
+            continue
+        if prev_g is not None and prev_g > 0 >= gv:
+            return math.exp(brentq(g, prev_lk, lk, xtol=1e-13, rtol=1e-14, maxiter=200))
+        prev_lk, prev_g = lk, gv
+    return None
+
+
+def _fit_tail_mle(x: np.ndarray, u: float) -> tuple[float, float]:
     """2-parameter Weibull (location 0) conditional on ``x > u`` by maximum likelihood -> (b, k).
 
-    ``log L = sum log f(x) - n log S(u)``, ``S(u) = exp(-(u/b)^k)``. A free location is
-    not identifiable from a tail alone (it trades against scale and shape), so none is fitted.
+    ``log L = sum log f(x) - n log S(u)``, ``S(u) = exp(-(u/b)^k)``, maximised through its
+    profile in ``k`` (:func:`_tail_mle_shape`; the same optimum as a general search, to
+    5e-7 in the MPM over campaign 2's cells, 30 times faster). A free location is not
+    identifiable from a tail alone (it trades against scale and shape), so none is fitted.
+
+    Raises
+    ------
+    InputError
+        When the likelihood has no maximum for a shape in [0.02, 500]: it keeps growing
+        towards ``k -> 0`` (a tail heavier than any Weibull, such as a mixture of ordinary
+        peaks and stop spikes) or ``k -> infinity``.
     """
-    from scipy.optimize import minimize
-
-    def nll(p):
-        b, k = math.exp(p[0]), math.exp(p[1])
-        z = x / b
-        ll = np.sum(math.log(k / b) + (k - 1.0) * np.log(z) - z**k) + x.size * (u / b) ** k
-        return -ll if np.isfinite(ll) else 1e300
-
-    p0 = np.array([math.log(start[0]), math.log(start[1])])
-    res = minimize(nll, p0, method="Nelder-Mead", options={"xatol": 1e-10, "fatol": 1e-12, "maxiter": 20000})
-    return math.exp(res.x[0]), math.exp(res.x[1])
+    k = _tail_mle_shape(x, u)
+    s = float(x.max())
+    b = math.nan if k is None else s * float(np.mean((x / s) ** k - (u / s) ** k)) ** (1.0 / k)
+    if k is None or not (math.isfinite(b) and b > 0):
+        raise InputError("the upper-tail likelihood has no maximum for a Weibull shape in [0.02, 500] (the tail "
+                         "is heavier than any Weibull, e.g. ordinary peaks mixed with stop spikes)", key="peaks",
+                         value=int(x.size))
+    return b, k
 
 
 def fit_weibull(values, *, n_parameters: int = 3, method: str = "mle", location: float = 0.0,
@@ -239,14 +286,8 @@ def fit_weibull(values, *, n_parameters: int = 3, method: str = "mle", location:
             if z.size < MIN_PEAKS:
                 raise InputError(f"too few peaks above the threshold (need >= {MIN_PEAKS})", key="threshold",
                                  value=threshold)
-            try:
-                _, b0, k0 = _fit_pwm(z, 2)
-            except (ValueError, ZeroDivisionError):
-                b0 = k0 = math.nan
-            if not (math.isfinite(b0) and math.isfinite(k0) and b0 > 0 and k0 > 0):
-                b0, k0 = float(z.mean()), 2.0
             a = 0.0
-            b, k = _fit_tail_mle(z, u, (b0, k0))
+            b, k = _fit_tail_mle(z, u)
         elif method == "pwm":
             a, b, k = _fit_pwm(z, n_parameters)
         elif n_parameters == 2:

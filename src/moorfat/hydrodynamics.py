@@ -533,14 +533,18 @@ def _run_bem(
     )
     solver = _solver()
     with _quiet_capytaine():
-        res = solver.fill_dataset(test, body, hydrostatics=False, progress_bar=False)
+        # capytaine's own mesh-resolution and irregular-frequency warnings are skipped
+        # (``_check_wavelength=False``): solve_bem checks the panel size itself, the lid
+        # removes the irregular frequencies, and the checks cost about 0.8 s per geometry
+        # (they merge the rotation-symmetric mesh into a plain one)
+        res = solver.fill_dataset(test, body, hydrostatics=False, progress_bar=False, _check_wavelength=False)
         inf_problems = [
             cpt.RadiationProblem(
                 body=body, omega=np.inf, water_depth=float(water_depth), radiating_dof=d, rho=float(rho), g=float(g)
             )
             for d in cdofs
         ]
-        inf_results = solver.solve_all(inf_problems, progress_bar=False)
+        inf_results = solver.solve_all(inf_problems, progress_bar=False, _check_wavelength=False)
     out: dict[str, np.ndarray] = {}
     for key, name in (("added_mass", "added_mass"), ("radiation_damping", "radiation_damping")):
         da = res[name]

@@ -32,7 +32,7 @@ from .dynamics import (  # noqa: F401  (re-exported: P_* slots and forces are us
     N_PARAMS, P_C, P_C_CONTACT, P_C_LOCK, P_C_STOP, P_DH, P_DT_FINE, P_DX, P_DZ, P_EVENT_AFTER, P_FP, P_H0, P_HLO,
     P_HYD, P_K, P_K_CONTACT, P_KT, P_L, P_LOCK_MODE, P_LOSS, P_MX, P_MZ, P_N, P_Q_BOTTOM, P_Q_LO, P_Q_UP, P_RATED,
     P_RHOG, P_SLIN, P_STOP_LAW, P_SUM_FROM, P_TETHER, P_V0, P_ZMAX, derivative, elongation, force_rate, forces,
-    line_resistance, plastic_stop, pto_force, rk4_step, slack_rate, stop_force, stroke_state,
+    line_resistance, plastic_stop, pto_force, rk4_step, slack_rate, stage_quadrature, stop_force, stroke_state,
 )
 from .tracking import first_crossing, hermite, push_point, track_turning_point  # noqa: F401
 
@@ -48,35 +48,13 @@ N_EVENT_COLS = 6
 N_OUT = 8
 
 
-@numba.njit(cache=True)
-def _energy(stats, prev, extra, t, p):
-    """Trapezoidal energies on the actual (non-uniform, sub-stepped) time grid."""
-    pe = p[P_LOSS] * extra[3]
-    if pe > p[P_RATED]:
-        pe = p[P_RATED]
-    now0, now1, now2, now3, now4 = extra[3], pe, extra[6], extra[7], extra[8]
-    if prev[0] == prev[0]:  # not NaN: a previous sample exists
-        w = 0.5 * (t - prev[0])
-        stats[S_ENERGY] += w * (prev[1] + now0)
-        stats[S_EFFECTIVE] += w * (prev[2] + now1)
-        stats[S_W_EXC] += w * (prev[3] + now2)
-        stats[S_E_RAD] += w * (prev[4] + now3)
-        stats[S_E_STOP] += w * (prev[5] + now4)
-    prev[0] = t
-    prev[1] = now0
-    prev[2] = now1
-    prev[3] = now2
-    prev[4] = now3
-    prev[5] = now4
-
-
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _quad(f0, f1, f2, u):
     """Quadratic through (0, f0), (1/2, f1), (1, f2) at u."""
     return f0 + u * (-3.0 * f0 + 4.0 * f1 - f2) + u * u * (2.0 * f0 - 4.0 * f1 + 2.0 * f2)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _open_event(events, stats, kind, t, entry):
     k = int(stats[S_N_EVENTS])
     stats[S_N_EVENTS] += 1.0
@@ -90,7 +68,7 @@ def _open_event(events, stats, kind, t, entry):
     return k
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_every, stats, lock_schedule, events, tp):
     """Classic RK4 with the state-space radiation model, end stops, slack line and locks.
 
@@ -166,7 +144,7 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
     extra = np.zeros(9)
     scratch = np.zeros(9)
     pre = np.zeros(9)
-    prev = np.full(6, np.nan)  # time and powers of the previous (sub-)step, for trapezoidal energies
+    acc = np.zeros(7)  # the (sub-)step's integrals of the powers and tension moments (rk4_step)
     tp_state = np.zeros(4)
     n_tp = 0
     zmax = p[P_ZMAX]
@@ -219,7 +197,6 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                 if tension < stats[S_MIN]:
                     stats[S_MIN] = tension
                     stats[S_T_MIN] = step * dt
-                _energy(stats, prev, extra, step * dt, p)
             tp, n_tp = track_turning_point(tp, n_tp, tp_state, step * dt, tension, True)
             break
         # sub-stepping decision
@@ -274,8 +251,7 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
             tension = extra[2]
             engaged = int(extra[5])
             slack0 = slack
-            tension0 = tension
-            # extremes and trapezoidal energies on every (sub-)step point
+            # extremes on every (sub-)step point
             if step >= start:
                 if tension > stats[S_MAX]:
                     stats[S_MAX] = tension
@@ -283,7 +259,6 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                 if tension < stats[S_MIN]:
                     stats[S_MIN] = tension
                     stats[S_T_MIN] = t
-                _energy(stats, prev, extra, t, p)
             tp, n_tp = track_turning_point(tp, n_tp, tp_state, t, tension, step == start and u0 == 0.0)
             # events: stop engagement
             if engaged != prev_engaged:
@@ -322,7 +297,7 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
             bad = rk4_step(y, hh,
                        _quad(fex[j, 0], fex[j + 1, 0], fex[j + 2, 0], um), _quad(fex[j, 1], fex[j + 1, 1], fex[j + 2, 1], um),
                        _quad(fex[j, 0], fex[j + 1, 0], fex[j + 2, 0], u1), _quad(fex[j, 1], fex[j + 1, 1], fex[j + 2, 1], u1),
-                       slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, k2, k3, k4, tmp, extra, scratch)
+                       slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, k2, k3, k4, tmp, extra, scratch, acc)
             u_end = u1
             tighten = False
             loosen = False
@@ -389,10 +364,10 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                                    _quad(fex[j, 0], fex[j + 1, 0], fex[j + 2, 0], u_end),
                                    _quad(fex[j, 1], fex[j + 1, 1], fex[j + 2, 1], u_end),
                                    slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, k2, k3, k4, tmp, extra,
-                                   scratch)
+                                   scratch, acc)
                     if not bad:
-                        # the history point just before the switch: closes the energy trapezoid
-                        # and may be a turning point (leaving a stop)
+                        # the history point just before the switch: it may be a turning point
+                        # (leaving a stop)
                         t_sw = step * dt + u_end * dt
                         derivative(y, _quad(fex[j, 0], fex[j + 1, 0], fex[j + 2, 0], u_end),
                                _quad(fex[j, 1], fex[j + 1, 1], fex[j + 2, 1], u_end),
@@ -405,7 +380,6 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                             if tension < stats[S_MIN]:
                                 stats[S_MIN] = tension
                                 stats[S_T_MIN] = t_sw
-                            _energy(stats, prev, pre, t_sw, p)
                         tp, n_tp = track_turning_point(tp, n_tp, tp_state, t_sw, tension, False)
                         for e in range(first_active, last):
                             if events[e, 2] < 0.0 or t_sw <= events[e, 2] + after:
@@ -415,12 +389,19 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                         contact = new_contact
                         n_switch += 1
                         regular = False
-            # the rectangle rule over the interval actually taken (a located switch shortens it)
+            # the energies and tension moments of the interval actually taken (a located
+            # switch shortens it: acc then holds the redone step's); state fractions by the
+            # rectangle rule
             if step >= start:
                 w = hh if u_end == u1 else (u_end - u0) * dt
                 stats[S_N] += w
-                stats[S_SUM] += tension0 * w
-                stats[S_SUM2] += tension0 * tension0 * w
+                stats[S_ENERGY] += acc[0]
+                stats[S_EFFECTIVE] += acc[1]
+                stats[S_W_EXC] += acc[2]
+                stats[S_E_RAD] += acc[3]
+                stats[S_E_STOP] += acc[4]
+                stats[S_SUM] += acc[5]
+                stats[S_SUM2] += acc[6]
                 if slack0 == 1:
                     stats[S_SLACK_STEPS] += w
                 if engaged != 0:

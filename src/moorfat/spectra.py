@@ -503,6 +503,14 @@ def spectrum_periods(
     dict
         ``tp``, ``te``, ``t01``, ``t02`` [s] and ``hm0`` [m] (as integrated).
     """
+    return dict(_spectrum_periods_cached(kind, float(hm0), float(tp), None if gamma is None else float(gamma),
+                                         normalisation))
+
+
+@lru_cache(maxsize=8192)
+def _spectrum_periods_cached(kind: str, hm0: float, tp: float, gamma: float | None, normalisation: str) -> dict:
+    """:func:`spectrum_periods` memoised: a study asks for each cell's periods once per
+    configuration (0.4 ms each for a Torsethaugen shape); callers get a copy."""
     out = periods_from_moments(
         spectral_moments(kind=kind, hm0=hm0, tp=tp, gamma=gamma, normalisation=normalisation)
     )

@@ -22,7 +22,7 @@ import numpy as np
 __all__ = ["push_point", "track_turning_point", "hermite", "first_crossing"]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def push_point(buf, n, t, v):
     """Append ``(t, v)`` to the turning-point buffer (grown by doubling); returns ``(buf, n)``."""
     if n > 0 and buf[n - 1, 0] == t and buf[n - 1, 1] == v:
@@ -36,7 +36,7 @@ def push_point(buf, n, t, v):
     return buf, n + 1
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def track_turning_point(buf, n, state, t, v, force):
     """Feed one point of the evaluated tension history to the turning-point buffer.
 
@@ -66,13 +66,13 @@ def track_turning_point(buf, n, state, t, v, force):
     return buf, n
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def hermite(a, b, c, d, u):
     """The cubic ``a + b u + c u^2 + d u^3`` at ``u``."""
     return a + u * (b + u * (c + u * d))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def first_crossing(q0, qd0, q1, qd1, h, level, sign):
     """First fraction ``u`` in (0, 1] of a step at which the stroke crosses ``level``.
 

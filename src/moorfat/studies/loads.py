@@ -125,7 +125,10 @@ def _fit_all(jobs: list) -> list:
     from ..batch import default_workers
 
     n = default_workers()
-    if len(jobs) < 200 or n < 2:
+    # an upper-tail fit takes about 0.4 ms (profiled likelihood): a pool only pays for
+    # bootstrap resamples or the general 3-parameter search
+    heavy = any(opts["n_bootstrap"] > 0 or opts["tail_quantile"] is None for _, opts in jobs[:1])
+    if len(jobs) < 200 or n < 2 or not heavy:
         return [_fit_job(j) for j in jobs]
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor

@@ -102,6 +102,7 @@ class Study:
         from ..sites import load_scatter_table
 
         self.spec = spec
+        self._expanded = None
         self.table = load_scatter_table(spec.site)
         self.cells = self.table.cells(min_percent=spec.min_probability)
         if not self.cells:
@@ -151,6 +152,9 @@ class Study:
         parts : list of (RecordSpec, list of RecordSpec, pandas.DataFrame)
             Per configuration: its base spec, records and cases.
         """
+        if self._expanded is not None:
+            records, cases, parts = self._expanded
+            return list(records), cases.copy(), list(parts)
         from .sweep import site_cases
 
         parts = []
@@ -169,7 +173,10 @@ class Study:
             parts.append((rs, recs, cases))
             records.extend(recs)
             frames.append(cases)
-        return records, pd.concat(frames, ignore_index=True), parts
+        # a study is a pure function of its spec: expanded once (the CLI checks the
+        # records before the run, the run uses them)
+        self._expanded = (records, pd.concat(frames, ignore_index=True), parts)
+        return self.expand()
 
     # ------------------------------------------------------------------ run
     def run(self, out: str | Path | None = None, *, executor: str | Any = "local", n_workers: int | None = None,
@@ -460,10 +467,19 @@ def fatigue_pass(life: float, design_life: float | None) -> bool | None:
 
 def _grid(cases: pd.DataFrame, values: pd.Series):
     """A per-record column over (sea_state, tide, seed), and the exposure over (sea_state, tide) [s/year]."""
+    import xarray as xr
+
     keys = ["sea_state", "tide", "seed"]
-    grid = pd.DataFrame({**{k: cases[k] for k in keys}, "v": values.astype(float)}).set_index(keys)["v"].to_xarray()
-    cell = cases.drop_duplicates(["sea_state", "tide"]).set_index(["sea_state", "tide"])
-    exposure = (cell["probability"] * cell["tide_fraction"] * SECONDS_PER_YEAR).to_xarray()
+    codes, levels = zip(*(pd.factorize(cases[k], sort=True) for k in keys))
+    # the (sea_state, tide, seed) grid filled directly (as Series.to_xarray, without its
+    # MultiIndex round trip: this runs per configuration and per column)
+    grid = np.full(tuple(len(v) for v in levels), np.nan)
+    grid[codes] = values.to_numpy(dtype=float)
+    grid = xr.DataArray(grid, coords=dict(zip(keys, (np.asarray(v) for v in levels))), dims=keys, name="v")
+    p = np.full(grid.shape[:2], np.nan)
+    p[codes[0], codes[1]] = (cases["probability"].to_numpy(dtype=float) * cases["tide_fraction"].to_numpy(dtype=float)
+                             * SECONDS_PER_YEAR)
+    exposure = xr.DataArray(p, coords={k: grid[k].values for k in keys[:2]}, dims=keys[:2])
     return grid, exposure
 
 
