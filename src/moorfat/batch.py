@@ -129,21 +129,31 @@ def evaluate_record(spec: RecordSpec, hydro: HydroModel) -> tuple[dict[str, Any]
     dataset : xarray.Dataset
         The record.
     """
+    from .counting import tension_history
+
     ds = run_record(spec, hydro)
     values = dict(json.loads(ds.attrs["summary"]))
+    thresholds = spec.peak_threshold is not None or spec.extremes or spec.low_tension_threshold is not None
+    history = None
+    if (spec.fatigue or thresholds) and ds["time"].size:
+        # the fairlead history after the transient, made once for the count and the peaks
+        start = float(values.get("summary_start_s", 0.0)) - float(ds["time"].values[0])
+        history = tension_history(ds, "tension_fairlead", start=max(start, 0.0))
     if spec.fatigue:
-        values.update(fatigue_columns(ds, spec))
-    if spec.peak_threshold is not None or spec.extremes or spec.low_tension_threshold is not None:
-        values.update(threshold_columns(ds, spec))
+        values.update(fatigue_columns(ds, spec, history=history))
+    if thresholds:
+        values.update(threshold_columns(ds, spec, history=history))
     return values, ds
 
 
-def fatigue_columns(ds: Any, spec: RecordSpec) -> dict[str, float]:
+def fatigue_columns(ds: Any, spec: RecordSpec, *, history: Any = None) -> dict[str, float]:
     """Fatigue of one record for the spec's components, as flat row columns.
 
     Same numbers as ``moorfat simulate`` writes to ``fatigue.json`` and as
     ``moorfat fatigue`` prints (rainflow after the transient, see
     :func:`moorfat.fatigue.assess_run`); the spectral cross-checks are left out.
+    ``history``: the record's fairlead :func:`moorfat.counting.tension_history` after the
+    transient, when the caller has it (made here otherwise).
 
     Returns
     -------
@@ -156,7 +166,8 @@ def fatigue_columns(ds: Any, spec: RecordSpec) -> dict[str, float]:
     from .fatigue import assess_run
 
     opts = _thaw(spec.fatigue_options)
-    df = assess_run(ds, spec.fatigue, n_ref=opts.get("n_ref"), m=opts.get("del_m"), spectral=False)
+    given = None if history is None else {"tension_fairlead": history.value}
+    df = assess_run(ds, spec.fatigue, n_ref=opts.get("n_ref"), m=opts.get("del_m"), spectral=False, histories=given)
     out: dict[str, float] = {"fatigue_duration_s": float(df["duration_s"].iloc[0])}
     for name, r in df.iterrows():
         out[f"fatigue.{name}.n_cycles"] = float(r["n_cycles"])
@@ -169,7 +180,7 @@ def fatigue_columns(ds: Any, spec: RecordSpec) -> dict[str, float]:
     return out
 
 
-def threshold_columns(ds: Any, spec: RecordSpec) -> dict[str, Any]:
+def threshold_columns(ds: Any, spec: RecordSpec, *, history: Any = None) -> dict[str, Any]:
     """Peaks and threshold statistics of one record's fairlead tension after the transient.
 
     Peaks are the maxima between successive up-crossings of the mean
@@ -177,6 +188,7 @@ def threshold_columns(ds: Any, spec: RecordSpec) -> dict[str, Any]:
     (:func:`moorfat.counting.tension_history`: the samples merged with the turning points
     of every sub-step, so snatch peaks between samples count at their height); the mean
     level, the spread, the record length and the low-tension fraction are the samples'.
+    ``history``: that history, when the caller has it (made here otherwise).
 
     Returns
     -------
@@ -199,7 +211,8 @@ def threshold_columns(ds: Any, spec: RecordSpec) -> dict[str, Any]:
     out: dict[str, Any] = {}
     if len(tension) < 3:
         return out
-    history = tension_history(ds, "tension_fairlead", start=start - float(t[0]))
+    if history is None:
+        history = tension_history(ds, "tension_fairlead", start=start - float(t[0]))
     sample = record_peaks(history.value, duration=tension.size * float(np.median(np.diff(t[keep]))),
                           level=float(np.mean(tension)), std=float(np.std(tension)))
     if spec.peak_threshold is not None:

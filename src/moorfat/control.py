@@ -29,14 +29,23 @@ def half_waves(eta: np.ndarray, dt: float) -> list[tuple[int, int, int, float, f
     list of (start, end, i_extremum, amplitude, period)
         Sample indices, amplitude [m], period = 2 x half-wave duration [s].
     """
+    eta = np.asarray(eta, dtype=float)
     sign = np.signbit(eta)
     cross = np.nonzero(sign[1:] != sign[:-1])[0] + 1
-    out = []
-    for a, b in zip(cross[:-1], cross[1:]):
-        seg = np.abs(eta[a:b])
-        i = a + int(np.argmax(seg))
-        out.append((int(a), int(b), i, float(seg.max()), 2.0 * (b - a) * dt))
-    return out
+    if cross.size < 2:
+        return []
+    a, b = cross[:-1], cross[1:]
+    mag = np.abs(eta)
+    amp = np.maximum.reduceat(mag, cross)[:-1]  # the last reduction is the tail after the last crossing
+    # the first sample of each half wave where |eta| equals its maximum (as argmax)
+    seg_id = np.repeat(np.arange(a.size), b - a)
+    pos = np.arange(int(a[0]), int(b[-1]))
+    hit = mag[pos] == amp[seg_id]
+    first = np.full(a.size, -1)
+    idx = np.nonzero(hit)[0]
+    first_seen = np.unique(seg_id[idx], return_index=True)
+    first[first_seen[0]] = pos[idx[first_seen[1]]]
+    return [(int(x), int(y), int(i), float(m), 2.0 * (y - x) * dt) for x, y, i, m in zip(a, b, first, amp)]
 
 
 def latching_schedule(eta: np.ndarray, dt: float, *, threshold: float) -> np.ndarray:

@@ -787,7 +787,8 @@ def result_fields(row: Mapping[str, Any]) -> dict[str, float | None]:
 
 
 def assess_run(ds: xr.Dataset, components: Sequence[tuple[Component, str]], *, start: float | None = None,
-               n_ref: float | None = None, m: float | None = None, spectral: bool = True) -> pd.DataFrame:
+               n_ref: float | None = None, m: float | None = None, spectral: bool = True,
+               histories: Mapping[str, Any] | None = None) -> pd.DataFrame:
     """Fatigue of a simulated record for several components.
 
     The cycles are counted on :func:`moorfat.counting.tension_history` (the samples from
@@ -812,6 +813,10 @@ def assess_run(ds: xr.Dataset, components: Sequence[tuple[Component, str]], *, s
         DEL reference cycles and slope (see :func:`assess_record`).
     spectral : bool
         Add the narrow-band and Dirlik cross-checks.
+    histories : mapping, optional
+        Signal name -> its :func:`moorfat.counting.tension_history` values from ``start``
+        (shape (n_points,)), when the caller has them already (a batch worker counts and
+        takes the peaks of one history); the others are made here.
 
     Returns
     -------
@@ -829,7 +834,9 @@ def assess_run(ds: xr.Dataset, components: Sequence[tuple[Component, str]], *, s
     keep, duration = record_window(time, start=start)
     names = dict.fromkeys([*SIGNALS, *(signal for _, signal in components)])
     signals = {name: ds[name].to_numpy()[keep] for name in names if name in ds}
-    histories = {signal: tension_history(ds, signal, start=start).value for _, signal in components if signal in ds}
+    given = dict(histories or {})
+    histories = {signal: given[signal] if signal in given else tension_history(ds, signal, start=start).value
+                 for _, signal in components if signal in ds}
     df = assess_components(signals, components, duration=duration, n_ref=n_ref, m=m, spectral=spectral,
                            histories=histories)
     df["record_start_s"] = float(time[keep][0])
