@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, field, replace
+from functools import cached_property
 
 from scipy.optimize import brentq
 
@@ -224,11 +225,12 @@ class Device:
         """Submerged volume at the equilibrium immersion [m^3]."""
         return self.floater.submerged_volume(self.equilibrium_immersion)
 
-    @property
+    @cached_property
     def equilibrium_immersion(self) -> float:
         """Immersion [m] at which buoyancy = weight + pretension.
 
-        Equal to :attr:`immersion` when ``mass`` is not given.
+        Equal to :attr:`immersion` when ``mass`` is not given. Solved once per device
+        (a root search; a device is frozen, so the value is kept with it).
         """
         if self.mass is None:
             return float(self.immersion)

@@ -308,9 +308,9 @@ class Study:
                 conf[col] = conf["configuration"].map(lambda c, m=m: m.get(c, np.nan)
                                                      if isinstance(c, (int, np.integer)) else np.nan)
         if "low_tension_fraction" in frame:
+            hours = time_per_year_by_configuration(frame, "low_tension_fraction") / 3600.0
             conf["low_tension_hours_per_year"] = conf["configuration"].map(
-                lambda c: _time_per_year(frame[frame["configuration"] == c], "low_tension_fraction") / 3600.0
-                if isinstance(c, (int, np.integer)) else np.nan)
+                lambda c: hours.get(c, np.nan) if isinstance(c, (int, np.integer)) else np.nan)
         uls = None
         if spec.uls is not None:
             factors = spec.uls_factors
@@ -340,6 +340,8 @@ class Study:
 
         spec = self.spec
         rows = []
+        counted = {col: per_year_by_configuration(frame, col)
+                   for col in ("peaks_over_threshold", "end_stop_hits", "slack_events")}
         for c, (conf, site, rs) in enumerate(zip(spec.configurations, sites, self.records_by_configuration)):
             sub = frame[frame["configuration"] == c]
             weighted = sub[sub["tide_fraction"] > 0]
@@ -367,7 +369,7 @@ class Study:
             row["max_tension_N"] = float(weighted["max_tension_N"].max())
             for col, name in (("peaks_over_threshold", "peaks_over_threshold_per_year"),
                               ("end_stop_hits", "end_stop_hits_per_year"), ("slack_events", "slack_events_per_year")):
-                row[name] = per_year(sub, col)
+                row[name] = float(counted[col].get(c, np.nan))
             rows.append(row)
         return pd.DataFrame(rows)
 
@@ -466,52 +468,80 @@ def fatigue_pass(life: float, design_life: float | None) -> bool | None:
 
 
 def _grid(cases: pd.DataFrame, values: pd.Series):
-    """A per-record column over (sea_state, tide, seed), and the exposure over (sea_state, tide) [s/year]."""
+    """A per-record column over (configuration, sea_state, tide, seed), and the exposure over
+    (sea_state, tide) [s/year], the same for every configuration of a study (one site, one
+    set of cells and tides; checked). A table without ``configuration`` is one."""
     import xarray as xr
 
-    keys = ["sea_state", "tide", "seed"]
+    cases = cases if "configuration" in cases else cases.assign(configuration=0)
+    keys = ["configuration", "sea_state", "tide", "seed"]
     codes, levels = zip(*(pd.factorize(cases[k], sort=True) for k in keys))
-    # the (sea_state, tide, seed) grid filled directly (as Series.to_xarray, without its
-    # MultiIndex round trip: this runs per configuration and per column)
+    # the grid filled directly (as Series.to_xarray, without its MultiIndex round trip)
     grid = np.full(tuple(len(v) for v in levels), np.nan)
     grid[codes] = values.to_numpy(dtype=float)
     grid = xr.DataArray(grid, coords=dict(zip(keys, (np.asarray(v) for v in levels))), dims=keys, name="v")
-    p = np.full(grid.shape[:2], np.nan)
-    p[codes[0], codes[1]] = (cases["probability"].to_numpy(dtype=float) * cases["tide_fraction"].to_numpy(dtype=float)
-                             * SECONDS_PER_YEAR)
-    exposure = xr.DataArray(p, coords={k: grid[k].values for k in keys[:2]}, dims=keys[:2])
+    w = cases["probability"].to_numpy(dtype=float) * cases["tide_fraction"].to_numpy(dtype=float) * SECONDS_PER_YEAR
+    p = np.full(grid.shape[1:3], np.nan)
+    p[codes[1:3]] = w
+    if not np.array_equal(p[codes[1:3]], w):
+        raise ValueError("the configurations of a study weight their cells differently")  # a bug, not an input
+    exposure = xr.DataArray(p, coords={k: grid[k].values for k in keys[1:3]}, dims=keys[1:3])
     return grid, exposure
 
 
-def _time_per_year(cases: pd.DataFrame, column: str) -> float:
-    """Seconds per year of a per-record fraction of time, weighted like the damage [s/year]
-    (:func:`moorfat.long_term.time_per_year`)."""
+def _by_configuration(cases: pd.DataFrame, column: str, total) -> pd.Series:
+    """``total`` (dim configuration) as a Series; NaN where the configuration has no value of ``column``."""
+    out = pd.Series(np.asarray(total, dtype=float), index=np.asarray(total["configuration"].values))
+    cfg = cases["configuration"] if "configuration" in cases else pd.Series(0, index=cases.index)
+    if column in cases:
+        empty = cases[column].isna().groupby(cfg).all()
+        out[empty.reindex(out.index, fill_value=True).to_numpy()] = np.nan
+    return out
+
+
+def time_per_year_by_configuration(cases: pd.DataFrame, column: str) -> pd.Series:
+    """Seconds per year of a per-record fraction of time per configuration, weighted like the
+    damage [s/year] (:func:`moorfat.long_term.time_per_year`)."""
     from ..long_term import time_per_year
 
     fraction, exposure = _grid(cases, cases[column])
-    return float(time_per_year(fraction, exposure=exposure)["total"])
+    return _by_configuration(cases, column, time_per_year(fraction, exposure=exposure)["total"])
 
 
-def per_year(cases: pd.DataFrame, column: str) -> float:
-    """Occurrences per year of a per-record count, weighted like the damage [1/year].
+def per_year_by_configuration(cases: pd.DataFrame, column: str) -> pd.Series:
+    """Occurrences per year of a per-record count, per configuration, weighted like the damage [1/year].
 
     ``sum_ss sum_tide mean_seeds(count) / T_record * p_ss * p_tide * SECONDS_PER_YEAR``
-    (:func:`moorfat.long_term.events_per_year`); ``column = "end_stop_hits"`` adds the
-    upper and lower hits. NaN when absent.
+    (:func:`moorfat.long_term.events_per_year`, all configurations in one grid);
+    ``column = "end_stop_hits"`` adds the upper and lower hits. NaN where absent.
+
+    Returns
+    -------
+    pandas.Series
+        Index: configuration; values [1/year].
     """
     from ..long_term import events_per_year
 
+    configs = pd.unique(cases["configuration"]) if "configuration" in cases else np.array([0])
     if column == "end_stop_hits":
         if "end_stop_hits_upper" not in cases:
-            return float("nan")
+            return pd.Series(np.nan, index=configs)
         counts = cases["end_stop_hits_upper"].astype(float) + cases["end_stop_hits_lower"].astype(float)
+        name = "end_stop_hits_upper"
     else:
         if column not in cases or cases[column].isna().all():
-            return float("nan")
+            return pd.Series(np.nan, index=configs)
         counts = cases[column].astype(float)
+        name = column
     grid, exposure = _grid(cases, counts)
     duration, _ = _grid(cases, cases["fatigue_duration_s"])
-    return float(events_per_year(grid, duration=duration.mean("seed"), exposure=exposure)["total"])
+    total = events_per_year(grid, duration=duration.mean("seed"), exposure=exposure)["total"]
+    return _by_configuration(cases, name, total)
+
+
+def per_year(cases: pd.DataFrame, column: str) -> float:
+    """:func:`per_year_by_configuration` of a table of one configuration [1/year]."""
+    return float(per_year_by_configuration(cases, column).iloc[0])
 
 
 def _cases_table(cases: pd.DataFrame, run, sites, spec: StudySpec) -> pd.DataFrame:
