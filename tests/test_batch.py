@@ -219,3 +219,14 @@ def test_endstop_device_batch_equals_simulate(tmp_path):
         assert np.array_equal(res.timeseries[0][name].values, ds_cli[name].values), name
     for key, value in json.loads(ds_cli.attrs["summary"]).items():
         assert res.summaries.loc[0, key] == value == written[key], key
+
+
+def test_campaign_lines_split_the_wall_time():
+    """The benchmark report's campaign lines: BEM + records + the rest = the wall time."""
+    from moorfat.benchmark_studies import campaign_lines
+
+    d = {"study": "case-study-1.toml", "wall_seconds": 70.0, "bem_seconds": 35.0, "records_seconds": 28.0,
+         "rest_seconds": 7.0, "n_records": 1440, "records_per_second": 1440 / 28.0, "peak_rss_MB": 340.0}
+    (line,) = campaign_lines({"campaign1_seconds": d})
+    assert "70.0 s end to end = BEM 35.0 s (50 %) + records 28.0 s (40 %" in line
+    assert "51.4 per second" in line and "the rest 7.0 s" in line

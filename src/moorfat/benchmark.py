@@ -787,9 +787,21 @@ def _miss_reason(key: str, result: dict) -> str:
     elif key == "exponent_n_records":
         why = (f"linear fit {d['batch_fixed_seconds']:.2f} s per call + {d['batch_seconds_per_record'] * 1e3:.1f} ms "
                "per record")
+    elif key in d.get("campaigns", {}):
+        c = d["campaigns"][key]
+        why = (f"BEM {c['bem_seconds']:.1f} s, records {c['records_seconds']:.1f} s ({c['records_per_second']:.1f} "
+               f"per second), the rest {c['rest_seconds']:.1f} s")
     else:
         why = "see the details"
     return f"{_fmt(value)}, {by}: {why}{busy}."
+
+
+def _campaign_lines(d: dict) -> list[str]:
+    if not d.get("campaigns"):
+        return ["- campaigns: not run (quick mode)."]
+    from .benchmark_studies import campaign_lines
+
+    return campaign_lines(d["campaigns"])
 
 
 def render_report(result: dict) -> str:
@@ -896,6 +908,7 @@ def render_report(result: dict) -> str:
         f"{d['rss_small']['peak_rss_MB']:.0f} MB by the same measure.",
         f"- BEM: {d.get('bem_n_omega')} frequencies, {d.get('bem_n_panels')} hull + {d.get('bem_n_lid_panels')} "
         f"lid panels, {d.get('bem_solve_seconds', float('nan')):.2f} s uncached (temporary cache directory).",
+        *_campaign_lines(d),
         "",
         "## Raw result",
         "",

@@ -17,7 +17,7 @@ import tempfile
 import time
 from pathlib import Path
 
-__all__ = ["CAMPAIGNS", "measure_campaign", "measure_campaigns"]
+__all__ = ["CAMPAIGNS", "campaign_lines", "measure_campaign", "measure_campaigns"]
 
 #: Figure name -> bundled study file.
 CAMPAIGNS = {"campaign1_seconds": "case-study-1.toml", "campaign2_seconds": "case-study-2.toml"}
@@ -52,9 +52,25 @@ def measure_campaign(study: str, *, workers: int | None = None) -> dict:
     import resource
 
     rss = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0
-    sim = max(meta["wall_seconds"] - meta["bem_seconds"], 1e-9)
-    return {"wall_seconds": wall, "bem_seconds": meta["bem_seconds"], "study_seconds": meta["wall_seconds"],
-            "n_records": meta["n_records"], "records_per_second": meta["n_records"] / sim, "peak_rss_MB": rss}
+    sim = max(meta.get("records_seconds", meta["wall_seconds"] - meta["bem_seconds"]), 1e-9)
+    return {"study": study, "wall_seconds": wall, "bem_seconds": meta["bem_seconds"],
+            "study_seconds": meta["wall_seconds"], "records_seconds": sim, "n_records": meta["n_records"],
+            "records_per_second": meta["n_records"] / sim, "rest_seconds": max(wall - meta["bem_seconds"] - sim, 0.0),
+            "peak_rss_MB": rss}
+
+
+def campaign_lines(details: dict) -> list[str]:
+    """The report's lines on the campaigns: wall time split into BEM, records and the rest."""
+    out = []
+    for name, d in details.items():
+        out.append(
+            f"- `{name}` (`{d['study']}`): {d['wall_seconds']:.1f} s end to end = BEM {d['bem_seconds']:.1f} s "
+            f"({d['bem_seconds'] / d['wall_seconds'] * 100:.0f} %) + records {d['records_seconds']:.1f} s "
+            f"({d['records_seconds'] / d['wall_seconds'] * 100:.0f} %: {d['n_records']} records, "
+            f"{d['records_per_second']:.1f} per second with fatigue and peaks reduced in the workers) + the rest "
+            f"{d['rest_seconds']:.1f} s (start-up, expansion and record keys, the fold into the tables, the extreme "
+            f"loads and their contour records, writing); peak memory {d['peak_rss_MB']:.0f} MB (largest process).")
+    return out
 
 
 def measure_campaigns(*, say=None) -> tuple[dict, dict]:

@@ -435,6 +435,7 @@ class Study:
             "n_computed": run.n_computed, "n_reused": run.n_reused,
             "n_failed": int(sum(1 for r in run.rows if r.get("error"))),
             "wall_seconds": wall, "bem_seconds": run.hydro_seconds,
+            "records_seconds": max(run.wall_seconds - run.hydro_seconds, 0.0),
             "governing": gov, "recommended": _recommended(configurations, spec),
             "uls": None,
         })
