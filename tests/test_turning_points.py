@@ -226,7 +226,7 @@ def test_damper_stops_with_located_crossings_match_a_fine_reference(monkeypatch)
     """The damper law at dt 0.1 s (crossings located, engaged motion sub-stepped at
     lambda h = 1/2) against dt 0.025 s with a 16x finer engaged sub-step: the same events,
     power, peak tension and damage (measured: the same event counts; power 2e-5, peak
-    3e-7, entry tension 2e-8, damage 9e-6, energy balance 1.00653 against 1.00634)."""
+    1e-6, entry tension 2e-6, damage 1e-5, energy balance 1.00653 against 1.00634)."""
     run = _damper(0.1)
     monkeypatch.setattr(simulation, "DAMPER_STOP_RATE", 32.0)
     ref = _damper(0.025)

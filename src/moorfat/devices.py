@@ -9,6 +9,7 @@ which case the floater's equilibrium immersion is solved from the force balance
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import asdict, dataclass, field, replace
 from functools import cached_property
@@ -314,6 +315,11 @@ class Device:
 
     def to_dict(self) -> dict:
         """Plain-data description (echoed into outputs)."""
+        return copy.deepcopy(self._plain)
+
+    @cached_property
+    def _plain(self) -> dict:
+        # made once per (frozen) device: every record key of a study asks for it
         d = asdict(self)
         d["floater"] = self.floater.key()
         d["rigid_mass"] = self.rigid_mass

@@ -85,7 +85,11 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
     stop during it (cubic Hermite interpolation of the stroke and its rate at both ends,
     :func:`moorfat.tracking.first_crossing`), the step is redone up to the crossing, the contact switched there
     and the rest of the step integrated in the new state (sub-stepped while engaged). No
-    RK4 stage then straddles the switch, and the steps away from the stops stay ``dt``.
+    RK4 stage then straddles the switch, and the steps away from the stops stay ``dt``;
+    the slack onsets and re-tightenings are located the same way, so with this law a slack
+    or nearly slack line is not sub-stepped (against sub-steps 8 times finer everywhere,
+    40 campaign-2 records change by at most 1.1e-3 in rainflow damage and 4e-4 in peak
+    tension).
 
     Every evaluated tension (each step and sub-step start, and the value just before a
     located switch) is one point of the record's history; its turning points (local
@@ -204,7 +208,10 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
         qd = extra[1]
         n_sub = 1
         if dt_fine < dt:
-            near = slack == 1 or extra[5] != 0.0 or lock == 1 or extra[2] < 0.25 * fp or p[P_KT] > 0.0
+            # the damper law locates its slack onsets and re-tightenings, and a slack line
+            # is not stiff: only its engaged stops (and locks) are sub-stepped
+            near = (extra[5] != 0.0 or lock == 1 or p[P_KT] > 0.0
+                    or (not locate and (slack == 1 or extra[2] < 0.25 * fp)))
             if p[P_STOP_LAW] == 2.0:
                 reach = 2.0 * abs(qd) * dt + 0.02
                 if q + reach > p[P_Q_UP] or q - reach < p[P_Q_LO]:
@@ -236,7 +243,8 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                            _quad(fex[j, 1], fex[j + 1, 1], fex[j + 2, 1], u0),
                            slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, extra)
                     evaluated = True
-                need = (slack == 1 or contact != 0 or lock == 1 or extra[2] < 0.25 * fp or p[P_KT] > 0.0
+                need = (contact != 0 or lock == 1 or p[P_KT] > 0.0
+                        or (not locate and (slack == 1 or extra[2] < 0.25 * fp))
                         or (lock_mode == 1 and lock_schedule[step + 1] != lock_schedule[step]))
                 n_rem = 1
                 if need and dt_fine < dt:
