@@ -230,3 +230,38 @@ def test_campaign_lines_split_the_wall_time():
     (line,) = campaign_lines({"campaign1_seconds": d})
     assert "70.0 s end to end = BEM 35.0 s (50 %) + records 28.0 s (40 %" in line
     assert "51.4 per second" in line and "the rest 7.0 s" in line
+
+
+def test_deferred_geometries_are_solved_while_the_records_run(base, monkeypatch):
+    """The local study executor defers the BEM of each geometry to the pool's loop: the
+    rows equal those of models made beforehand, a geometry whose model fails gives error
+    rows (sent to the workers with its chunks), and the solve time is reported."""
+    from moorfat.studies.executors import LocalExecutor
+
+    geoms = [base.with_device(immersion=z, tether_length=60.0 - z - 1.0) for z in (0.0, 1.0, 2.0)]
+    records = [g.with_waves(hs=hs).with_seed(3) for g in geoms for hs in (1.0, 2.0)]
+    keys, models, errors = batch.prepare_hydro(records)
+    plain = {r["index"]: r for r, _ in batch.iter_batch(records, n_workers=1, keys=keys, models=models,
+                                                          errors=errors)}
+    batch._HYDRO_MEMO.clear()
+    bad = records[2].hydro_key()
+    real = batch.hydro_for_spec
+
+    def failing(spec):
+        if spec.hydro_key() == bad:
+            raise RuntimeError("no mesh for this one")
+        return real(spec)
+
+    monkeypatch.setattr(batch, "hydro_for_spec", failing)
+    with LocalExecutor(2) as ex:
+        keys, models, errors = ex.prepare_hydro(records)
+        assert all(isinstance(m, batch.Deferred) for m in models.values()) and len(models) == 3
+        rows = {r["index"]: r for r in ex.map(records, keys=keys, models=models, errors=errors)}
+        assert ex.hydro_seconds > 0
+    assert sorted(rows) == list(range(6))
+    for i in (2, 3):
+        assert "no mesh for this one" in rows[i]["error"]
+    for i in (0, 1, 4, 5):
+        assert rows[i]["error"] is None
+        assert rows[i]["mean_power_W"] == plain[i]["mean_power_W"]
+        assert rows[i]["max_tension_N"] == plain[i]["max_tension_N"]

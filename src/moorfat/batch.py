@@ -56,7 +56,7 @@ from .simulation import SimulationSettings
 
 LOG = logging.getLogger(__name__)
 
-__all__ = ["RecordSpec", "BatchResult", "simulate_batch", "iter_batch", "prepare_hydro", "run_record",
+__all__ = ["RecordSpec", "BatchResult", "Deferred", "simulate_batch", "iter_batch", "prepare_hydro", "run_record",
            "evaluate_record", "hydro_for_spec", "default_workers", "fatigue_columns", "threshold_columns", "record_row"]
 
 #: Columns of a summary row that are not simulation results.
@@ -285,8 +285,15 @@ def _init_worker(models: dict[str, HydroModel], errors: dict[str, str], warm: bo
     _WORKER["warm_seconds"] = time.perf_counter() - t0
 
 
-def _run_chunk(chunk: list[tuple[int, RecordSpec, str]], keep: bool) -> tuple[list, float]:
+def _run_chunk(chunk: list[tuple[int, RecordSpec, str]], keep: bool, late: dict | None = None,
+               late_errors: dict | None = None) -> tuple[list, float]:
+    """Run a chunk in a worker; ``late``/``late_errors``: models (errors) of the chunk's
+    geometries made after the pool started (:class:`Deferred`), sent with the chunk."""
     models, errors = _WORKER["models"], _WORKER["errors"]
+    if late:
+        models.update(late)
+    if late_errors:
+        errors.update(late_errors)
     out = [_row(i, spec, models.get(key), errors.get(key), keep) for i, spec, key in chunk]
     return out, _max_rss_mb()
 
@@ -300,24 +307,69 @@ def _failed_rows(chunk: list, text: str) -> list:
 MAX_POOL_RESTARTS = 3
 
 
-def _run_pool(ctx, n_workers, models, errors, warm_up, keep, limit, tasks, carry, worker_rss):
+#: Records given to one worker, as one task, before the parent blocks in a deferred
+#: geometry's solve (about the solve's length at 20 records/s). One worker only: capytaine's
+#: threads use both cores, and two workers beside it slowed the solve by 75 % (campaign 1:
+#: 71 s against 68 s without overlap); one worker beside it gave 62-66 s.
+QUEUE_AHEAD = 160
+
+
+def _deferred_keys(models: dict) -> list[str]:
+    return [k for k, m in models.items() if isinstance(m, Deferred)]
+
+
+def _resolve(key: str, models: dict, errors: dict, timing: dict) -> None:
+    """Make a deferred model in this process (BEM solve or disk cache), timed into ``timing``."""
+    spec = models[key].spec
+    t0 = time.perf_counter()
+    try:
+        models[key] = hydro_for_spec(spec)
+    except Exception as exc:  # noqa: BLE001 - reported in the rows of that geometry
+        del models[key]
+        errors[key] = f"{type(exc).__name__}: {exc}"
+        LOG.warning("hydrodynamic model failed for %s: %s", spec.label or spec.device.name, exc)
+    timing["hydro_seconds"] = timing.get("hydro_seconds", 0.0) + time.perf_counter() - t0
+
+
+def _run_pool(ctx, n_workers, models, errors, warm_up, keep, limit, tasks, carry, worker_rss, held, timing):
     """Feed ``tasks`` (and ``carry``) through one pool, at most ``limit`` in flight; yields ``(row, ds)``.
+
+    ``models`` may hold :class:`Deferred` geometries: their chunks wait in ``held`` while
+    this process makes the models one after another (giving one worker up to
+    :data:`QUEUE_AHEAD` records of the ready geometries first, so it runs records during
+    each solve); each model then travels with its chunks. Rows finished during a solve are
+    yielded (and journaled by the caller) when it ends.
 
     Returns (as the generator's value) ``None`` when every task is done, else the text of
     the error that broke the pool (the chunks in flight then get error rows; chunks not
-    yet submitted stay in ``carry`` / ``tasks``).
+    yet submitted stay in ``carry`` / ``tasks`` / ``held``).
     """
-    pool = ProcessPoolExecutor(n_workers, mp_context=ctx, initializer=_init_worker, initargs=(models, errors, warm_up))
+    order = _deferred_keys(models)
+    if order and len(order) == len(models):
+        _resolve(order.pop(0), models, errors, timing)  # nothing to run before the first geometry
+    ready = {k: m for k, m in models.items() if not isinstance(m, Deferred)}
+    initial = set(ready)
+    initial_errors = set(errors)
+    pool = ProcessPoolExecutor(n_workers, mp_context=ctx, initializer=_init_worker, initargs=(ready, errors, warm_up))
     pending: dict[Future, list] = {}
     broken: str | None = None
 
+    def waiting(chunk) -> bool:
+        return any(isinstance(models.get(key), Deferred) for _, _, key in chunk)
+
     def submit_next() -> bool:
         nonlocal broken
-        chunk = carry.pop(0) if carry else next(tasks, None)
-        if chunk is None:
-            return False
+        while True:
+            chunk = carry.pop(0) if carry else next(tasks, None)
+            if chunk is None:
+                return False
+            if not waiting(chunk):
+                break
+            held.append(chunk)
+        late = {key: models[key] for _, _, key in chunk if key in models and key not in initial}
+        late_errors = {key: errors[key] for _, _, key in chunk if key in errors and key not in initial_errors}
         try:
-            pending[pool.submit(_run_chunk, chunk, keep)] = chunk
+            pending[pool.submit(_run_chunk, chunk, keep, late, late_errors)] = chunk
         except BrokenProcessPool as exc:
             carry.insert(0, chunk)
             broken = broken or str(exc) or type(exc).__name__
@@ -327,7 +379,29 @@ def _run_pool(ctx, n_workers, models, errors, warm_up, keep, limit, tasks, carry
     try:
         while len(pending) < limit and submit_next():
             pass
-        while pending:
+        while pending or (broken is None and _deferred_keys(models)):
+            if broken is None and _deferred_keys(models):
+                # one worker's worth of records beside the solve (the solve uses both
+                # cores' threads; more workers beside it only slow it down)
+                merged = []
+                while len(merged) < QUEUE_AHEAD:
+                    c = carry.pop(0) if carry else next(tasks, None)
+                    if c is None:
+                        break
+                    if waiting(c):
+                        held.append(c)
+                    else:
+                        merged.extend(c)
+                if merged:
+                    carry.insert(0, merged)
+                    submit_next()
+                _resolve(_deferred_keys(models)[0], models, errors, timing)
+                carry[0:0] = [c for c in held if not waiting(c)]
+                held[:] = [c for c in held if waiting(c)]
+                while len(pending) < limit and submit_next():
+                    pass
+                if not pending:
+                    continue
             done, _ = wait(pending, return_when=FIRST_COMPLETED)
             for fut in done:
                 chunk = pending.pop(fut)
@@ -379,8 +453,16 @@ def distinct_geometries(specs: Sequence[RecordSpec]) -> tuple[list[str], dict[st
     return keys, first, errors
 
 
-def prepare_hydro(specs: Sequence[RecordSpec], *, n_workers: int = 1, mp_context: str | None = None
-                  ) -> tuple[list[str], dict[str, HydroModel], dict[str, str]]:
+@dataclass(frozen=True)
+class Deferred:
+    """A geometry's hydrodynamic model not made yet (``prepare_hydro(..., defer=True)``):
+    :func:`iter_batch` makes it from ``spec`` while the records of the others run."""
+
+    spec: RecordSpec
+
+
+def prepare_hydro(specs: Sequence[RecordSpec], *, n_workers: int = 1, mp_context: str | None = None,
+                  defer: bool = False) -> tuple[list[str], dict[str, HydroModel], dict[str, str]]:
     """One hydrodynamic model per distinct geometry of ``specs``, in this process.
 
     Models already memoised here are reused; the others are solved (or read from the BEM
@@ -389,6 +471,11 @@ def prepare_hydro(specs: Sequence[RecordSpec], *, n_workers: int = 1, mp_context
     solving them in forked pool workers can deadlock once the parent has started its
     OpenMP threads, so no process pool is used here (the dask executor solves on its own
     workers). ``n_workers`` and ``mp_context`` are accepted for the callers' symmetry.
+    With ``defer`` the models not memoised here are returned as :class:`Deferred`, in the
+    order their geometries first appear, for :func:`iter_batch` to make while the first
+    geometries' records run (the capytaine solve leaves part of the two cores idle: two
+    geometries solved beside one record process took 16.8 s and ran 350 records, against
+    12.1 s alone plus 7 s for those records on both cores).
 
     Returns
     -------
@@ -400,6 +487,8 @@ def prepare_hydro(specs: Sequence[RecordSpec], *, n_workers: int = 1, mp_context
         Key -> error text for geometries that failed.
     """
     keys, first, errors = distinct_geometries(specs)
+    if defer:
+        return keys, {k: _HYDRO_MEMO.get(k) or Deferred(s) for k, s in first.items()}, errors
     models: dict[str, HydroModel] = {k: _HYDRO_MEMO[k] for k in first if k in _HYDRO_MEMO}
     for k in (k for k in first if k not in models):
         try:
@@ -413,17 +502,25 @@ def prepare_hydro(specs: Sequence[RecordSpec], *, n_workers: int = 1, mp_context
 def iter_batch(specs: Sequence[RecordSpec], *, n_workers: int, keys: list[str], models: dict[str, HydroModel],
                errors: dict[str, str], keep_timeseries: bool = False, chunk_size: int = 1,
                max_in_flight: int | None = None, mp_context: str | None = None, warm_up: bool = True,
-               worker_rss: dict[int, float] | None = None):
+               worker_rss: dict[int, float] | None = None, timing: dict | None = None):
     """Run records and yield ``(row, dataset or None)`` as each finishes (completion order).
 
     The local process-pool executor behind :func:`simulate_batch` and the study runner:
     ``n_workers == 1`` runs in this process; otherwise a ``ProcessPoolExecutor`` (restarted
     up to :data:`MAX_POOL_RESTARTS` times when a worker dies) holds at most
     ``max_in_flight`` chunks. ``row["index"]`` is the position in ``specs``.
+
+    ``models`` values may be :class:`Deferred` (``prepare_hydro(..., defer=True)``): those
+    models are made here, in this process, while the workers run the records of the
+    geometries already made (``models`` and ``errors`` are completed in place;
+    ``timing["hydro_seconds"]`` receives the time spent making them).
     """
     worker_rss = {} if worker_rss is None else worker_rss
+    timing = {} if timing is None else timing
     if n_workers == 1:
         for i, (spec, key) in enumerate(zip(specs, keys)):
+            if isinstance(models.get(key), Deferred):
+                _resolve(key, models, errors, timing)
             yield _row(i, spec, models.get(key), errors.get(key), keep_timeseries)
         return
     ctx = multiprocessing.get_context(mp_context or _default_context())
@@ -432,16 +529,17 @@ def iter_batch(specs: Sequence[RecordSpec], *, n_workers: int, keys: list[str], 
              for j in range(0, len(specs), chunk_size))
     restarts = 0
     carry: list[list] = []  # chunks taken from ``tasks`` but not yet submitted
+    held: list[list] = []  # chunks waiting for a deferred model
     while True:
         broken = yield from _run_pool(ctx, n_workers, models, errors, warm_up, keep_timeseries, limit, tasks, carry,
-                                      worker_rss)
+                                      worker_rss, held, timing)
         if not broken:
             return
         restarts += 1
         LOG.warning("worker pool broke (%s); %s", broken,
                     "restarting it" if restarts <= MAX_POOL_RESTARTS else "giving up on the remaining records")
         if restarts > MAX_POOL_RESTARTS:
-            for chunk in [*carry, *tasks]:
+            for chunk in [*carry, *held, *tasks]:
                 yield from _failed_rows(chunk, f"not run: worker pool broke ({broken})")
             return
 

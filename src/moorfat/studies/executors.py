@@ -48,7 +48,13 @@ class Executor(Protocol):
 
 
 class LocalExecutor:
-    """Process pool on this machine (``n_workers`` processes; 1 = in this process)."""
+    """Process pool on this machine (``n_workers`` processes; 1 = in this process).
+
+    ``hydro_seconds`` [s]: time its last :meth:`map` spent solving deferred geometries
+    (overlapping the records).
+    """
+
+    hydro_seconds: float = 0.0
 
     def __init__(self, n_workers: int | None = None) -> None:
         self.n_workers = default_workers() if n_workers is None else int(n_workers)
@@ -62,12 +68,20 @@ class LocalExecutor:
         return None
 
     def prepare_hydro(self, specs: Sequence[RecordSpec]):
-        return prepare_hydro(specs, n_workers=self.n_workers)
+        """Models memoised here; with more than one worker the others are :class:`moorfat.batch.Deferred`:
+        :meth:`map` solves them in this process while the workers run the records of the
+        geometries already solved (the time goes to :attr:`hydro_seconds`)."""
+        self.hydro_seconds = 0.0
+        return prepare_hydro(specs, n_workers=self.n_workers, defer=self.n_workers > 1)
 
     def map(self, specs, *, keys, models, errors):
         n = max(1, min(self.n_workers, len(specs)))
-        for row, _ in iter_batch(specs, n_workers=n, keys=keys, models=models, errors=errors):
-            yield row
+        timing: dict = {}
+        try:
+            for row, _ in iter_batch(specs, n_workers=n, keys=keys, models=models, errors=errors, timing=timing):
+                yield row
+        finally:
+            self.hydro_seconds = getattr(self, "hydro_seconds", 0.0) + timing.get("hydro_seconds", 0.0)
 
 
 def _dask_row(index: int, spec: RecordSpec, hydro: Any, error: str | None) -> dict:

@@ -111,6 +111,8 @@ def run_records(records: Sequence[RecordSpec], *, out: str | Path | None = None,
                 store.__exit__(None, None, None)
             if bar is not None:
                 bar.close()
+        # geometries a local pool solved while it ran the first records (overlapping them)
+        hydro_seconds += float(getattr(executor, "hydro_seconds", 0.0) or 0.0)
     rows = []
     for i, k in enumerate(keys):
         row = dict(results[k])
