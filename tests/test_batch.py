@@ -226,10 +226,10 @@ def test_campaign_lines_split_the_wall_time():
     from moorfat.benchmark_studies import campaign_lines
 
     d = {"study": "case-study-1.toml", "wall_seconds": 70.0, "bem_seconds": 35.0, "records_seconds": 28.0,
-         "rest_seconds": 7.0, "n_records": 1440, "records_per_second": 1440 / 28.0, "peak_rss_MB": 340.0}
+         "rest_seconds": 7.0, "n_records": 1440, "records_per_second": 1440 / 63.0, "peak_rss_MB": 340.0}
     (line,) = campaign_lines({"campaign1_seconds": d})
-    assert "70.0 s end to end = BEM 35.0 s (50 %) + records 28.0 s (40 %" in line
-    assert "51.4 per second" in line and "the rest 7.0 s" in line
+    assert "70.0 s end to end = BEM 35.0 s (50 %;" in line and "remaining records 28.0 s (40 %" in line
+    assert "22.9 per second" in line and "the rest 7.0 s" in line
 
 
 def test_deferred_geometries_are_solved_while_the_records_run(base, monkeypatch):

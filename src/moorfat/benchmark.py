@@ -789,8 +789,9 @@ def _miss_reason(key: str, result: dict) -> str:
                "per record")
     elif key in d.get("campaigns", {}):
         c = d["campaigns"][key]
-        why = (f"BEM {c['bem_seconds']:.1f} s, records {c['records_seconds']:.1f} s ({c['records_per_second']:.1f} "
-               f"per second), the rest {c['rest_seconds']:.1f} s")
+        why = (f"BEM {c['bem_seconds']:.1f} s (records running beside it), the remaining records "
+               f"{c['records_seconds']:.1f} s ({c['records_per_second']:.1f} records per second over both), the rest "
+               f"{c['rest_seconds']:.1f} s")
     else:
         why = "see the details"
     return f"{_fmt(value)}, {by}: {why}{busy}."

@@ -53,9 +53,10 @@ def measure_campaign(study: str, *, workers: int | None = None) -> dict:
 
     rss = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0
     sim = max(meta.get("records_seconds", meta["wall_seconds"] - meta["bem_seconds"]), 1e-9)
+    phase = meta["bem_seconds"] + sim  # the BEM solves and the records, which overlap (one worker beside the BEM)
     return {"study": study, "wall_seconds": wall, "bem_seconds": meta["bem_seconds"],
             "study_seconds": meta["wall_seconds"], "records_seconds": sim, "n_records": meta["n_records"],
-            "records_per_second": meta["n_records"] / sim, "rest_seconds": max(wall - meta["bem_seconds"] - sim, 0.0),
+            "records_per_second": meta["n_records"] / phase, "rest_seconds": max(wall - phase, 0.0),
             "peak_rss_MB": rss}
 
 
@@ -65,11 +66,13 @@ def campaign_lines(details: dict) -> list[str]:
     for name, d in details.items():
         out.append(
             f"- `{name}` (`{d['study']}`): {d['wall_seconds']:.1f} s end to end = BEM {d['bem_seconds']:.1f} s "
-            f"({d['bem_seconds'] / d['wall_seconds'] * 100:.0f} %) + records {d['records_seconds']:.1f} s "
-            f"({d['records_seconds'] / d['wall_seconds'] * 100:.0f} %: {d['n_records']} records, "
-            f"{d['records_per_second']:.1f} per second with fatigue and peaks reduced in the workers) + the rest "
-            f"{d['rest_seconds']:.1f} s (start-up, expansion and record keys, the fold into the tables, the extreme "
-            f"loads and their contour records, writing); peak memory {d['peak_rss_MB']:.0f} MB (largest process).")
+            f"({d['bem_seconds'] / d['wall_seconds'] * 100:.0f} %; one worker runs the first geometries' records "
+            f"beside it) + the remaining records {d['records_seconds']:.1f} s "
+            f"({d['records_seconds'] / d['wall_seconds'] * 100:.0f} %; {d['n_records']} records in all, "
+            f"{d['records_per_second']:.1f} per second over the BEM and records, fatigue and peaks reduced in the "
+            f"workers) + the rest {d['rest_seconds']:.1f} s (start-up, expansion and record keys, the fold into the "
+            f"tables, the extreme loads and their contour records, writing); peak memory {d['peak_rss_MB']:.0f} MB "
+            "(largest process).")
     return out
 
 
