@@ -163,13 +163,15 @@ def fatigue_columns(ds: Any, spec: RecordSpec, *, history: Any = None) -> dict[s
         ``fatigue.NAME.del_N`` [N], ``fatigue.NAME.load_moment`` (``sum n S^m``
         [N^m cycles]) and ``fatigue.NAME.del_m`` (its slope ``m``).
     """
-    from .fatigue import assess_run
+    from .fatigue import run_fatigue_rows
 
     opts = _thaw(spec.fatigue_options)
     given = None if history is None else {"tension_fairlead": history.value}
-    df = assess_run(ds, spec.fatigue, n_ref=opts.get("n_ref"), m=opts.get("del_m"), spectral=False, histories=given)
-    out: dict[str, float] = {"fatigue_duration_s": float(df["duration_s"].iloc[0])}
-    for name, r in df.iterrows():
+    rows = run_fatigue_rows(ds, spec.fatigue, n_ref=opts.get("n_ref"), m=opts.get("del_m"), spectral=False,
+                            histories=given)
+    out: dict[str, float] = {"fatigue_duration_s": float(rows[0]["duration_s"])}
+    for r in rows:
+        name = r["component"]
         out[f"fatigue.{name}.n_cycles"] = float(r["n_cycles"])
         out[f"fatigue.{name}.damage_per_record"] = float(r["damage_per_record"])
         out[f"fatigue.{name}.del_N"] = float(r["del"])

@@ -94,6 +94,7 @@ __all__ = [
     "assess_record",
     "assess_components",
     "assess_run",
+    "run_fatigue_rows",
     "record_window",
     "tension_history",
     "result_fields",
@@ -744,6 +745,12 @@ def assess_components(signals: Mapping[str, Any] | xr.Dataset, components: Seque
         One row per component (index: component name) with the columns of
         :func:`assess_record` plus ``signal`` and ``curve``.
     """
+    return pd.DataFrame(_component_rows(signals, components, duration=duration, counter=counter, n_ref=n_ref, m=m,
+                                        spectral=spectral, histories=histories)).set_index("component")
+
+
+def _component_rows(signals, components, *, duration, counter, n_ref, m, spectral, histories) -> list[dict]:
+    """:func:`assess_components` as plain rows (the batch workers' form: no table per record)."""
     rows = []
     for comp, signal in components:
         if signal not in signals:
@@ -760,7 +767,7 @@ def assess_components(signals: Mapping[str, Any] | xr.Dataset, components: Seque
                 nb, dk = spec["narrow_band"], spec["dirlik"]
             row.update(damage_narrow_band=nb, damage_dirlik=dk)
         rows.append(row)
-    return pd.DataFrame(rows).set_index("component")
+    return rows
 
 
 def result_fields(row: Mapping[str, Any]) -> dict[str, float | None]:
@@ -823,6 +830,15 @@ def assess_run(ds: xr.Dataset, components: Sequence[tuple[Component, str]], *, s
     pandas.DataFrame
         As :func:`assess_components`, plus ``record_start_s`` and ``duration_s``.
     """
+    rows = run_fatigue_rows(ds, components, start=start, n_ref=n_ref, m=m, spectral=spectral, histories=histories)
+    return pd.DataFrame(rows).set_index("component")
+
+
+def run_fatigue_rows(ds: xr.Dataset, components: Sequence[tuple[Component, str]], *, start: float | None = None,
+                     n_ref: float | None = None, m: float | None = None, spectral: bool = True,
+                     histories: Mapping[str, Any] | None = None) -> list[dict]:
+    """:func:`assess_run` as a list of plain rows, one per component (same keys as its columns,
+    plus ``component``): what a batch worker reduces each record to, without a table."""
     import json
 
     if start is None:
@@ -837,11 +853,13 @@ def assess_run(ds: xr.Dataset, components: Sequence[tuple[Component, str]], *, s
     given = dict(histories or {})
     histories = {signal: given[signal] if signal in given else tension_history(ds, signal, start=start).value
                  for _, signal in components if signal in ds}
-    df = assess_components(signals, components, duration=duration, n_ref=n_ref, m=m, spectral=spectral,
-                           histories=histories)
-    df["record_start_s"] = float(time[keep][0])
-    df["duration_s"] = duration
-    return df
+    rows = _component_rows(signals, components, duration=duration, counter="rainflow", n_ref=n_ref, m=m,
+                           spectral=spectral, histories=histories)
+    first = float(time[keep][0])
+    for row in rows:
+        row["record_start_s"] = first
+        row["duration_s"] = duration
+    return rows
 
 
 def components_from_config(section: Mapping[str, Any], *, source: str | None = None) -> list[tuple[Component, str]]:
