@@ -18,7 +18,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..benchmark import format_table, run_benchmark, write_report
+    from ..benchmark import run_benchmark
+    from ..benchmark_report import format_table, write_report
 
     def progress(text: str) -> None:
         print(f"moorfat bench: {text} ...", file=sys.stderr, flush=True)
