@@ -3,7 +3,9 @@ spectral fatigue and the reference study's load bands.
 
 The counting layer (turning points, rainflow, histograms, and the tension history of a
 simulated record that every count and extreme is taken from) lives in
-:mod:`moorfat.counting` and is re-exported here.
+:mod:`moorfat.counting`, the spectral estimates (narrow band, Dirlik) in
+:mod:`moorfat.spectral_fatigue` and the reference study's load bands in
+:mod:`moorfat.load_bands`; all are re-exported here.
 
 Plain functions on plain data (numpy arrays, pandas, xarray), each usable alone. A
 ``curve`` argument can be:
@@ -108,6 +110,17 @@ CurveLike = Component | SNCurve | str | Path | Callable
 
 #: Tension signals of a simulated record that components can be assessed on.
 SIGNALS = ("tension_fairlead", "tension_pto")
+
+# the spectral estimates and the study's load bands live in their own modules, re-exported
+from .load_bands import BAND_LABELS, count_load_bands, load_band_thresholds  # noqa: E402,F401
+from .spectral_fatigue import (  # noqa: E402,F401
+    SPECTRAL_METHODS,
+    dirlik_damage,
+    narrow_band_damage,
+    spectral_comparison,
+    spectral_damage,
+    spectral_moments,
+)
 
 
 # ----------------------------------------------------------------------------- damage
@@ -417,253 +430,6 @@ def weighted_damage_equivalent_load(cycles: Sequence[pd.DataFrame], *, weights, 
         raise InputError("m and n_ref must be > 0", key="m/n_ref", value=(m, n_ref))
     moment = sum(wk * load_moment(c["range"], c["count"], m=m) for wk, c in zip(w, cycles))
     return (moment / n_ref) ** (1.0 / m)
-
-
-# ----------------------------------------------------------------------------- spectral
-def spectral_moments(frequency, psd, *, orders: Sequence[int] = (0, 1, 2, 4)) -> dict[int, float]:
-    """Spectral moments ``m_k = int f**k S(f) df`` of a one-sided spectrum.
-
-    Parameters
-    ----------
-    frequency : array_like
-        Frequencies, increasing, shape (n_freq,) [Hz].
-    psd : array_like
-        One-sided power spectral density, shape (n_freq,) [unit**2 / Hz].
-    orders : sequence of int
-        Moment orders.
-
-    Returns
-    -------
-    dict of int to float
-        ``{k: m_k}`` [unit**2 * Hz**k].
-    """
-    f = np.asarray(frequency, dtype=float)
-    s = np.asarray(psd, dtype=float)
-    if f.shape != s.shape or f.ndim != 1 or f.size < 2:
-        raise InputError("frequency and psd must be 1-D arrays of the same length", key="psd")
-    if np.any(np.diff(f) <= 0) or np.any(s < 0):
-        raise InputError("frequency must increase and psd be >= 0", key="psd")
-    return {k: float(np.trapezoid(f**k * s, f)) for k in orders}
-
-
-def _range_integral(pdf_z: Callable, *, scale: float, curve: CurveLike, z_max: float) -> float:
-    """``int p(S) / N(S) dS`` with ``S = scale * z`` and ``pdf_z`` the density of z."""
-    z = np.linspace(0.0, z_max, 40001)[1:]
-    nf = _endurance(curve)(scale * z, None)
-    return float(np.trapezoid(pdf_z(z) / nf, z))
-
-
-def narrow_band_damage(frequency, psd, *, curve: CurveLike, duration: float) -> float:
-    """Narrow-band (Rayleigh) spectral fatigue damage.
-
-    Cycles occur at the mean up-crossing rate ``nu0 = sqrt(m2 / m0)``; their *ranges*
-    are twice Rayleigh amplitudes of scale ``sqrt(m0)``:
-    ``D = nu0 T int p(S) / N(S) dS``; for ``N = a S^-m`` this is
-    ``nu0 T (2 sqrt(2 m0))^m Gamma(1 + m/2) / a``.
-
-    Parameters
-    ----------
-    frequency : array_like
-        Frequencies, shape (n_freq,) [Hz].
-    psd : array_like
-        One-sided tension spectrum, shape (n_freq,) [N^2/Hz for a Component].
-    curve : Component, SNCurve, str, pathlib.Path or callable
-        Fatigue curve.
-    duration : float
-        Exposure time [s].
-
-    Returns
-    -------
-    float
-        Damage over ``duration`` [-].
-    """
-    mo = spectral_moments(frequency, psd, orders=(0, 2))
-    nu0 = math.sqrt(mo[2] / mo[0])
-    # z = S / (2 sqrt(m0)) is Rayleigh with unit scale: p(z) = z exp(-z^2 / 2)
-    integral = _range_integral(lambda z: z * np.exp(-0.5 * z * z), scale=2.0 * math.sqrt(mo[0]), curve=curve,
-                               z_max=40.0)
-    return nu0 * duration * integral
-
-
-def dirlik_damage(frequency, psd, *, curve: CurveLike, duration: float) -> float:
-    """Dirlik's broad-band spectral fatigue damage [2]_.
-
-    Cycles occur at the peak rate ``nu_p = sqrt(m4 / m2)``; the rainflow *range*
-    density is Dirlik's mixture of one exponential and two Rayleigh terms in
-    ``Z = S / (2 sqrt(m0))``.
-
-    Parameters
-    ----------
-    frequency : array_like
-        Frequencies, shape (n_freq,) [Hz].
-    psd : array_like
-        One-sided tension spectrum, shape (n_freq,) [N^2/Hz for a Component].
-    curve : Component, SNCurve, str, pathlib.Path or callable
-        Fatigue curve.
-    duration : float
-        Exposure time [s].
-
-    Returns
-    -------
-    float
-        Damage over ``duration`` [-].
-    """
-    mo = spectral_moments(frequency, psd, orders=(0, 1, 2, 4))
-    m0, m1, m2, m4 = mo[0], mo[1], mo[2], mo[4]
-    gamma = m2 / math.sqrt(m0 * m4)
-    xm = m1 / m0 * math.sqrt(m2 / m4)
-    d1 = 2.0 * (xm - gamma**2) / (1.0 + gamma**2)
-    r = (gamma - xm - d1**2) / (1.0 - gamma - d1 + d1**2)
-    d2 = (1.0 - gamma - d1 + d1**2) / (1.0 - r)
-    d3 = 1.0 - d1 - d2
-    q = 1.25 * (gamma - d3 - d2 * r) / d1
-
-    def pdf_z(z):
-        return (d1 / q * np.exp(-z / q) + d2 * z / r**2 * np.exp(-0.5 * z * z / r**2) + d3 * z * np.exp(-0.5 * z * z))
-
-    nu_p = math.sqrt(m4 / m2)
-    integral = _range_integral(pdf_z, scale=2.0 * math.sqrt(m0), curve=curve, z_max=40.0 * max(1.0, q))
-    return nu_p * duration * integral
-
-
-#: Spectral damage methods by name.
-SPECTRAL_METHODS: dict[str, Callable] = {"narrow_band": narrow_band_damage, "dirlik": dirlik_damage}
-
-
-def spectral_damage(frequency, psd, *, curve: CurveLike, duration: float,
-                    method: str | Callable = "dirlik") -> float:
-    """Spectral fatigue damage by named method (``"dirlik"``, ``"narrow_band"``) or callable.
-
-    See :func:`narrow_band_damage` and :func:`dirlik_damage` for parameters.
-    """
-    if callable(method):
-        return float(method(frequency, psd, curve=curve, duration=duration))
-    if method not in SPECTRAL_METHODS:
-        raise InputError(f"allowed: {sorted(SPECTRAL_METHODS)} or a callable", key="method", value=method)
-    return SPECTRAL_METHODS[method](frequency, psd, curve=curve, duration=duration)
-
-
-def spectral_comparison(tension, *, sample_rate: float, curve: CurveLike, nperseg: int | None = None,
-                        counter: str | Callable = "rainflow") -> dict[str, float]:
-    """Rainflow damage of a record next to its narrow-band and Dirlik estimates.
-
-    The one-sided tension spectrum is estimated with Welch's method (Hann window,
-    mean removed); the spectral estimates therefore ignore the mean load.
-
-    Parameters
-    ----------
-    tension : array_like
-        Tension history, shape (n_time,) [N for a Component].
-    sample_rate : float
-        Sampling rate [Hz].
-    curve : Component, SNCurve, str, pathlib.Path or callable
-        Fatigue curve (must not depend on the mean load).
-    nperseg : int, optional
-        Welch segment length [samples]; default ``min(n_time, 4096)``.
-    counter : str or callable
-        Cycle counter for the time-domain damage.
-
-    Returns
-    -------
-    dict
-        ``rainflow``, ``narrow_band``, ``dirlik`` damages over the record [-] and the
-        spectral bandwidth parameters ``irregularity`` (``m2 / sqrt(m0 m4)``) [-].
-    """
-    from scipy.signal import welch
-
-    x = np.asarray(tension, dtype=float)
-    duration = x.size / sample_rate
-    f, psd = welch(x, fs=sample_rate, nperseg=min(x.size, nperseg or 4096), detrend="constant")
-    mo = spectral_moments(f, psd)
-    return {
-        "rainflow": record_damage(x, curve=curve, counter=counter),
-        "narrow_band": narrow_band_damage(f, psd, curve=curve, duration=duration),
-        "dirlik": dirlik_damage(f, psd, curve=curve, duration=duration),
-        "irregularity": mo[2] / math.sqrt(mo[0] * mo[4]),
-    }
-
-
-# ----------------------------------------------------------------------------- study bands
-BAND_LABELS = ("below_mean", "mean_to_rms", "rms_to_h13", "h13_to_h110", "above_h110")
-
-
-def _peaks(tension, pretension: float) -> np.ndarray:
-    tp = turning_points(np.asarray(tension, dtype=float) - pretension)
-    if tp.size < 3:
-        return tp[tp == tp.max()] if tp.size else tp
-    inner = tp[1:-1]
-    is_peak = (inner > tp[:-2]) & (inner > tp[2:])
-    return inner[is_peak]
-
-
-def load_band_thresholds(tension, *, pretension: float) -> dict[str, float]:
-    """Thresholds of the reference study's tension bands from one record.
-
-    The study (model.md section 8, campaign 1) counts tension cycles in bands set by the
-    mean, the RMS, the mean of the highest third and the mean of the highest tenth of
-    the tension *peaks*, tension measured minus pretension. Peaks here are the local
-    maxima of ``tension - pretension`` between successive valleys (one per cycle).
-
-    Parameters
-    ----------
-    tension : array_like
-        Tension history, shape (n_time,) [N].
-    pretension : float
-        Pretension subtracted first [N].
-
-    Returns
-    -------
-    dict
-        ``mean``, ``rms``, ``h13``, ``h110`` [N, relative to the pretension] and
-        ``n_peaks``.
-    """
-    p = _peaks(tension, pretension)
-    if p.size < 10:
-        raise InputError(f"too few tension peaks ({p.size}) for the load bands (need >= 10)", key="tension")
-    s = np.sort(p)[::-1]
-    return {"mean": float(p.mean()), "rms": float(np.sqrt(np.mean(p**2))),
-            "h13": float(s[: max(1, p.size // 3)].mean()), "h110": float(s[: max(1, p.size // 10)].mean()),
-            "n_peaks": int(p.size)}
-
-
-def count_load_bands(tension, *, pretension: float, thresholds: Mapping[str, float] | None = None,
-                     extra_threshold: float | None = None) -> pd.Series:
-    """Count tension peaks in the study's five bands plus the extra band.
-
-    Bands of ``tension - pretension`` peaks: below the mean; mean to RMS; RMS to mean of
-    the highest third (h13); h13 to mean of the highest tenth (h110); above h110. The
-    extra band counts peaks above ``extra_threshold`` (default: the pretension itself,
-    i.e. tension above twice the pretension, the study's criterion for re-optimising
-    the damping in campaign 2). Lower band edges are inclusive.
-
-    Parameters
-    ----------
-    tension : array_like
-        Tension history, shape (n_time,) [N].
-    pretension : float
-        Pretension [N].
-    thresholds : mapping, optional
-        ``mean``, ``rms``, ``h13``, ``h110`` from a reference record
-        (:func:`load_band_thresholds`); default: this record's own.
-    extra_threshold : float, optional
-        Threshold of the extra band, relative to the pretension [N].
-
-    Returns
-    -------
-    pandas.Series
-        Peak counts indexed by ``below_mean``, ``mean_to_rms``, ``rms_to_h13``,
-        ``h13_to_h110``, ``above_h110``, ``above_extra``.
-    """
-    th = dict(thresholds) if thresholds is not None else load_band_thresholds(tension, pretension=pretension)
-    edges = np.array([-np.inf, th["mean"], th["rms"], th["h13"], th["h110"], np.inf])
-    if np.any(np.diff(edges[1:-1]) < 0):
-        raise InputError("band thresholds must not decrease (mean <= rms <= h13 <= h110)", key="thresholds", value=th)
-    p = _peaks(tension, pretension)
-    idx = np.searchsorted(edges[1:-1], p, side="right")
-    counts = np.bincount(idx, minlength=5)
-    extra = pretension if extra_threshold is None else extra_threshold
-    values = list(counts) + [int(np.sum(p > extra))]
-    return pd.Series(values, index=list(BAND_LABELS) + ["above_extra"], name="peaks", dtype=int)
 
 
 # ----------------------------------------------------------------------------- assessment
