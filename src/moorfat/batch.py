@@ -348,7 +348,7 @@ def _run_pool(ctx, n_workers, models, errors, warm_up, keep, limit, tasks, carry
     """
     order = _deferred_keys(models)
     if order and len(order) == len(models):
-        _resolve(order.pop(0), models, errors, timing)  # nothing to run before the first geometry
+        _resolve(order[0], models, errors, timing)  # nothing to run before the first geometry
     ready = {k: m for k, m in models.items() if not isinstance(m, Deferred)}
     initial = set(ready)
     initial_errors = set(errors)
@@ -359,15 +359,19 @@ def _run_pool(ctx, n_workers, models, errors, warm_up, keep, limit, tasks, carry
     def waiting(chunk) -> bool:
         return any(isinstance(models.get(key), Deferred) for _, _, key in chunk)
 
-    def submit_next() -> bool:
-        nonlocal broken
+    def next_ready():
+        """The next chunk whose models exist (chunks waiting for a deferred one go to ``held``)."""
         while True:
             chunk = carry.pop(0) if carry else next(tasks, None)
-            if chunk is None:
-                return False
-            if not waiting(chunk):
-                break
+            if chunk is None or not waiting(chunk):
+                return chunk
             held.append(chunk)
+
+    def submit_next() -> bool:
+        nonlocal broken
+        chunk = next_ready()
+        if chunk is None:
+            return False
         late = {key: models[key] for _, _, key in chunk if key in models and key not in initial}
         late_errors = {key: errors[key] for _, _, key in chunk if key in errors and key not in initial_errors}
         try:
@@ -386,14 +390,8 @@ def _run_pool(ctx, n_workers, models, errors, warm_up, keep, limit, tasks, carry
                 # one worker's worth of records beside the solve (the solve uses both
                 # cores' threads; more workers beside it only slow it down)
                 merged = []
-                while len(merged) < QUEUE_AHEAD:
-                    c = carry.pop(0) if carry else next(tasks, None)
-                    if c is None:
-                        break
-                    if waiting(c):
-                        held.append(c)
-                    else:
-                        merged.extend(c)
+                while len(merged) < QUEUE_AHEAD and (c := next_ready()) is not None:
+                    merged.extend(c)
                 if merged:
                     carry.insert(0, merged)
                     submit_next()
@@ -490,7 +488,7 @@ def prepare_hydro(specs: Sequence[RecordSpec], *, n_workers: int = 1, mp_context
     """
     keys, first, errors = distinct_geometries(specs)
     if defer:
-        return keys, {k: _HYDRO_MEMO.get(k) or Deferred(s) for k, s in first.items()}, errors
+        return keys, {k: _HYDRO_MEMO[k] if k in _HYDRO_MEMO else Deferred(s) for k, s in first.items()}, errors
     models: dict[str, HydroModel] = {k: _HYDRO_MEMO[k] for k in first if k in _HYDRO_MEMO}
     for k in (k for k in first if k not in models):
         try:

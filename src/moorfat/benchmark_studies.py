@@ -52,7 +52,7 @@ def measure_campaign(study: str, *, workers: int | None = None) -> dict:
     import resource
 
     rss = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0
-    sim = max(meta.get("records_seconds", meta["wall_seconds"] - meta["bem_seconds"]), 1e-9)
+    sim = max(meta["records_seconds"], 1e-9)
     phase = meta["bem_seconds"] + sim  # the BEM solves and the records, which overlap (one worker beside the BEM)
     return {"study": study, "wall_seconds": wall, "bem_seconds": meta["bem_seconds"],
             "study_seconds": meta["wall_seconds"], "records_seconds": sim, "n_records": meta["n_records"],

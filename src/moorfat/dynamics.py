@@ -263,6 +263,13 @@ def derivative(y, fx, fz, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, d
 
 
 @numba.njit(cache=True, error_model="numpy")
+def effective_power(p, power):
+    """Effective (exported) power ``min(loss_factor P, rated)`` [W] of the absorbed PTO power [W]."""
+    pe = p[P_LOSS] * power
+    return pe if pe < p[P_RATED] else p[P_RATED]
+
+
+@numba.njit(cache=True, error_model="numpy")
 def stage_quadrature(acc, extra, p, w):
     """Add ``w`` times one RK4 stage's powers and tension moments to ``acc``.
 
@@ -271,9 +278,7 @@ def stage_quadrature(acc, extra, p, w):
     weighted so that after the four stages of a step it holds their integrals over the
     step (RK4's own quadrature, Simpson's rule on the stages).
     """
-    pe = p[P_LOSS] * extra[3]
-    if pe > p[P_RATED]:
-        pe = p[P_RATED]
+    pe = effective_power(p, extra[3])
     acc[0] += w * extra[3]
     acc[1] += w * pe
     acc[2] += w * extra[6]

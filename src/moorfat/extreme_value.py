@@ -164,7 +164,7 @@ def _tail_mle_shape(x: np.ndarray, u: float) -> float | None:
     ``1/k + mean(ln x) - sum(x^k ln x - u^k ln u) / sum(x^k - u^k) = 0`` (invariant to the
     scale of ``x``, so it is solved on ``x / max(x)``). Root found by bracketing on a
     log grid of ``k`` in [0.02, 500] and Brent's method; ``None`` when the equation has no
-    root there (the maximum lies on the boundary), for the general search to judge.
+    root there (the likelihood has no maximum inside: :func:`_fit_tail_mle` refuses it).
     """
     from scipy.optimize import brentq
 

@@ -31,7 +31,8 @@ import numpy as np
 from .dynamics import (  # noqa: F401  (re-exported: P_* slots and forces are used by simulation)
     N_PARAMS, P_C, P_C_CONTACT, P_C_LOCK, P_C_STOP, P_DH, P_DT_FINE, P_DX, P_DZ, P_EVENT_AFTER, P_FP, P_H0, P_HLO,
     P_HYD, P_K, P_K_CONTACT, P_KT, P_L, P_LOCK_MODE, P_LOSS, P_MX, P_MZ, P_N, P_Q_BOTTOM, P_Q_LO, P_Q_UP, P_RATED,
-    P_RHOG, P_SLIN, P_STOP_LAW, P_SUM_FROM, P_TETHER, P_V0, P_ZMAX, derivative, elongation, force_rate, forces,
+    P_RHOG, P_SLIN, P_STOP_LAW, P_SUM_FROM, P_TETHER, P_V0, P_ZMAX, derivative, effective_power, elongation,
+    force_rate, forces,
     line_resistance, plastic_stop, pto_force, rk4_step, slack_rate, stage_quadrature, stop_force, stroke_state,
 )
 from .tracking import first_crossing, hermite, push_point, track_turning_point  # noqa: F401
@@ -188,8 +189,7 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
             out[k, 2] = extra[0]
             out[k, 3] = extra[2]
             out[k, 4] = extra[3]
-            pe = p[P_LOSS] * extra[3]
-            out[k, 5] = pe if pe < p[P_RATED] else p[P_RATED]
+            out[k, 5] = effective_power(p, extra[3])
             out[k, 6] = extra[4]
             out[k, 7] = extra[5] + 2.0 * slack
         if step == n_steps:

@@ -81,7 +81,7 @@ class LocalExecutor:
             for row, _ in iter_batch(specs, n_workers=n, keys=keys, models=models, errors=errors, timing=timing):
                 yield row
         finally:
-            self.hydro_seconds = getattr(self, "hydro_seconds", 0.0) + timing.get("hydro_seconds", 0.0)
+            self.hydro_seconds += timing.get("hydro_seconds", 0.0)
 
 
 def _dask_row(index: int, spec: RecordSpec, hydro: Any, error: str | None) -> dict:

@@ -127,7 +127,8 @@ def _fit_all(jobs: list) -> list:
     n = default_workers()
     # an upper-tail fit takes about 0.4 ms (profiled likelihood): a pool only pays for
     # bootstrap resamples or the general 3-parameter search
-    heavy = any(opts["n_bootstrap"] > 0 or opts["tail_quantile"] is None for _, opts in jobs[:1])
+    opts = jobs[0][1] if jobs else None  # every cell of a study shares the options
+    heavy = opts is not None and (opts["n_bootstrap"] > 0 or opts["tail_quantile"] is None)
     if len(jobs) < 200 or n < 2 or not heavy:
         return [_fit_job(j) for j in jobs]
     import multiprocessing

@@ -490,11 +490,12 @@ def _grid(cases: pd.DataFrame, values: pd.Series):
     return grid, exposure
 
 
-def _by_configuration(cases: pd.DataFrame, column: str, total) -> pd.Series:
-    """``total`` (dim configuration) as a Series; NaN where the configuration has no value of ``column``."""
+def _by_configuration(cases: pd.DataFrame, column: str | None, total) -> pd.Series:
+    """``total`` (dim configuration) as a Series; with ``column``, NaN where the
+    configuration has no value of it."""
     out = pd.Series(np.asarray(total, dtype=float), index=np.asarray(total["configuration"].values))
     cfg = cases["configuration"] if "configuration" in cases else pd.Series(0, index=cases.index)
-    if column in cases:
+    if column is not None and column in cases:
         empty = cases[column].isna().groupby(cfg).all()
         out[empty.reindex(out.index, fill_value=True).to_numpy()] = np.nan
     return out
@@ -506,7 +507,7 @@ def time_per_year_by_configuration(cases: pd.DataFrame, column: str) -> pd.Serie
     from ..long_term import time_per_year
 
     fraction, exposure = _grid(cases, cases[column])
-    return _by_configuration(cases, column, time_per_year(fraction, exposure=exposure)["total"])
+    return _by_configuration(cases, None, time_per_year(fraction, exposure=exposure)["total"])
 
 
 def per_year_by_configuration(cases: pd.DataFrame, column: str) -> pd.Series:
@@ -528,7 +529,7 @@ def per_year_by_configuration(cases: pd.DataFrame, column: str) -> pd.Series:
         if "end_stop_hits_upper" not in cases:
             return pd.Series(np.nan, index=configs)
         counts = cases["end_stop_hits_upper"].astype(float) + cases["end_stop_hits_lower"].astype(float)
-        name = "end_stop_hits_upper"
+        name = None  # summed over the records that have them, as before
     else:
         if column not in cases or cases[column].isna().all():
             return pd.Series(np.nan, index=configs)
@@ -538,11 +539,6 @@ def per_year_by_configuration(cases: pd.DataFrame, column: str) -> pd.Series:
     duration, _ = _grid(cases, cases["fatigue_duration_s"])
     total = events_per_year(grid, duration=duration.mean("seed"), exposure=exposure)["total"]
     return _by_configuration(cases, name, total)
-
-
-def per_year(cases: pd.DataFrame, column: str) -> float:
-    """:func:`per_year_by_configuration` of a table of one configuration [1/year]."""
-    return float(per_year_by_configuration(cases, column).iloc[0])
 
 
 def _cases_table(cases: pd.DataFrame, run, sites, spec: StudySpec) -> pd.DataFrame:
