@@ -165,7 +165,8 @@ def test_bench_quick_writes_json(tmp_path, capsys):
     else:
         assert result["sim_realtime_factor_endstops"] > 0
     for key in ("sim_realtime_factor", "reference_ratio", "batch_records_per_second", "bem_seconds_per_frequency",
-                "bem_cache_hit_seconds", "peak_rss_MB", "exponent_record_length", "exponent_n_records"):
+                "bem_cache_hit_seconds", "bem_engine_speedup", "peak_rss_MB", "exponent_record_length",
+                "exponent_n_records"):
         assert isinstance(result[key], float) and np.isfinite(result[key]), key
     assert result["mode"] == "quick" and result["details"]["batch_failed"] == 0
     assert set(result["checks"]) == set(benchmark.TARGETS)

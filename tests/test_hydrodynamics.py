@@ -425,3 +425,66 @@ def test_import_is_cheap():
 
     code = "import sys, moorfat.hydrodynamics; assert 'capytaine' not in sys.modules"
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+# ----------------------------------------------- the engine against capytaine's own
+def _capytaine_reference(mesh, omega, water_depth):
+    """capytaine's stock engine and batch API (fill_dataset), in moorfat's exp(+i w t) convention."""
+    from moorfat.bem_engine import reference_solve
+
+    ref = reference_solve(mesh.floating_body(), omega, water_depth=water_depth, rho=RHO, g=G)
+    return {
+        "added_mass": ref["added_mass"],
+        "radiation_damping": ref["radiation_damping"],
+        "excitation_force": np.conj(ref["diffraction_force"] + ref["froude_krylov_force"]),
+        "diffraction_force": np.conj(ref["diffraction_force"]),
+        "froude_krylov_force": np.conj(ref["froude_krylov_force"]),
+        "added_mass_inf_bem": ref["added_mass_inf"],
+    }
+
+
+@pytest.mark.parametrize(
+    "floater, immersion, water_depth",
+    [
+        (SPHERE, 0.0, 60.0),  # surface piercing, lid, finite depth, n_theta even
+        (SPHERE, 15.0, 60.0),  # submerged
+        (Floater("chamfered_cylinder", radius=8.0, height=10.0, chamfer_length=2.0), 1.0, np.inf),  # n_theta odd
+    ],
+)
+def test_mirrored_wedge_engine_equals_capytaine_default(floater, immersion, water_depth):
+    """The mirror-symmetric wedge engine and the per-problem loop give capytaine's own results to rounding."""
+    from moorfat.bem_engine import wedge_is_mirror_symmetric
+
+    mesh = hy.build_mesh(floater, immersion=immersion, panel_size=2.0)
+    assert wedge_is_mirror_symmetric(mesh.floating_body().mesh_including_lid)
+    omega = np.array([0.3, 0.8, 1.6])
+    ref = _capytaine_reference(mesh, omega, water_depth)
+    new = hy._run_bem(mesh, omega=omega, water_depth=water_depth, rho=RHO, g=G)
+    assert set(new) == set(ref)
+    for key in ref:
+        scale = np.abs(ref[key]).max()
+        assert np.abs(new[key] - ref[key]).max() <= 1e-12 * scale, key
+
+
+def test_wedge_symmetry_check_refuses_a_skewed_wedge():
+    """A wedge whose panels are not symmetric about its bisector is left to capytaine's engine."""
+    from capytaine.meshes.meshes import Mesh
+    from capytaine.meshes.symmetric_meshes import RotationSymmetricMesh
+
+    from moorfat.bem_engine import wedge_is_mirror_symmetric
+
+    mesh = hy.build_mesh(SPHERE, immersion=15.0, panel_size=2.0)
+    assert wedge_is_mirror_symmetric(mesh.hull)
+    v = np.array(mesh.hull.wedge.vertices)
+    v[3, 2] += 0.1  # move one vertex up: its panel loses the symmetry
+    skewed = RotationSymmetricMesh(wedge=Mesh(vertices=v, faces=mesh.hull.wedge.faces), n=mesh.hull.n)
+    assert not wedge_is_mirror_symmetric(skewed)
+
+
+def test_finite_depth_green_function_is_reproducible():
+    """Two Green-function objects give the same finite-depth decomposition (capytaine draws its range at random)."""
+    from moorfat.bem_engine import SeededDelhommeau
+
+    a, b = SeededDelhommeau(), SeededDelhommeau()
+    for kh in (0.5, 3.0, 30.0, 1e6):
+        np.testing.assert_array_equal(a.find_best_exponential_decomposition(kh), b.find_best_exponential_decomposition(kh))

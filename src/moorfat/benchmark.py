@@ -72,6 +72,7 @@ FIGURES: dict[str, tuple[str, str]] = {
     "batch_records_per_second": ("1/s", "48 records of 30 min (24 sea states x 2 dampings), all cores"),
     "bem_seconds_per_frequency": ("s", "capytaine solve of the default sphere mesh, per frequency"),
     "bem_cache_hit_seconds": ("s", "the same call again, served from the disk cache"),
+    "bem_engine_speedup": ("-", "capytaine's stock engine and batch API / moorfat's engine, same mesh and grid, side by side"),
     "peak_rss_MB": ("MB", "200-record batch: caller + all workers (upper bound)"),
     "exponent_record_length": ("-", "d log(wall) / d log(record length), 600-1800-3600 s"),
     "exponent_n_records": ("-", "d log(wall) / d log(number of records) of a batch"),
@@ -425,9 +426,13 @@ def measure_bem(*, n_omega: int | None = None, panel_size: float | None = None) 
     -------
     dict
         ``bem_seconds_per_frequency``, ``bem_cache_hit_seconds`` [s], ``bem_solve_seconds``
-        [s], ``bem_n_omega``, ``bem_n_panels``, ``bem_n_lid_panels``.
+        [s], ``bem_n_omega``, ``bem_n_panels``, ``bem_n_lid_panels``, ``bem_engine_speedup``
+        [-] (capytaine's stock engine and ``fill_dataset`` against
+        :mod:`moorfat.bem_engine` on the same mesh and frequencies, best of two each,
+        alternated), ``bem_stock_seconds``, ``bem_engine_seconds`` [s].
     """
-    from .hydrodynamics import solve_bem
+    from .bem_engine import reference_solve
+    from .hydrodynamics import _run_bem, build_mesh, solve_bem
 
     spec = benchmark_spec()
     h = spec.hydro_section
@@ -439,7 +444,16 @@ def measure_bem(*, n_omega: int | None = None, panel_size: float | None = None) 
         solve_bem(dev.floater, omega=w[:1], cache_dir=tmp, use_cache=False, **kw)  # solver set-up, imports
         t_solve, ds = _timed(lambda: solve_bem(dev.floater, omega=w, cache_dir=tmp, **kw))
         t_hit, _ = _timed(lambda: solve_bem(dev.floater, omega=w, cache_dir=tmp, **kw), repeats=3)
+    mesh = build_mesh(dev.floater, immersion=kw["immersion"], panel_size=panel_size, lid=kw["lid"])
+    env = {"water_depth": kw["water_depth"], "rho": kw["rho"], "g": kw["g"]}
+    t_stock, t_engine = [], []
+    for _ in range(2):
+        t_engine += _timed(lambda: _run_bem(mesh, omega=w, **env))[0]
+        t_stock += _timed(lambda: reference_solve(mesh.floating_body(), w, **env))[0]
     return {
+        "bem_engine_speedup": min(t_stock) / min(t_engine),
+        "bem_stock_seconds": min(t_stock),
+        "bem_engine_seconds": min(t_engine),
         "bem_seconds_per_frequency": t_solve[0] / len(w),
         "bem_cache_hit_seconds": statistics.median(t_hit),
         "bem_solve_seconds": t_solve[0],
@@ -633,6 +647,7 @@ def run_benchmark(*, quick: bool = False, progress: Callable[[str], None] | None
     bem = measure_bem(n_omega=size["bem_n_omega"], panel_size=size["bem_panel_size"])
     fig["bem_seconds_per_frequency"] = bem.pop("bem_seconds_per_frequency")
     fig["bem_cache_hit_seconds"] = bem.pop("bem_cache_hit_seconds")
+    fig["bem_engine_speedup"] = bem.pop("bem_engine_speedup")
     details.update(bem)
 
     say("scaling with record length (one core)")

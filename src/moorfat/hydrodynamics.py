@@ -129,6 +129,11 @@ TOP_CLEARANCE_FRACTION: float = 0.075
 #: Version of the dataset layout and of the meshing; part of every cache key.
 SCHEMA_VERSION: int = 1
 
+#: The Green function and engine the solve uses (:mod:`moorfat.bem_engine`); part of every
+#: cache key. "seeded-prony" replaced capytaine's randomly drawn range of the finite-depth
+#: decomposition, which made two solves of one geometry differ by up to 1e-3.
+GREEN_FUNCTION: str = "capytaine-delhommeau/seeded-prony-1"
+
 _COMPLEX_VARS = ("excitation_force", "froude_krylov_force", "diffraction_force")
 
 _VAR_META: dict[str, tuple[str, str]] = {
@@ -417,11 +422,12 @@ def cache_key(
     """SHA-256 hex digest of everything that changes the BEM result.
 
     Frequencies enter with 12 significant digits; the meshing constants, the capytaine
-    version and :data:`SCHEMA_VERSION` are included.
+    version, :data:`GREEN_FUNCTION` and :data:`SCHEMA_VERSION` are included.
     """
     payload = {
         "schema": SCHEMA_VERSION,
         "capytaine": _capytaine_version(),
+        "green_function": GREEN_FUNCTION,
         "floater": floater.key(),
         "immersion": repr(float(immersion)),
         "water_depth": "inf" if math.isinf(water_depth) else repr(float(water_depth)),
@@ -509,61 +515,64 @@ def _solver() -> Any:
     if _SOLVER is None:
         import capytaine as cpt
 
-        _SOLVER = cpt.BEMSolver()
+        from moorfat.bem_engine import MirroredWedgeEngine
+
+        _SOLVER = cpt.BEMSolver(engine=MirroredWedgeEngine())
     return _SOLVER
 
 
 def _run_bem(
     mesh: BEMMesh, *, omega: np.ndarray, water_depth: float, rho: float, g: float
 ) -> dict[str, np.ndarray]:
-    """Run capytaine; returns moorfat-convention arrays (see :func:`solve_bem`)."""
+    """Run capytaine; returns moorfat-convention arrays (see :func:`solve_bem`).
+
+    The problems are solved one by one with ``BEMSolver.solve``, frequency by frequency
+    (the surge and heave radiation problems and the diffraction problem of one frequency
+    share the influence matrices the engine keeps), and the results are read from the
+    result objects rather than assembled into capytaine's dataset (``fill_dataset``
+    costs about 0.6 s a geometry in bookkeeping: its memory monitor, the problem table
+    and the dataset). A failing problem raises (capytaine's batch API would return NaN).
+    """
     import capytaine as cpt
+    from capytaine.bem.airy_waves import froude_krylov_force
 
     body = mesh.floating_body()
     cdofs = [_CPT_DOFS[d] for d in DOFS]
-    test = xr.Dataset(
-        coords={
-            "omega": np.asarray(omega, dtype=float),
-            "radiating_dof": cdofs,
-            "wave_direction": [0.0],
-            "water_depth": [float(water_depth)],
-            "rho": [float(rho)],
-            "g": [float(g)],
-        }
-    )
+    env = {"water_depth": float(water_depth), "rho": float(rho), "g": float(g)}
+    w = np.asarray(omega, dtype=float)
+    shape = (w.size, len(cdofs))
+    added_mass, damping = np.empty(shape), np.empty(shape)
+    diffraction, froude_krylov = np.empty(shape, dtype=complex), np.empty(shape, dtype=complex)
     solver = _solver()
+    # capytaine's own mesh-resolution and irregular-frequency warnings are skipped
+    # (``_check_wavelength=False``): solve_bem checks the panel size itself and the lid
+    # removes the irregular frequencies
+    opts = {"keep_details": False, "_check_wavelength": False}
     with _quiet_capytaine():
-        # capytaine's own mesh-resolution and irregular-frequency warnings are skipped
-        # (``_check_wavelength=False``): solve_bem checks the panel size itself, the lid
-        # removes the irregular frequencies, and the checks cost about 0.8 s per geometry
-        # (they merge the rotation-symmetric mesh into a plain one)
-        res = solver.fill_dataset(test, body, hydrostatics=False, progress_bar=False, _check_wavelength=False)
-        inf_problems = [
-            cpt.RadiationProblem(
-                body=body, omega=np.inf, water_depth=float(water_depth), radiating_dof=d, rho=float(rho), g=float(g)
-            )
+        for i, om in enumerate(w):
+            for j, d in enumerate(cdofs):
+                res = solver.solve(cpt.RadiationProblem(body=body, omega=float(om), radiating_dof=d, **env), **opts)
+                added_mass[i, j] = res.added_mass[d]
+                damping[i, j] = res.radiation_damping[d]
+            pb = cpt.DiffractionProblem(body=body, omega=float(om), wave_direction=0.0, **env)
+            res = solver.solve(pb, **opts)
+            fk = froude_krylov_force(pb)
+            for j, d in enumerate(cdofs):
+                diffraction[i, j] = res.forces[d]
+                froude_krylov[i, j] = fk[d]
+        ainf = {
+            d: solver.solve(cpt.RadiationProblem(body=body, omega=np.inf, radiating_dof=d, **env), **opts).added_mass[d]
             for d in cdofs
-        ]
-        inf_results = solver.solve_all(inf_problems, progress_bar=False, _check_wavelength=False)
-    out: dict[str, np.ndarray] = {}
-    for key, name in (("added_mass", "added_mass"), ("radiation_damping", "radiation_damping")):
-        da = res[name]
-        out[key] = np.stack(
-            [np.asarray(da.sel(radiating_dof=d, influenced_dof=d).values, dtype=float).reshape(-1) for d in cdofs],
-            axis=-1,
-        )
-    for key, name in (
-        ("excitation_force", "excitation_force"),
-        ("froude_krylov_force", "Froude_Krylov_force"),
-        ("diffraction_force", "diffraction_force"),
-    ):
-        da = res[name].sel(wave_direction=0.0)
-        out[key] = np.conj(
-            np.stack([np.asarray(da.sel(influenced_dof=d).values).reshape(-1) for d in cdofs], axis=-1)
-        )
-    ainf = {r.radiating_dof: r.added_masses[r.radiating_dof] for r in inf_results}
-    out["added_mass_inf_bem"] = np.array([float(ainf[d]) for d in cdofs])
-    return out
+        }
+    # capytaine's exp(-i w t) amplitudes -> moorfat's exp(+i w t): complex conjugates
+    return {
+        "added_mass": added_mass,
+        "radiation_damping": damping,
+        "excitation_force": np.conj(froude_krylov + diffraction),
+        "froude_krylov_force": np.conj(froude_krylov),
+        "diffraction_force": np.conj(diffraction),
+        "added_mass_inf_bem": np.array([float(ainf[d]) for d in cdofs]),
+    }
 
 
 def _check_omega(omega: Any) -> np.ndarray:

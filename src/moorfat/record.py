@@ -37,7 +37,8 @@ __all__ = ["MODEL_VERSION", "CalmWater", "RegularWave", "IrregularSea", "Measure
 #: 2: snatch turning points in the counted series, stops fixed in the power unit at tide.
 #: 3: damper end stops with located crossings (no fixed 32x sub-step).
 #: 4: energies and tension moments by RK4's stage quadrature; damper sub-step lambda h = 1/2.
-MODEL_VERSION = 4
+#: 5: BEM coefficients with a reproducible finite-depth Green function (seeded Prony range).
+MODEL_VERSION = 5
 
 #: Defaults of a ``[hydrodynamics]`` table (the BEM frequency grid and mesh).
 HYDRO_DEFAULTS = {"omega_min": 0.1, "omega_max": 3.0, "n_omega": 59, "lid": True}
