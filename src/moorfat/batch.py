@@ -309,10 +309,9 @@ def _failed_rows(chunk: list, text: str) -> list:
 MAX_POOL_RESTARTS = 3
 
 
-#: Records given to one worker, as one task, before the parent blocks in a deferred
-#: geometry's solve (about the solve's length at 20 records/s). One worker only: capytaine's
-#: threads use both cores, and two workers beside it slowed the solve by 75 % (campaign 1:
-#: 71 s against 68 s without overlap); one worker beside it gave 62-66 s.
+#: Records given to a worker, as one task, before the parent blocks in a deferred
+#: geometry's solve (longer than a solve at about 24 records/s on one core). All workers
+#: but one run beside the solves, which get the cores left (:func:`_solve_threads`).
 QUEUE_AHEAD = 160
 
 
@@ -320,12 +319,29 @@ def _deferred_keys(models: dict) -> list[str]:
     return [k for k, m in models.items() if isinstance(m, Deferred)]
 
 
-def _resolve(key: str, models: dict, errors: dict, timing: dict) -> None:
-    """Make a deferred model in this process (BEM solve or disk cache), timed into ``timing``."""
+def _solve_threads(busy_workers: int) -> int:
+    """Threads for a BEM solve beside ``busy_workers`` record workers: the cores they leave."""
+    return max(1, (os.cpu_count() or 1) - busy_workers)
+
+
+def _resolve(key: str, models: dict, errors: dict, timing: dict, threads: int | None = None) -> None:
+    """Make a deferred model in this process (BEM solve or disk cache), timed into ``timing``.
+
+    ``threads`` limits the OpenMP threads of the solve (capytaine's Green function) while
+    record workers run beside it: a parallel region whose threads share a core with a
+    busy worker waits for its slowest thread (measured: two threads beside one worker
+    made the six solves of campaign 1 take twice as long as alone).
+    """
     spec = models[key].spec
     t0 = time.perf_counter()
     try:
-        models[key] = hydro_for_spec(spec)
+        if threads is None:
+            models[key] = hydro_for_spec(spec)
+        else:
+            from threadpoolctl import threadpool_limits
+
+            with threadpool_limits(limits=threads, user_api="openmp"):
+                models[key] = hydro_for_spec(spec)
     except Exception as exc:  # noqa: BLE001 - reported in the rows of that geometry
         del models[key]
         errors[key] = f"{type(exc).__name__}: {exc}"
@@ -337,10 +353,11 @@ def _run_pool(ctx, n_workers, models, errors, warm_up, keep, limit, tasks, carry
     """Feed ``tasks`` (and ``carry``) through one pool, at most ``limit`` in flight; yields ``(row, ds)``.
 
     ``models`` may hold :class:`Deferred` geometries: their chunks wait in ``held`` while
-    this process makes the models one after another (giving one worker up to
-    :data:`QUEUE_AHEAD` records of the ready geometries first, so it runs records during
-    each solve); each model then travels with its chunks. Rows finished during a solve are
-    yielded (and journaled by the caller) when it ends.
+    this process makes the models one after another, all workers but one running up to
+    :data:`QUEUE_AHEAD` records each of the geometries already made beside each solve, and
+    the solve limited to the cores left (:func:`_solve_threads`); each model then travels
+    with its chunks. Rows finished during a solve are yielded (and journaled by the
+    caller) when it ends. A pool of one worker runs nothing beside the solves.
 
     Returns (as the generator's value) ``None`` when every task is done, else the text of
     the error that broke the pool (the chunks in flight then get error rows; chunks not
@@ -382,43 +399,52 @@ def _run_pool(ctx, n_workers, models, errors, warm_up, keep, limit, tasks, carry
             return False
         return True
 
+    def collect(block: bool):
+        """Yield the rows of finished chunks (waiting for one if ``block``); refill after the solves."""
+        nonlocal broken
+        if not pending:
+            return
+        done = wait(pending, return_when=FIRST_COMPLETED)[0] if block else [f for f in pending if f.done()]
+        for fut in done:
+            chunk = pending.pop(fut)
+            try:
+                out, rss = fut.result()
+            except BrokenProcessPool as exc:
+                broken = str(exc) or type(exc).__name__
+                out, rss = _failed_rows(chunk, f"BrokenProcessPool: {broken}"), math.nan
+            except Exception as exc:  # noqa: BLE001 - reported in the rows
+                out, rss = _failed_rows(chunk, f"{type(exc).__name__}: {exc}"), math.nan
+            for row, ds in out:
+                pid = row["worker_pid"]
+                if pid is not None and math.isfinite(rss):
+                    worker_rss[pid] = max(worker_rss.get(pid, 0.0), rss)
+                yield row, ds
+            if broken is None and not _deferred_keys(models):
+                submit_next()
+
     try:
-        while len(pending) < limit and submit_next():
-            pass
-        while pending or (broken is None and _deferred_keys(models)):
-            if broken is None and _deferred_keys(models):
-                # one worker's worth of records beside the solve (the solve uses both
-                # cores' threads; more workers beside it only slow it down)
+        # the solves: the workers but one run records of the solved geometries beside each
+        # solve, which gets the remaining cores' threads
+        beside = n_workers - 1
+        while broken is None and _deferred_keys(models):
+            if len(pending) < beside:
                 merged = []
                 while len(merged) < QUEUE_AHEAD and (c := next_ready()) is not None:
                     merged.extend(c)
                 if merged:
                     carry.insert(0, merged)
                     submit_next()
-                _resolve(_deferred_keys(models)[0], models, errors, timing)
-                carry[0:0] = [c for c in held if not waiting(c)]
-                held[:] = [c for c in held if waiting(c)]
-                while len(pending) < limit and submit_next():
-                    pass
-                if not pending:
-                    continue
-            done, _ = wait(pending, return_when=FIRST_COMPLETED)
-            for fut in done:
-                chunk = pending.pop(fut)
-                try:
-                    out, rss = fut.result()
-                except BrokenProcessPool as exc:
-                    broken = str(exc) or type(exc).__name__
-                    out, rss = _failed_rows(chunk, f"BrokenProcessPool: {broken}"), math.nan
-                except Exception as exc:  # noqa: BLE001 - reported in the rows
-                    out, rss = _failed_rows(chunk, f"{type(exc).__name__}: {exc}"), math.nan
-                for row, ds in out:
-                    pid = row["worker_pid"]
-                    if pid is not None and math.isfinite(rss):
-                        worker_rss[pid] = max(worker_rss.get(pid, 0.0), rss)
-                    yield row, ds
-                if broken is None:
-                    submit_next()
+            busy = min(len(pending), n_workers)
+            _resolve(_deferred_keys(models)[0], models, errors, timing,
+                     threads=_solve_threads(busy) if busy else None)
+            carry[0:0] = [c for c in held if not waiting(c)]
+            held[:] = [c for c in held if waiting(c)]
+            yield from collect(block=False)
+        # every model made: all workers
+        while broken is None and len(pending) < limit and submit_next():
+            pass
+        while pending:
+            yield from collect(block=True)
     except BaseException:
         pool.shutdown(wait=True, cancel_futures=True)
         raise
