@@ -209,7 +209,10 @@ def render_report(result: dict) -> str:
         f"flight, so it does not grow with the batch: {d['rss_small']['n_records']} records take "
         f"{d['rss_small']['peak_rss_MB']:.0f} MB by the same measure.",
         f"- BEM: {d.get('bem_n_omega')} frequencies, {d.get('bem_n_panels')} hull + {d.get('bem_n_lid_panels')} "
-        f"lid panels, {d.get('bem_solve_seconds', float('nan')):.2f} s uncached (temporary cache directory).",
+        f"lid panels, {d.get('bem_solve_seconds', float('nan')):.2f} s uncached (temporary cache directory); "
+        f"the solve alone {d.get('bem_engine_seconds', float('nan')):.2f} s with moorfat's engine (mirrored "
+        f"wedges) against {d.get('bem_stock_seconds', float('nan')):.2f} s with capytaine's stock engine and "
+        "batch API on the same mesh, side by side (`bem_engine_speedup`).",
         *_campaign_lines(d),
         "",
         "## Raw result",

@@ -66,8 +66,8 @@ def campaign_lines(details: dict) -> list[str]:
     for name, d in details.items():
         out.append(
             f"- `{name}` (`{d['study']}`): {d['wall_seconds']:.1f} s end to end = BEM {d['bem_seconds']:.1f} s "
-            f"({d['bem_seconds'] / d['wall_seconds'] * 100:.0f} %; one worker runs the first geometries' records "
-            f"beside it) + the remaining records {d['records_seconds']:.1f} s "
+            f"({d['bem_seconds'] / d['wall_seconds'] * 100:.0f} %; all workers but one run the solved geometries' "
+            f"records beside the solves, which get the cores left) + the remaining records {d['records_seconds']:.1f} s "
             f"({d['records_seconds'] / d['wall_seconds'] * 100:.0f} %; {d['n_records']} records in all, "
             f"{d['records_per_second']:.1f} per second over the BEM and records, fatigue and peaks reduced in the "
             f"workers) + the rest {d['rest_seconds']:.1f} s (start-up, expansion and record keys, the fold into the "
