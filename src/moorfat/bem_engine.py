@@ -210,7 +210,7 @@ class MirroredWedgeEngine(DefaultMatrixEngine):
             green_function=SeededDelhommeau() if green_function is None else green_function,
             linear_solver="lu_decomposition",
         )
-        self._receivers: tuple[Any, _Receivers | None, bool] | None = None
+        self._receivers: tuple[Any, _Receivers | None] | None = None  # the last mesh and its receivers
         self.exportable_settings = {**self.exportable_settings, "engine": "MirroredWedgeEngine"}
 
     def __str__(self) -> str:
@@ -221,7 +221,7 @@ class MirroredWedgeEngine(DefaultMatrixEngine):
         if self._receivers is not None and self._receivers[0] is mesh:
             return self._receivers[1]
         receivers = _Receivers.of(mesh) if mesh.n >= 3 and wedge_is_mirror_symmetric(mesh) else None
-        self._receivers = (mesh, receivers, receivers is not None)
+        self._receivers = (mesh, receivers)
         return receivers
 
     def _build_matrices_with_symmetries(self, mesh1: Any, mesh2: Any, *, diagonal_term_in_double_layer: bool = True, **gf_params: Any) -> Any:
