@@ -330,3 +330,29 @@ def test_uls_needs_its_factors_source(tmp_path):
     p.write_text(p.read_text() + "\n[extremes]\n\n[uls]\ngamma_mean = 1.1\ngamma_dyn = 1.5\nconsequence_class = 1\n")
     with pytest.raises(InputError, match="source"):
         load_study(p)
+
+
+def test_unfitted_extreme_cells_are_summarised_in_one_log_line(caplog):
+    """Cells no Weibull fits are rows of the table with their reason, and one warning line counts them."""
+    import logging
+
+    from moorfat.extremes import PeakSample
+    from moorfat.studies.loads import EXTREMES_DEFAULTS, cell_extremes
+
+    rng = np.random.default_rng(3)
+    frame = pd.DataFrame({"configuration": [0, 0, 0], "sea_state": [0, 1, 2], "tide": [0, 0, 0],
+                          "hm0": [1.0, 2.0, 3.0], "tp": [8.0, 9.0, 10.0], "probability": [0.3, 0.2, 0.1],
+                          "tide_fraction": [1.0, 1.0, 1.0]})
+
+    def sample(n):
+        return PeakSample(rng.rayleigh(1e5, n) + 1.0, 1e6, 7e4, 1800.0).to_dict()
+
+    rows = [{"peaks": sample(400)}, {"peaks": sample(2)}, {"peaks": sample(3)}]
+    opts = dict(EXTREMES_DEFAULTS, return_periods=[1.0, 50.0])
+    with caplog.at_level(logging.WARNING, logger="moorfat.studies.loads"):
+        table, fits = cell_extremes(frame, rows, opts)
+    assert list(fits) == [(0, 0, 0)]
+    reasons = table.set_index("sea_state")["warnings"]
+    assert reasons[1].startswith("not fitted") and reasons[2].startswith("not fitted")
+    lines = [r.getMessage() for r in caplog.records if "not fitted" in r.getMessage()]
+    assert len(lines) == 1 and "2 of 3 cells not fitted" in lines[0], lines

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import logging
 import math
+import re
 from typing import Any
 
 import numpy as np
@@ -162,6 +163,7 @@ def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple =
         Cell key -> :class:`moorfat.extremes.ShortTermExtremes`.
     """
     out, fits = [], {}
+    unfitted: dict[str, int] = {}
     idx = frame.groupby(list(group), sort=True).indices
     jobs = [(key, where, [rows[i]["peaks"] for i in where if rows[i].get("peaks")]) for key, where in idx.items()]
     jobs = [j for j in jobs if j[2]]
@@ -169,7 +171,9 @@ def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple =
     for (key, where, _), (ext, error) in zip(jobs, results):
         first = frame.iloc[where[0]]
         if ext is None:  # listed with the reason, never dropped silently
-            logger.warning("extremes of cell %s not fitted: %s", key, error)
+            logger.debug("extremes of cell %s not fitted: %s", key, error)
+            reason = re.sub(r" = [^:]*:", ":", str(error), count=1)  # the rule, without the cell's value
+            unfitted[reason] = unfitted.get(reason, 0) + 1
             row = dict(zip(group, key))
             row.update({"hm0": float(first["hm0"]), "tp": float(first["tp"]),
                         "probability": float(first.get("probability", np.nan)),
@@ -186,6 +190,12 @@ def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple =
         row["exposure_s"] = row["probability"] * row["tide_fraction"] * SECONDS_PER_YEAR
         row.update(ext.summary())
         out.append(row)
+    if unfitted:
+        # one line for the log, the cells with their reasons in the table (extremes.csv)
+        reasons = "; ".join(f"{n} x {text}" for text, n in sorted(unfitted.items(), key=lambda kv: -kv[1])[:3])
+        more = f"; {len(unfitted) - 3} other reason(s)" if len(unfitted) > 3 else ""
+        logger.warning("extremes of %d of %d cells not fitted (each listed with its reason in the extremes "
+                       "table): %s%s", sum(unfitted.values()), len(jobs), reasons, more)
     return pd.DataFrame(out), fits
 
 
