@@ -361,7 +361,7 @@ def test_meshes_of_all_kinds(floater, immersion):
 
 def test_touching_sphere_gets_clearance(caplog, cache):
     """The campaign's sphere at immersion = r (top at the calm surface) is moved down."""
-    with caplog.at_level(logging.WARNING, logger="moorfat.hydrodynamics"):
+    with caplog.at_level(logging.WARNING, logger="moorfat.bem_mesh"):
         m = hy.build_mesh(SPHERE, immersion=R)
     assert "degenerate" in caplog.text
     assert m.clearance == pytest.approx(hy.TOP_CLEARANCE_FRACTION * R)

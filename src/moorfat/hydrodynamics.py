@@ -1,10 +1,10 @@
 """Frequency-domain hydrodynamic coefficients of an axisymmetric floater (capytaine BEM).
 
-The floater's meridian profile (:meth:`moorfat.geometry.Floater.meridian`) is clipped at
-the calm free surface, resampled to a target panel size and revolved into a capytaine
-``RotationSymmetricMesh`` so that the solver exploits the rotation symmetry (one small
-block-circulant system per frequency instead of a dense one). Surface-piercing bodies get
-a rotation-symmetric lid at ``z = 0`` that removes the irregular frequencies.
+The floater is meshed by :mod:`moorfat.bem_mesh` (a rotation-symmetric mesh of its
+meridian, with a lid on the waterplane of a surface-piercing body; ``build_mesh`` and the
+mesh defaults are re-exported here) and solved by capytaine with the engine of
+:mod:`moorfat.bem_engine` (the rotation and mirror symmetries of the mesh, a reproducible
+finite-depth Green function); the results are cached on disk.
 
 :func:`solve_bem` returns an :class:`xarray.Dataset` whose layout is a contract for the
 other modules (``radiation``, ``frequency_domain``, ``simulation``):
@@ -31,25 +31,6 @@ is relative to the incident wave elevation at the body's vertical axis, so a for
 ``F`` in a regular wave of amplitude ``a`` is ``F(t) = |F| a cos(w t + angle(F))``
 while the elevation at the axis is ``a cos(w t)``.
 
-Mesh defaults
--------------
-``panel_size=None`` uses :data:`DEFAULT_PANEL_SIZE` = 1.14 m: six panels per wavelength
-at the highest frequency of :data:`DEFAULT_OMEGA` (3.0 rad/s, deep-water wavelength
-6.85 m). ``panel_size`` is the panel width around the widest circumference and the lid's
-radial step; the meridian is panelled :data:`MERIDIAN_REFINEMENT` = 2 times finer
-(0.57 m). For the study's half-immersed 7.5 m sphere this gives 21 x 42 = 882 hull
-panels and 7 x 42 = 294 lid panels (about 0.16 s per frequency on one core of the
-development machine; a cache hit takes about 0.13 s). Against Hulme (1982) this mesh is
-within 2 % in heave and 4 % in surge (constant-panel BEM converges to first order in the
-panel size and over-predicts slightly).
-
-A floater whose top touches (or nearly touches) the calm surface, e.g. the study's sphere
-at ``immersion = radius``, is a degenerate BEM problem (the coefficients jump between
-neighbouring frequencies). Its mesh is moved down so that the top sits
-:data:`TOP_CLEARANCE_FRACTION` x its largest radius (0.5625 m for the 7.5 m sphere)
-below the surface; a warning is logged and the shift is recorded in the attribute
-``mesh_clearance`` [m].
-
 References
 ----------
 .. [1] Ancellin, M. & Dias, F. (2019) Capytaine: a Python-based linear potential flow
@@ -69,13 +50,21 @@ import os
 import tempfile
 import time
 import warnings
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterator
 
 import numpy as np
 import xarray as xr
 
+from .bem_mesh import (  # noqa: F401 - the meshing is part of this module's interface
+    DEFAULT_PANEL_SIZE,
+    MERIDIAN_REFINEMENT,
+    PANELS_PER_WAVELENGTH,
+    TOP_CLEARANCE_FRACTION,
+    BEMMesh,
+    _check_positive,
+    build_mesh,
+)
 from .constants import G, RHO
 from .errors import InputError
 from .geometry import Floater
@@ -102,29 +91,6 @@ _CPT_DOFS = {"surge": "Surge", "heave": "Heave"}
 #: 0.025 rad/s (covers the surge resonance near 0.13 rad/s, the wave band and the tail of
 #: the radiation damping needed for the retardation kernel).
 DEFAULT_OMEGA: np.ndarray = np.round(np.arange(1, 121) * 0.025, 6)
-
-#: Panels per (deep-water) wavelength at the highest default frequency.
-PANELS_PER_WAVELENGTH: float = 6.0
-
-#: Default target panel size [m] = 2 pi g / (6 w_max^2) with w_max = 3.0 rad/s and
-#: g = 9.81 m/s^2 (1.1416 m, rounded to 1.14 m).
-DEFAULT_PANEL_SIZE: float = 1.14
-
-#: The meridian is panelled this many times finer than the circumference: heave and
-#: surge only excite the smooth azimuthal modes cos(0 theta) and cos(theta), and a
-#: convergence study on the hemisphere (Hulme 1982) showed that the error comes from the
-#: meridian resolution (doubling the azimuthal count changed A33 by < 0.1 %, doubling the
-#: meridian count halved the error).
-MERIDIAN_REFINEMENT: int = 2
-
-#: Clearance of a floater whose top touches the calm surface, as a fraction of its
-#: largest radius (0.5625 m for the 7.5 m sphere). A top within this distance of the
-#: surface (above or below) is moved down to exactly this depth. The coefficients of a
-#: sphere just below the surface depend strongly on the gap (the peak heave damping of
-#: the 7.5 m sphere at 60 m depth is 2.3e6, 1.9e6 and 1.3e6 N s/m for gaps of 0.29,
-#: 0.57 and 1.14 m), so the value is a fixed, geometry-based modelling choice, not a
-#: mesh parameter; at this gap the default mesh is converged to 0.4 %.
-TOP_CLEARANCE_FRACTION: float = 0.075
 
 #: Version of the dataset layout and of the meshing; part of every cache key.
 SCHEMA_VERSION: int = 1
@@ -155,241 +121,6 @@ PHASE_CONVENTION = (
     "travelling towards +x whose elevation at the body axis is a cos(w t); capytaine's "
     "exp(-i w t) results are complex-conjugated"
 )
-
-
-# ============================================================================ meshing
-@dataclass(frozen=True)
-class BEMMesh:
-    """Rotation-symmetric BEM mesh of an axisymmetric floater (world frame, z up, z = 0 calm surface).
-
-    Attributes
-    ----------
-    hull : capytaine.meshes.symmetric_meshes.RotationSymmetricMesh
-        Wetted hull.
-    lid : RotationSymmetricMesh or None
-        Lid at ``z = 0`` inside the waterline (surface-piercing bodies with ``lid=True``).
-    profile : numpy.ndarray
-        Resampled immersed meridian, array of shape (n_points, 2): ``r``, ``z`` [m], world
-        frame, ordered from the bottom to the top (waterline or top of a submerged body).
-    n_theta : int
-        Number of panels around the axis.
-    clearance : float
-        Downward shift applied to a body whose top touches the surface [m] (0 otherwise).
-    panel_size : float
-        Target panel size used [m].
-    surface_piercing : bool
-        True when the hull crosses the calm surface.
-    """
-
-    hull: Any
-    lid: Any
-    profile: np.ndarray
-    n_theta: int
-    clearance: float
-    panel_size: float
-    surface_piercing: bool
-
-    @property
-    def n_panels(self) -> int:
-        """Number of hull panels."""
-        return int(self.hull.nb_faces)
-
-    @property
-    def n_lid_panels(self) -> int:
-        """Number of lid panels (0 without a lid)."""
-        return 0 if self.lid is None else int(self.lid.nb_faces)
-
-    def floating_body(self) -> Any:
-        """capytaine ``FloatingBody`` with the surge and heave dofs (centre of mass at the origin)."""
-        import capytaine as cpt
-
-        return cpt.FloatingBody(
-            mesh=self.hull,
-            lid_mesh=self.lid,
-            dofs=cpt.rigid_body_dofs(only=["Surge", "Heave"]),
-            center_of_mass=(0.0, 0.0, 0.0),
-            name="moorfat_floater",
-        )
-
-
-def _check_positive(name: str, value: Any, allowed: str) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InputError(f"must be {allowed}", key=name, value=value) from None
-    if not (math.isfinite(v) and v > 0):
-        raise InputError(f"must be {allowed}", key=name, value=value)
-    return v
-
-
-def _split_at_corners(pts: np.ndarray, angle_deg: float = 15.0) -> list[np.ndarray]:
-    """Split a polyline into smooth pieces at vertices where it turns by more than ``angle_deg``."""
-    seg = np.diff(pts, axis=0)
-    keep = np.linalg.norm(seg, axis=1) > 1e-12
-    pts = np.vstack([pts[:1], pts[1:][keep]])
-    if len(pts) < 3:
-        return [pts]
-    seg = np.diff(pts, axis=0)
-    ang = np.arctan2(seg[:, 1], seg[:, 0])
-    turn = np.abs((np.diff(ang) + np.pi) % (2 * np.pi) - np.pi)
-    cut = [0] + [i + 1 for i in np.nonzero(turn > math.radians(angle_deg))[0]] + [len(pts) - 1]
-    return [pts[a : b + 1] for a, b in zip(cut[:-1], cut[1:]) if b > a]
-
-
-def _resample(piece: np.ndarray, ds: float) -> np.ndarray:
-    """Resample a smooth polyline at (nearly) uniform arc length, at least one segment."""
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(piece, axis=0), axis=1))])
-    n = max(1, int(math.ceil(s[-1] / ds - 1e-9)))
-    t = np.linspace(0.0, s[-1], n + 1)
-    return np.column_stack([np.interp(t, s, piece[:, 0]), np.interp(t, s, piece[:, 1])])
-
-
-def _clip_below(pts: np.ndarray, z_cut: float) -> np.ndarray:
-    """Part of a bottom-to-top profile with ``z <= z_cut`` (interpolating the crossing)."""
-    out = [pts[0]] if pts[0, 1] <= z_cut else []
-    for p0, p1 in zip(pts[:-1], pts[1:]):
-        if p1[1] <= z_cut:
-            if p0[1] > z_cut:  # re-entering (not expected for z non-decreasing profiles)
-                t = (z_cut - p0[1]) / (p1[1] - p0[1])
-                out.append(p0 + t * (p1 - p0))
-            out.append(p1)
-        elif p0[1] < z_cut:
-            t = (z_cut - p0[1]) / (p1[1] - p0[1])
-            out.append(p0 + t * (p1 - p0))
-            break
-        else:
-            break
-    return np.asarray(out, dtype=float)
-
-
-def _revolve(profile: np.ndarray, n_theta: int) -> Any:
-    """Revolve a bottom-to-top meridian ``(r, z)`` into a rotation-symmetric mesh.
-
-    The wedge is built here rather than with ``RotationSymmetricMesh.from_profile_points``,
-    which sorts the points by z and so scrambles profiles with flat (constant-z) parts.
-    Faces ``(i, i+n, i+n+1, i+1)`` on a bottom-to-top profile have outward normals.
-    """
-    from capytaine.meshes.meshes import Mesh
-    from capytaine.meshes.symmetric_meshes import RotationSymmetricMesh
-
-    pts = np.column_stack([profile[:, 0], np.zeros(len(profile)), profile[:, 1]])
-    c, s = math.cos(2 * math.pi / n_theta), math.sin(2 * math.pi / n_theta)
-    rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    verts = np.concatenate([pts, pts @ rot.T])
-    n = len(pts)
-    faces = np.array([(i, i + n, i + n + 1, i + 1) for i in range(n - 1)])
-    return RotationSymmetricMesh(wedge=Mesh(vertices=verts, faces=faces), n=n_theta)
-
-
-def _disk_lid(radius: float, ds: float, n_theta: int) -> Any:
-    """Rotation-symmetric disk at z = 0, normals pointing down (into the body)."""
-    from capytaine.meshes.meshes import Mesh
-    from capytaine.meshes.symmetric_meshes import RotationSymmetricMesh
-
-    nr = max(1, int(math.ceil(radius / ds - 1e-9)))
-    rl = np.linspace(0.0, radius, nr + 1)
-    ring = np.column_stack([rl, np.zeros_like(rl), np.zeros_like(rl)])
-    c, s = math.cos(2 * math.pi / n_theta), math.sin(2 * math.pi / n_theta)
-    rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    verts = np.concatenate([ring, ring @ rot.T])
-    n = len(ring)
-    # (i, i+n, i+n+1, i+1): counter-clockwise seen from below -> normal along -z
-    faces = np.array([(i, i + n, i + n + 1, i + 1) for i in range(n - 1)])
-    return RotationSymmetricMesh(wedge=Mesh(vertices=verts, faces=faces), n=n_theta)
-
-
-def build_mesh(
-    floater: Floater,
-    *,
-    immersion: float,
-    panel_size: float | None = None,
-    lid: bool = True,
-) -> BEMMesh:
-    """Rotation-symmetric BEM mesh of the immersed part of a floater.
-
-    Parameters
-    ----------
-    floater : Floater
-        Hull shape (any kind; its :meth:`~moorfat.geometry.Floater.meridian` is used).
-    immersion : float
-        Depth of the floater centre below the calm surface [m], positive down
-        (``z_world = z_body - immersion``).
-    panel_size : float, optional
-        Target panel width [m] around the widest circumference and radial step of the
-        lid; the meridian is panelled :data:`MERIDIAN_REFINEMENT` (2) times finer. ``None`` uses
-        :data:`DEFAULT_PANEL_SIZE` (1.14 m; 882 hull + 294 lid panels for the
-        half-immersed 7.5 m sphere).
-    lid : bool
-        Add a lid at ``z = 0`` for surface-piercing bodies (irregular-frequency removal).
-
-    Returns
-    -------
-    BEMMesh
-        Hull (and lid) meshes with their metadata.
-
-    Raises
-    ------
-    InputError
-        If ``immersion`` or ``panel_size`` is not a finite number in range, or the body is
-        out of the water.
-    """
-    if not isinstance(floater, Floater):
-        raise InputError("must be a moorfat.geometry.Floater", key="floater", value=type(floater).__name__)
-    try:
-        immersion = float(immersion)
-    except (TypeError, ValueError):
-        raise InputError("must be a finite depth of the floater centre [m]", key="immersion", value=immersion) from None
-    if not math.isfinite(immersion):
-        raise InputError("must be a finite depth of the floater centre [m]", key="immersion", value=immersion)
-    ds = DEFAULT_PANEL_SIZE if panel_size is None else _check_positive(
-        "panel_size", panel_size, "a positive finite panel size [m] (or None for the default)"
-    )
-
-    n_arc = 720 if floater.kind == "sphere" else 64
-    merid = np.asarray(floater.meridian(n_arc=n_arc), dtype=float).copy()  # bottom -> top, body frame
-    merid[:, 1] -= immersion
-    z_top, z_bot = float(merid[:, 1].max()), float(merid[:, 1].min())
-    if z_bot >= 0.0:
-        raise InputError(
-            f"puts the whole floater above the calm surface (bottom at z = {z_bot:.3f} m); "
-            f"allowed immersion > {immersion - z_bot:.3f} m",
-            key="immersion",
-            value=immersion,
-        )
-    clearance = 0.0
-    clear_target = TOP_CLEARANCE_FRACTION * float(np.abs(merid[:, 0]).max())
-    if abs(z_top) < clear_target:
-        clearance = z_top + clear_target  # shift down so that the top is at -clear_target
-        merid[:, 1] -= clearance
-        logger.warning(
-            "floater top at z = %.4f m is within %.3f m of the calm surface (degenerate BEM "
-            "problem); mesh moved down by %.4f m so its top is %.3f m below the surface",
-            z_top, clear_target, clearance, clear_target,
-        )
-        z_top = float(merid[:, 1].max())
-    piercing = z_top > 0.0
-    wet = _clip_below(merid, 0.0) if piercing else merid
-    # the immersed profile, resampled piece by piece (corners kept)
-    pieces = [_resample(p, ds / MERIDIAN_REFINEMENT) for p in _split_at_corners(wet)]
-    prof = np.vstack([pieces[0]] + [p[1:] for p in pieces[1:]])
-    prof[np.abs(prof[:, 0]) < 1e-9, 0] = 0.0
-    if piercing:
-        prof[-1, 1] = 0.0
-    r_max = float(prof[:, 0].max())
-    n_theta = max(8, int(math.ceil(2 * math.pi * r_max / ds - 1e-9)))
-    hull = _revolve(prof, n_theta)
-    lid_mesh = None
-    if piercing and lid and prof[-1, 0] > 1e-6:
-        lid_mesh = _disk_lid(float(prof[-1, 0]), ds, n_theta)
-    return BEMMesh(
-        hull=hull,
-        lid=lid_mesh,
-        profile=prof,
-        n_theta=n_theta,
-        clearance=float(clearance),
-        panel_size=float(ds),
-        surface_piercing=bool(piercing),
-    )
 
 
 # ============================================================================== cache
