@@ -179,14 +179,16 @@ def test_bench_quick_writes_json(tmp_path, capsys):
 def test_killed_worker_is_reported_and_the_batch_goes_on(base, monkeypatch):
     import os
 
-    real = batch.run_record
+    from moorfat import reducers
+
+    real = reducers.run_record
 
     def maybe_die(spec, hydro):
         if spec.label == "crash":
             os._exit(3)  # a worker killed by the OS (fork start: workers inherit this patch)
         return real(spec, hydro)
 
-    monkeypatch.setattr(batch, "run_record", maybe_die)
+    monkeypatch.setattr(reducers, "run_record", maybe_die)
     records = [base.with_settings(duration=60.0), base.__class__(**{**base.__dict__, "label": "crash"}),
                base.with_settings(duration=60.0), base.with_settings(duration=60.0)]
     res = simulate_batch(records, n_workers=2, max_in_flight=1, mp_context="fork")

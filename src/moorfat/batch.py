@@ -35,7 +35,6 @@ How it runs
 
 from __future__ import annotations
 
-import json
 import logging
 import math
 import multiprocessing
@@ -43,15 +42,16 @@ import os
 import resource
 import time
 import traceback
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from .radiation import HydroModel
-from .record import RecordSpec, _thaw
+from .record import RecordSpec
+from .reducers import evaluate_record, fatigue_columns, run_record, threshold_columns  # noqa: F401 - interface
 from .simulation import SimulationSettings
 
 LOG = logging.getLogger(__name__)
@@ -91,141 +91,6 @@ def hydro_for_spec(spec: RecordSpec) -> HydroModel:
             _HYDRO_MEMO.pop(next(iter(_HYDRO_MEMO)))
         _HYDRO_MEMO[key] = model
     return model
-
-
-# ===================================================================== one record
-def run_record(spec: RecordSpec, hydro: HydroModel) -> Any:
-    """Run one record exactly as ``moorfat simulate`` does.
-
-    Parameters
-    ----------
-    spec : RecordSpec
-    hydro : moorfat.radiation.HydroModel
-        The model of ``spec``'s geometry (:func:`hydro_for_spec`).
-
-    Returns
-    -------
-    xarray.Dataset
-        The record of :func:`moorfat.simulation.simulate` (summary in ``attrs["summary"]``).
-    """
-    from .config import build_waves
-    from .simulation import simulate
-
-    waves = build_waves(spec.waves_section, duration=spec.settings.n_steps * spec.settings.dt, source=spec.source)
-    return simulate(spec.device, hydro, waves, spec.settings)
-
-
-def evaluate_record(spec: RecordSpec, hydro: HydroModel) -> tuple[dict[str, Any], Any]:
-    """Run one record and reduce it in place: the worker function of every executor.
-
-    The reducers: the summary (:func:`moorfat.simulation.summarize`), the rainflow
-    fatigue of each component (:func:`fatigue_columns`) and, with a peak threshold,
-    :func:`threshold_columns`.
-
-    Returns
-    -------
-    values : dict
-        The reduced row values (plain numbers).
-    dataset : xarray.Dataset
-        The record.
-    """
-    from .counting import tension_history
-
-    ds = run_record(spec, hydro)
-    values = dict(json.loads(ds.attrs["summary"]))
-    thresholds = spec.peak_threshold is not None or spec.extremes or spec.low_tension_threshold is not None
-    history = None
-    if (spec.fatigue or thresholds) and ds["time"].size:
-        # the fairlead history after the transient, made once for the count and the peaks
-        start = float(values.get("summary_start_s", 0.0)) - float(ds["time"].values[0])
-        history = tension_history(ds, "tension_fairlead", start=max(start, 0.0))
-    if spec.fatigue:
-        values.update(fatigue_columns(ds, spec, history=history))
-    if thresholds:
-        values.update(threshold_columns(ds, spec, history=history))
-    return values, ds
-
-
-def fatigue_columns(ds: Any, spec: RecordSpec, *, history: Any = None) -> dict[str, float]:
-    """Fatigue of one record for the spec's components, as flat row columns.
-
-    Same numbers as ``moorfat simulate`` writes to ``fatigue.json`` and as
-    ``moorfat fatigue`` prints (rainflow after the transient, see
-    :func:`moorfat.fatigue.assess_run`); the spectral cross-checks are left out.
-    ``history``: the record's fairlead :func:`moorfat.counting.tension_history` after the
-    transient, when the caller has it (made here otherwise).
-
-    Returns
-    -------
-    dict
-        ``fatigue_duration_s`` [s] and, per component ``NAME``,
-        ``fatigue.NAME.n_cycles`` [cycles], ``fatigue.NAME.damage_per_record`` [-],
-        ``fatigue.NAME.del_N`` [N], ``fatigue.NAME.load_moment`` (``sum n S^m``
-        [N^m cycles]) and ``fatigue.NAME.del_m`` (its slope ``m``).
-    """
-    from .fatigue import run_fatigue_rows
-
-    opts = _thaw(spec.fatigue_options)
-    given = None if history is None else {"tension_fairlead": history.value}
-    rows = run_fatigue_rows(ds, spec.fatigue, n_ref=opts.get("n_ref"), m=opts.get("del_m"), spectral=False,
-                            histories=given)
-    out: dict[str, float] = {"fatigue_duration_s": float(rows[0]["duration_s"])}
-    for r in rows:
-        name = r["component"]
-        out[f"fatigue.{name}.n_cycles"] = float(r["n_cycles"])
-        out[f"fatigue.{name}.damage_per_record"] = float(r["damage_per_record"])
-        out[f"fatigue.{name}.del_N"] = float(r["del"])
-        # sum n S^m of the record (S the tension range [N], m the DEL slope): lets
-        # records be combined into a DEL over any exposure
-        out[f"fatigue.{name}.load_moment"] = float(r["del"]) ** float(r["del_m"]) * float(r["del_n_ref"])
-        out[f"fatigue.{name}.del_m"] = float(r["del_m"])
-    return out
-
-
-def threshold_columns(ds: Any, spec: RecordSpec, *, history: Any = None) -> dict[str, Any]:
-    """Peaks and threshold statistics of one record's fairlead tension after the transient.
-
-    Peaks are the maxima between successive up-crossings of the mean
-    (:func:`moorfat.extremes.record_peaks`), taken on the record's tension history
-    (:func:`moorfat.counting.tension_history`: the samples merged with the turning points
-    of every sub-step, so snatch peaks between samples count at their height); the mean
-    level, the spread, the record length and the low-tension fraction are the samples'.
-    ``history``: that history, when the caller has it (made here otherwise).
-
-    Returns
-    -------
-    dict
-        With ``spec.peak_threshold``: ``peaks_over_threshold`` (peaks of ``T - F_p`` above
-        it) and ``n_peaks`` [-]; with ``spec.low_tension_threshold``: ``low_tension_fraction``
-        [-]; with ``spec.extremes``: ``peaks`` (the :class:`moorfat.extremes.PeakSample`
-        as plain data).
-    """
-    import numpy as np
-
-    from .counting import tension_history
-    from .extremes import peaks_over_threshold, record_peaks
-
-    summary = json.loads(ds.attrs["summary"])
-    t = ds["time"].values
-    start = float(summary.get("summary_start_s", 0.0))
-    keep = t >= start
-    tension = np.asarray(ds["tension_fairlead"].values[keep], dtype=float)
-    out: dict[str, Any] = {}
-    if len(tension) < 3:
-        return out
-    if history is None:
-        history = tension_history(ds, "tension_fairlead", start=start - float(t[0]))
-    sample = record_peaks(history.value, duration=tension.size * float(np.median(np.diff(t[keep]))),
-                          level=float(np.mean(tension)), std=float(np.std(tension)))
-    if spec.peak_threshold is not None:
-        out["peaks_over_threshold"] = peaks_over_threshold(sample, pretension=summary["pretension_N"],
-                                                           threshold=float(spec.peak_threshold))
-        out["n_peaks"] = int(sample.n_peaks)
-    if spec.low_tension_threshold is not None:
-        out["low_tension_fraction"] = float(np.count_nonzero(tension < spec.low_tension_threshold) / tension.size)
-    if spec.extremes:
-        out["peaks"] = sample.to_dict()
-    return out
 
 
 def record_row(index: int, spec: RecordSpec, hydro: HydroModel | None, error: str | None = None) -> dict:
