@@ -140,8 +140,9 @@ def _fit_all(jobs: list) -> list:
         return list(pool.map(_fit_job, jobs, chunksize=max(1, len(jobs) // (8 * n))))
 
 
-def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple = ("configuration", "sea_state",
-                                                                                   "tide")) -> tuple[pd.DataFrame, dict]:
+def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple = ("configuration", "sea_state", "tide"),
+                  unfitted_note: str = "each listed with its reason in the extremes table"
+                  ) -> tuple[pd.DataFrame, dict]:
     """Short-term extremes of every cell from the records' peaks.
 
     Parameters
@@ -152,6 +153,8 @@ def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple =
         The records' result rows (with ``peaks``).
     opts : dict
         :func:`check_extremes` output.
+    unfitted_note : str
+        What becomes of the cells no Weibull fits, for the one log line that counts them.
 
     Returns
     -------
@@ -194,8 +197,8 @@ def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple =
         # one line for the log, the cells with their reasons in the table (extremes.csv)
         reasons = "; ".join(f"{n} x {text}" for text, n in sorted(unfitted.items(), key=lambda kv: -kv[1])[:3])
         more = f"; {len(unfitted) - 3} other reason(s)" if len(unfitted) > 3 else ""
-        logger.warning("extremes of %d of %d cells not fitted (each listed with its reason in the extremes "
-                       "table): %s%s", sum(unfitted.values()), len(jobs), reasons, more)
+        logger.warning("extremes of %d of %d cells not fitted (%s): %s%s", sum(unfitted.values()), len(jobs),
+                       unfitted_note, reasons, more)
     return pd.DataFrame(out), fits
 
 
@@ -292,7 +295,8 @@ def contour_tensions(cases: pd.DataFrame, rows: list, opts: dict, contour) -> pd
     """
     from ..long_term import contour_return_tension
 
-    table, fits = cell_extremes(cases, rows, opts, group=("configuration", "point", "tide"))
+    table, fits = cell_extremes(cases, rows, opts, group=("configuration", "point", "tide"),
+                                unfitted_note="cells of the contour's design points; left out of its largest MPM")
     out = []
     for c, g in table.groupby("configuration"):
         per_point = []
