@@ -170,40 +170,41 @@ def _clip_below(pts: np.ndarray, z_cut: float) -> np.ndarray:
     return np.asarray(out, dtype=float)
 
 
+def _wedge_mesh(points: np.ndarray, n_theta: int) -> Any:
+    """Rotation-symmetric mesh whose wedge is one column of panels: the polyline ``points``
+    (shape (n, 3), in the plane y = 0) and its copy rotated by ``2 pi / n_theta`` about z.
+
+    Faces ``(i, i+n, i+n+1, i+1)``; each panel is symmetric about the wedge's bisector
+    (the symmetry :mod:`moorfat.bem_engine` uses).
+    """
+    from capytaine.meshes.meshes import Mesh
+    from capytaine.meshes.symmetric_meshes import RotationSymmetricMesh
+
+    c, s = math.cos(2 * math.pi / n_theta), math.sin(2 * math.pi / n_theta)
+    rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    verts = np.concatenate([points, points @ rot.T])
+    n = len(points)
+    faces = np.array([(i, i + n, i + n + 1, i + 1) for i in range(n - 1)])
+    return RotationSymmetricMesh(wedge=Mesh(vertices=verts, faces=faces), n=n_theta)
+
+
 def _revolve(profile: np.ndarray, n_theta: int) -> Any:
     """Revolve a bottom-to-top meridian ``(r, z)`` into a rotation-symmetric mesh.
 
     The wedge is built here rather than with ``RotationSymmetricMesh.from_profile_points``,
     which sorts the points by z and so scrambles profiles with flat (constant-z) parts.
-    Faces ``(i, i+n, i+n+1, i+1)`` on a bottom-to-top profile have outward normals.
+    On a bottom-to-top profile the faces of :func:`_wedge_mesh` have outward normals.
     """
-    from capytaine.meshes.meshes import Mesh
-    from capytaine.meshes.symmetric_meshes import RotationSymmetricMesh
-
-    pts = np.column_stack([profile[:, 0], np.zeros(len(profile)), profile[:, 1]])
-    c, s = math.cos(2 * math.pi / n_theta), math.sin(2 * math.pi / n_theta)
-    rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    verts = np.concatenate([pts, pts @ rot.T])
-    n = len(pts)
-    faces = np.array([(i, i + n, i + n + 1, i + 1) for i in range(n - 1)])
-    return RotationSymmetricMesh(wedge=Mesh(vertices=verts, faces=faces), n=n_theta)
+    return _wedge_mesh(np.column_stack([profile[:, 0], np.zeros(len(profile)), profile[:, 1]]), n_theta)
 
 
 def _disk_lid(radius: float, ds: float, n_theta: int) -> Any:
     """Rotation-symmetric disk at z = 0, normals pointing down (into the body)."""
-    from capytaine.meshes.meshes import Mesh
-    from capytaine.meshes.symmetric_meshes import RotationSymmetricMesh
-
     nr = max(1, int(math.ceil(radius / ds - 1e-9)))
     rl = np.linspace(0.0, radius, nr + 1)
-    ring = np.column_stack([rl, np.zeros_like(rl), np.zeros_like(rl)])
-    c, s = math.cos(2 * math.pi / n_theta), math.sin(2 * math.pi / n_theta)
-    rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    verts = np.concatenate([ring, ring @ rot.T])
-    n = len(ring)
-    # (i, i+n, i+n+1, i+1): counter-clockwise seen from below -> normal along -z
-    faces = np.array([(i, i + n, i + n + 1, i + 1) for i in range(n - 1)])
-    return RotationSymmetricMesh(wedge=Mesh(vertices=verts, faces=faces), n=n_theta)
+    # a ray from the axis outwards: the faces of _wedge_mesh are counter-clockwise seen
+    # from below, so the normals point along -z
+    return _wedge_mesh(np.column_stack([rl, np.zeros_like(rl), np.zeros_like(rl)]), n_theta)
 
 
 def build_mesh(
