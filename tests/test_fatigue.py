@@ -301,6 +301,47 @@ def test_cli_fatigue_on_synthetic_timeseries(tmp_path, capsys):
     assert res["damage_per_year"] == pytest.approx(lib["damage_per_record"] * SECONDS_PER_YEAR / duration, rel=1e-12)
 
 
+def test_cli_fatigue_refuses_a_component_whose_damage_overflows(tmp_path, capsys):
+    """A diameter so small that the stress ranges overflow the curve is one error line
+    naming the diameter (found by the generated inputs: it was an internal error)."""
+    import warnings
+
+    from moorfat import cli
+
+    run_dir = tmp_path / "run"
+    _write_timeseries(run_dir)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the overflow is judged, not warned about
+        code = cli.main(["fatigue", str(run_dir), "--curve", "dnv-studless-chain", "--diameter", "3.9e-59"])
+    err = capsys.readouterr().err
+    assert code == 2
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert len(lines) == 1 and "diameter = 3.9e-59" in lines[0] and "not finite" in lines[0], err
+
+
+def test_del_beyond_the_float_range_is_refused_naming_m(tmp_path, capsys):
+    """A DEL slope whose (sum n S^m / n_ref)^(1/m) leaves the float range is an InputError on m,
+    both ways it can happen (found by the generated inputs: ``--m 1e-13`` and ``--m 100`` were
+    internal errors of ``moorfat fatigue``)."""
+    from moorfat import cli
+
+    ranges, counts = np.array([2.0e5, 5.0e5]), np.array([10.0, 3.0])
+    assert F.damage_equivalent_load(ranges, counts, m=3.0, n_ref=1e3) > 0
+    for m in (1e-13, 100.0):  # 1/m overflows the power; S^m overflows the moment
+        with pytest.raises(InputError) as err:
+            F.damage_equivalent_load(ranges, counts, m=m, n_ref=1e3)
+        assert err.value.key == "m" and err.value.value == m
+        with pytest.raises(InputError):
+            F.weighted_damage_equivalent_load([pd.DataFrame({"range": ranges, "count": counts})], weights=[1.0],
+                                              m=m, n_ref=1e3)
+    run_dir = tmp_path / "run"
+    _write_timeseries(run_dir)
+    code = cli.main(["fatigue", str(run_dir), "--curve", "dnv-studless-chain", "--diameter", "0.076", "--m", "100"])
+    err = capsys.readouterr().err
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert code == 2 and len(lines) == 1 and "m = 100" in lines[0], err
+
+
 def test_cli_main_dispatch(tmp_path):
     from moorfat import cli
 

@@ -174,7 +174,8 @@ def miner_sum(ranges, counts, *, curve: CurveLike, means=None) -> float:
     if r.size == 0:
         return 0.0
     nf = _endurance(curve)(r, means)
-    return float(np.sum(n / nf))
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):  # N -> 0 (stress overflow): inf, judged by the callers
+        return float(np.sum(n / nf))
 
 
 def record_damage(signal, *, curve: CurveLike, counter: str | Callable = "rainflow") -> float:
@@ -366,9 +367,10 @@ def fatigue_life(damage_per_year, *, dff: float | str, dff_file: str | Path | No
 
 # ----------------------------------------------------------------------------- DEL
 def load_moment(ranges, counts, *, m: float) -> float:
-    """Damage moment ``sum(n_i * S_i**m)`` [unit**m * cycles]."""
+    """Damage moment ``sum(n_i * S_i**m)`` [unit**m * cycles] (``inf`` beyond the float range)."""
     r = np.asarray(ranges, dtype=float)
-    return float(np.sum(np.asarray(counts, dtype=float) * r**m))
+    with np.errstate(over="ignore"):  # inf: the DEL refuses it (_equivalent_range)
+        return float(np.sum(np.asarray(counts, dtype=float) * r**m))
 
 
 def damage_equivalent_load(ranges, counts, *, m: float, n_ref: float) -> float:
@@ -397,7 +399,21 @@ def damage_equivalent_load(ranges, counts, *, m: float, n_ref: float) -> float:
     """
     if m <= 0 or n_ref <= 0:
         raise InputError("m and n_ref must be > 0", key="m/n_ref", value=(m, n_ref))
-    return (load_moment(ranges, counts, m=m) / n_ref) ** (1.0 / m)
+    return _equivalent_range(load_moment(ranges, counts, m=m), m=m, n_ref=n_ref)
+
+
+def _equivalent_range(moment: float, *, m: float, n_ref: float) -> float:
+    """``(moment / n_ref) ** (1 / m)``; an InputError naming ``m`` when it leaves the float range
+    (overflow to inf, or underflow to 0 of a positive moment)."""
+    try:
+        with np.errstate(over="ignore"):  # sum n S^m beyond the float range: inf, refused below
+            out = float(moment / n_ref) ** (1.0 / m)
+    except OverflowError:
+        out = math.inf
+    if not math.isfinite(out) or (out == 0.0 and moment > 0):
+        raise InputError(f"gives a damage-equivalent range beyond the float range ((sum n S^m / n_ref)^(1/m), "
+                         f"1/m = {1.0 / m:.3g}); allowed: a slope m whose DEL is a float > 0", key="m", value=m)
+    return out
 
 
 def weighted_damage_equivalent_load(cycles: Sequence[pd.DataFrame], *, weights, m: float, n_ref: float) -> float:
@@ -429,7 +445,7 @@ def weighted_damage_equivalent_load(cycles: Sequence[pd.DataFrame], *, weights, 
     if m <= 0 or n_ref <= 0:
         raise InputError("m and n_ref must be > 0", key="m/n_ref", value=(m, n_ref))
     moment = sum(wk * load_moment(c["range"], c["count"], m=m) for wk, c in zip(w, cycles))
-    return (moment / n_ref) ** (1.0 / m)
+    return _equivalent_range(moment, m=m, n_ref=n_ref)
 
 
 # ----------------------------------------------------------------------------- assessment

@@ -66,7 +66,8 @@ def _range_integral(pdf_z: Callable, *, scale: float, curve: Any, z_max: float) 
     """``int p(S) / N(S) dS`` with ``S = scale * z`` and ``pdf_z`` the density of z."""
     z = np.linspace(0.0, z_max, 40001)[1:]
     nf = _endurance(curve)(scale * z, None)
-    return float(np.trapezoid(pdf_z(z) / nf, z))
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):  # N -> 0: not finite, judged by the callers
+        return float(np.trapezoid(pdf_z(z) / nf, z))
 
 
 def narrow_band_damage(frequency, psd, *, curve: Any, duration: float) -> float:

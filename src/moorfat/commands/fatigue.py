@@ -165,7 +165,13 @@ def _record_result(path, args, comp) -> dict:
             raise
         raise InputError(exc.reason, source=str(path), key=exc.key, value=exc.value) from None
     row = df.iloc[0]
-    return {"path": str(path), **result_fields(row), "duration_s": float(row["duration_s"]),
+    fields = result_fields(row)
+    if fields["damage_per_record"] is None:
+        # e.g. a diameter so small that the stress ranges overflow the curve: no damage to report
+        raise InputError(f"gives a damage that is not finite (the stress ranges of {path} overflow the curve "
+                         f"{comp.curve.name}); allowed: a component whose stress ranges stay finite",
+                         source="command line", key="diameter", value=comp.diameter)
+    return {"path": str(path), **fields, "duration_s": float(row["duration_s"]),
             "record_start_s": float(row["record_start_s"])}
 
 
