@@ -118,8 +118,20 @@ def test_generated_configurations_validate_or_raise_input_error(case):
         rec, bem = validation.estimate_run(cfg.device, cfg.settings, cfg.waves, cfg.hydrodynamics)
         assert rec.bytes > 0 and bem.bytes > 0
         if cfg.waves["kind"] == "irregular" and rec.n_wave_components <= 50_000:
-            comps = config.build_waves(cfg.waves, duration=cfg.settings.n_steps * cfg.settings.dt, source=cfg.source)
-            assert comps.hm0() == pytest.approx(float(cfg.waves["hs"]), rel=validation.HM0_TOLERANCE + 1e-9), ops
+            duration = cfg.settings.n_steps * cfg.settings.dt
+            # the rule is about the discretised spectrum: its components' Hm0 (amplitudes
+            # from the spectrum) is the asked hs
+            spectral = config.build_waves({**cfg.waves, "random_amplitudes": False}, duration=duration,
+                                          source=cfg.source)
+            assert spectral.hm0() == pytest.approx(float(cfg.waves["hs"]), rel=validation.HM0_TOLERANCE + 1e-9), ops
+            if cfg.waves.get("random_amplitudes"):
+                # Rayleigh amplitudes: each component's variance is the spectral one times an
+                # Exp(1) draw, so the record's m0 scatters about the spectrum's with the
+                # standard deviation sqrt(sum var_i^2); within 6 of them
+                comps = config.build_waves(cfg.waves, duration=duration, source=cfg.source)
+                var = 0.5 * spectral.amplitude**2
+                m0 = 0.5 * float(np.sum(comps.amplitude**2))
+                assert abs(m0 - var.sum()) <= 6.0 * math.sqrt(float(np.sum(var**2))), ops
 
 
 @pytest.fixture(scope="module")
