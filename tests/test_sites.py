@@ -177,6 +177,24 @@ def test_dispersion_and_group_velocity_limits():
     assert shallow == pytest.approx(math.sqrt(G * 10.0), rel=1e-3)
 
 
+def test_one_dispersion_solver_for_the_resource_and_the_bem_mesh():
+    # each frequency is solved on its own: an element of an array is the scalar solution
+    # to the bit, and the BEM panel rule (6 panels per wavelength) is 2 pi / k of it
+    from moorfat.hydro.mesh import PANELS_PER_WAVELENGTH, default_panel_size
+
+    w = np.geomspace(0.05, 20.0, 301)
+    for depth in (0.5, 7.0, 60.0, 4000.0):
+        k = wavenumber(w, depth=depth)
+        assert [float(wavenumber(float(x), depth=depth)) for x in w] == k.tolist()
+        np.testing.assert_allclose(G * k * np.tanh(k * depth), w**2, rtol=1e-13)
+    np.testing.assert_array_equal(wavenumber(w), w**2 / G)  # deep water
+    assert float(wavenumber(0.0, depth=10.0)) == 0.0
+    assert math.isnan(float(wavenumber(-1.0, depth=10.0)))
+    big = Floater(kind="sphere", radius=50.0)  # the wavelength rule governs: 0.152 x 50 m > 6 panels per wave
+    panel = default_panel_size(big, omega_max=3.0, water_depth=12.0, g=G)
+    assert panel == 2 * math.pi / float(wavenumber(3.0, depth=12.0)) / PANELS_PER_WAVELENGTH
+
+
 def test_finite_depth_power_tends_to_deep_water():
     deep = wave_power(hm0=2.0, te=10.0)
     assert wave_power(hm0=2.0, te=10.0, depth=2000.0, kind="jonswap") == pytest.approx(deep, rel=2e-3)

@@ -51,6 +51,17 @@ class _Parser(argparse.ArgumentParser):
         return super()._get_values(action, arg_strings)
 
 
+def use_file_backend() -> None:
+    """Draw figures for files: select matplotlib's non-interactive ``Agg`` backend.
+
+    Called by every command that writes a plot (``--plot``) before it draws: the plot
+    functions (:mod:`moorfat.report.plots`) never choose a backend themselves.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Return the top-level argument parser with every sub-command registered."""
     parser = _Parser(

@@ -72,7 +72,9 @@ def run_and_write(config_path: str, out: str, overrides: list[str], plot: str | 
         summary = {**summary, "fatigue": fatigue}
     if plot:
         from ..report.plots import plot_record, save_figure
+        from .main import use_file_backend
 
+        use_file_backend()
         save_figure(plot_record(ds), plot)
     return summary
 

@@ -67,13 +67,12 @@ def run(args: argparse.Namespace) -> int:
                 tp_text = f"{c.period:.2f}"
             print(f"  {c.hm0:7.2f}  {c.period:6.2f}  {c.probability * 100:14.2f}  {p_kw:8.2f}  {e:12.3f}  {tp_text}")
     if args.plot:
-        import matplotlib
+        from .main import use_file_backend
 
-        matplotlib.use("Agg")
+        use_file_backend()
         import matplotlib.pyplot as plt
 
-        from ..report.plots import save_figure
-        from ..waves.scatter import plot_scatter
+        from ..report.plots import plot_scatter, save_figure
 
         fig, ax = plt.subplots(figsize=(7, 4.5))
         plot_scatter(table, ax=ax)

@@ -111,7 +111,9 @@ def run(args: argparse.Namespace) -> int:
     print(f"wrote {args.out}/site_fatigue.json, damage.nc, cases.csv, tides.csv (journal: records.jsonl)")
     if args.plot and res.n_failed == 0:
         from ..report.plots import save_figure, site_damage_figure
+        from .main import use_file_backend
 
+        use_file_backend()
         save_figure(site_damage_figure(res.damage), args.plot)
         print(f"plot        {args.plot}")
     if res.n_failed:

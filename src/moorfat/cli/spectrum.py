@@ -44,9 +44,9 @@ def run(args: argparse.Namespace) -> int:
     print(f"integrated  Hm0 = {per['hm0']:.4f} m, Te = {per['te']:.3f} s, T01 = {per['t01']:.3f} s, "
           f"T02 = {per['t02']:.3f} s, peak at {peak:.4f} rad/s ({2 * np.pi / peak:.3f} s)")
     if args.plot:
-        import matplotlib
+        from .main import use_file_backend
 
-        matplotlib.use("Agg")
+        use_file_backend()
         import matplotlib.pyplot as plt
 
         fig, ax = plt.subplots(figsize=(7, 4))

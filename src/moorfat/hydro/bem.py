@@ -69,14 +69,14 @@ from .mesh import (  # noqa: F401 - the meshing is part of this module's interfa
     PANELS_PER_WAVELENGTH,
     TOP_CLEARANCE_FRACTION,
     BEMMesh,
-    _check_positive,
-    _wavenumber,
+    check_positive,
     build_mesh,
     default_panel_size,
 )
 from ..constants import G, RHO
 from ..errors import InputError
 from ..model.geometry import Floater
+from ..waves.resource import wavenumber
 
 logger = logging.getLogger(__name__)
 
@@ -410,8 +410,8 @@ def solve_bem(
         raise InputError("must be a positive depth [m] or numpy.inf", key="water_depth", value=water_depth) from None
     if not (wd > 0) or math.isnan(wd):
         raise InputError("must be a positive depth [m] or numpy.inf", key="water_depth", value=water_depth)
-    rho = _check_positive("rho", rho, "a positive finite density [kg/m^3]")
-    g = _check_positive("g", g, "a positive finite acceleration [m/s^2]")
+    rho = check_positive("rho", rho, "a positive finite density [kg/m^3]")
+    g = check_positive("g", g, "a positive finite acceleration [m/s^2]")
     w = DEFAULT_OMEGA.copy() if omega is None else _check_omega(omega)
     if not isinstance(lid, (bool, np.bool_)):
         raise InputError("must be True or False", key="lid", value=lid)
@@ -429,7 +429,7 @@ def solve_bem(
             value=immersion,
         )
     if mesh.panel_size > rule * (1 + 1e-3):
-        wave = 2 * math.pi / _wavenumber(float(w[-1]), wd, g) / PANELS_PER_WAVELENGTH
+        wave = 2 * math.pi / float(wavenumber(float(w[-1]), depth=wd, g=g)) / PANELS_PER_WAVELENGTH
         logger.warning(
             "panel size %.4g m is coarser than the default %.4g m of this body and band (the smaller of %.4g m, %g "
             "panels per wavelength at omega = %.3f rad/s, and %.4g m, %g x the largest radius); its coefficients "

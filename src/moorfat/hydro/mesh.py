@@ -55,6 +55,7 @@ import numpy as np
 from ..constants import G
 from ..errors import InputError
 from ..model.geometry import Floater
+from ..waves.resource import wavenumber
 
 logger = logging.getLogger(__name__)
 
@@ -140,7 +141,8 @@ class BEMMesh:
         )
 
 
-def _check_positive(name: str, value: Any, allowed: str) -> float:
+def check_positive(name: str, value: Any, allowed: str) -> float:
+    """``value`` as a positive finite float; else an InputError naming ``name`` and what is ``allowed``."""
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -227,23 +229,6 @@ def _disk_lid(radius: float, ds: float, n_theta: int) -> Any:
     return _wedge_mesh(np.column_stack([rl, np.zeros_like(rl), np.zeros_like(rl)]), n_theta)
 
 
-def _wavenumber(omega: float, water_depth: float, g: float) -> float:
-    """Wavenumber [1/m] from the linear dispersion relation ``omega^2 = g k tanh(k h)`` (Newton iteration)."""
-    k0 = omega * omega / g
-    if math.isinf(water_depth):
-        return k0
-    k = max(k0, omega / math.sqrt(g * water_depth))
-    for _ in range(100):
-        th = math.tanh(k * water_depth)
-        f = g * k * th - omega * omega
-        df = g * th + g * k * water_depth * (1 - th * th)
-        dk = f / df
-        k -= dk
-        if abs(dk) < 1e-14 * k:
-            break
-    return k
-
-
 def default_panel_size(floater: Floater, *, omega_max: float, water_depth: float = math.inf, g: float = G) -> float:
     """Default target panel size of a body's BEM mesh [m]: the one rule of the default mesh.
 
@@ -275,15 +260,15 @@ def default_panel_size(floater: Floater, *, omega_max: float, water_depth: float
     """
     if not isinstance(floater, Floater):
         raise InputError("must be a moorfat.model.geometry.Floater", key="floater", value=type(floater).__name__)
-    w = _check_positive("omega_max", omega_max, "a positive finite frequency [rad/s]")
-    g = _check_positive("g", g, "a positive finite acceleration [m/s^2]")
+    w = check_positive("omega_max", omega_max, "a positive finite frequency [rad/s]")
+    g = check_positive("g", g, "a positive finite acceleration [m/s^2]")
     try:
         h = float(water_depth)
     except (TypeError, ValueError):
         raise InputError("must be a positive depth [m] or numpy.inf", key="water_depth", value=water_depth) from None
     if not h > 0:  # NaN too
         raise InputError("must be a positive depth [m] or numpy.inf", key="water_depth", value=water_depth)
-    wave = 2 * math.pi / _wavenumber(w, h, g) / PANELS_PER_WAVELENGTH
+    wave = 2 * math.pi / float(wavenumber(w, depth=h, g=g)) / PANELS_PER_WAVELENGTH
     return min(wave, PANEL_SIZE_RADIUS_FRACTION * float(floater.max_radius))
 
 
@@ -345,7 +330,7 @@ def build_mesh(
                              "or a panel_size [m]", key="omega_max", value=None)
         ds = default_panel_size(floater, omega_max=omega_max, water_depth=water_depth, g=g)
     else:
-        ds = _check_positive("panel_size", panel_size, "a positive finite panel size [m] (or None for the default)")
+        ds = check_positive("panel_size", panel_size, "a positive finite panel size [m] (or None for the default)")
 
     n_arc = 720 if floater.kind == "sphere" else 64
     merid = np.asarray(floater.meridian(n_arc=n_arc), dtype=float).copy()  # bottom -> top, body frame

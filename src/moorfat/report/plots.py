@@ -1,5 +1,10 @@
-"""Plots of records. Functions take ``ax=None`` / return axes or figures; they never save
-or show (:func:`save_figure` is the one place that writes a file)."""
+"""Plots of records, scatter tables and site damage.
+
+The functions drawing one panel take ``ax=None`` (a new figure's axes) and return the
+axes; those drawing several panels return the figure. None saves, shows or chooses a
+matplotlib backend: :func:`save_figure` is the one place that writes a file, and the
+caller (the command line) picks the backend.
+"""
 
 from __future__ import annotations
 
@@ -14,9 +19,6 @@ def plot_record(ds, *, variables=("eta", "heave", "surge", "stroke", "tension_fa
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
     has_events = "event_peak_tension" in ds and ds.sizes.get("event", 0) > 0
@@ -47,6 +49,37 @@ def plot_record(ds, *, variables=("eta", "heave", "surge", "stroke", "tension_fa
         ax.grid(alpha=0.3)
     fig.tight_layout()
     return fig
+
+
+def plot_scatter(table, *, ax=None, percent: bool = True):
+    """Draw a scatter table as a labelled heat map.
+
+    Parameters
+    ----------
+    table : moorfat.waves.table.ScatterTable
+        Table to draw.
+    ax : matplotlib.axes.Axes, optional
+        Axes (a new figure's if None).
+    percent : bool
+        Show percent (else probability).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    import numpy as np
+
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots()
+    values = table.percent if percent else table.probability
+    im = ax.pcolormesh(table.heights, table.periods, np.ma.masked_equal(values.T, 0), shading="nearest")
+    ax.figure.colorbar(im, ax=ax, label="occurrence [%]" if percent else "probability [-]")
+    ax.set_xlabel(f"{table.height_label} [m]")
+    ax.set_ylabel(f"{table.period_label} [s]")
+    ax.set_title(table.site)
+    return ax
 
 
 def save_figure(fig, path) -> None:
@@ -86,9 +119,6 @@ def plot_site_damage(damage, *, component: str | None = None, ax=None):
     -------
     matplotlib.axes.Axes
     """
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -131,9 +161,6 @@ def site_damage_figure(damage, *, components=None):
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
     names = [str(c) for c in damage["component"].values] if components is None else list(components)

@@ -1,10 +1,15 @@
-"""Sites: scatter tables, sea-state selection and the wave power resource.
+"""Sites: the scatter-table file format, its loader and the selection of the sea states a
+study simulates.
 
 A site is a joint occurrence table of sea states (a *scatter table*: occurrence of
-wave-height x wave-period bins) plus the tide levels the device sees. This module loads
-and validates scatter tables, selects the sea states a study simulates and computes the
-wave power resource. Tide cases and what they do to the device are in
-:mod:`moorfat.model.tide` and :mod:`moorfat.model.statics`.
+wave-height x wave-period bins) plus the tide levels the device sees. This module reads
+and validates scatter-table files and selects the sea states a study simulates (by their
+share of the energy, as spectra with the Te -> Tp choice recorded, as a Dataset). The
+table and its cells are :mod:`moorfat.waves.table`, the wave power resource (dispersion
+relation, group velocity, wave power, annual energy) :mod:`moorfat.waves.resource`; both
+are re-exported here. Tide cases and what they do to the device are in
+:mod:`moorfat.model.tide` and :mod:`moorfat.model.statics`; the plot of a table is
+:func:`moorfat.report.plots.plot_scatter`.
 
 Scatter-table files
 -------------------
@@ -38,17 +43,6 @@ following row a row bin and its values. Header keys (all required unless marked)
 
 Every error raises :class:`moorfat.errors.InputError` naming the file and the cell
 (row and column bin values) or header key at fault.
-
-References
-----------
-.. [1] IEC TS 62600-101:2015, Marine energy - Wave, tidal and other water current
-   converters - Part 101: Wave energy resource assessment and characterization
-   (omnidirectional wave power ``J = rho g sum S_i c_g,i df_i`` from the variance
-   density spectrum and the linear group velocity at the site depth; in deep water
-   ``J = rho g^2 Hm0^2 Te / (64 pi)``).
-.. [2] DNV (2010). DNV-RP-C205 Environmental conditions and environmental loads,
-   section 3.2 (linear wave theory: dispersion relation ``omega^2 = g k tanh(k h)``,
-   group velocity).
 """
 
 from __future__ import annotations
@@ -57,255 +51,41 @@ import csv
 import logging
 import math
 import os
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from ..constants import G, RHO, SECONDS_PER_YEAR
 from ..datafiles import data_folder
 from ..errors import InputError
 from ..model.tide import TideCase, check_tide_cases, parse_tide_cases, tide_devices, tide_equilibrium  # noqa: F401 (re-exported)
-from .spectra import (
-    TE_OVER_TP_RATIO,
-    SeaState,
-    moments_on_grid,
-    normalise_kind,
-    peak_period,
-    spectral_density,
-    spectrum_periods,
-    tp_from_te,
+from .resource import (  # noqa: F401 (re-exported: the resource of a site lives in moorfat.waves.resource)
+    annual_energy,
+    energy_per_cell,
+    energy_period,
+    group_velocity,
+    sea_state_power,
+    wave_power,
+    wave_power_deep,
+    wave_power_spectrum,
+    wavenumber,
+)
+from .spectra import TE_OVER_TP_RATIO, SeaState, peak_period
+from .table import (  # noqa: F401 (re-exported: the table itself lives in moorfat.waves.table)
+    HEIGHT_LABELS,
+    HEIGHT_TYPES,
+    PERIOD_ALIASES,
+    PERIOD_LABELS,
+    PERIOD_TYPES,
+    ScatterTable,
+    SeaStateCell,
 )
 
 logger = logging.getLogger(__name__)
 
-PERIOD_TYPES = ("te", "tp", "tz", "t01")
-_PERIOD_ALIASES = {"t02": "tz", "t_02": "tz", "t-1,0": "te", "t_-1,0": "te", "tm-1,0": "te", "t10": "te", "t_10": "te"}
-HEIGHT_TYPES = ("hm0", "hs")
+
 VALUE_KINDS = ("percent", "probability", "counts")
 _REQUIRED_KEYS = ("site", "source", "period", "height", "units", "values", "directions")
 _KNOWN_KEYS = _REQUIRED_KEYS + ("rows", "tide", "total", "tolerance")
-_PERIOD_LABEL = {"te": "Te", "tp": "Tp", "tz": "Tz", "t01": "T01"}
-_HEIGHT_LABEL = {"hm0": "Hm0", "hs": "Hs"}
-
-
-# ------------------------------------------------------------- scatter table
-@dataclass(frozen=True, eq=False)
-class SeaStateCell:
-    """One non-empty cell of a scatter table.
-
-    Attributes
-    ----------
-    hm0 : float
-        Height bin centre [m].
-    period : float
-        Period bin centre [s] (of the table's ``period_type``).
-    probability : float
-        Occurrence probability [-] (fraction of time).
-    i_height, i_period : int
-        Indices into the table's ``heights`` and ``periods``.
-    """
-
-    hm0: float
-    period: float
-    probability: float
-    i_height: int
-    i_period: int
-
-
-@dataclass(frozen=True, eq=False)
-class ScatterTable:
-    """A validated sea-state occurrence table.
-
-    Parameters
-    ----------
-    site : str
-        Site name.
-    source : str
-        Citation.
-    period_type : str
-        ``"te"``, ``"tp"``, ``"tz"`` or ``"t01"``.
-    height_type : str
-        ``"hm0"`` or ``"hs"``.
-    heights : numpy.ndarray
-        Height bin centres [m], shape (n_height,), strictly increasing.
-    periods : numpy.ndarray
-        Period bin centres [s], shape (n_period,), strictly increasing.
-    probability : numpy.ndarray
-        Occurrence probability [-], shape (n_height, n_period), totalling 1.
-    values_kind : str
-        How the file gave the values: ``"percent"``, ``"probability"`` or ``"counts"``.
-    raw_total : float
-        Sum of the values as given in the file (100, 1, or the count total).
-    directions : str
-        ``"merged"`` or a sector description.
-    tide : tuple of TideCase
-        Tide cases of the site (may be empty).
-    path : str
-        File the table came from ("" if built in memory).
-    notes : str
-        Free comment lines of the header.
-    """
-
-    site: str
-    source: str
-    period_type: str
-    height_type: str
-    heights: np.ndarray
-    periods: np.ndarray
-    probability: np.ndarray
-    values_kind: str = "probability"
-    raw_total: float = 1.0
-    directions: str = "merged"
-    tide: tuple = field(default_factory=tuple)
-    path: str = ""
-    notes: str = ""
-
-    def __post_init__(self) -> None:
-        pt = _PERIOD_ALIASES.get(str(self.period_type).lower(), str(self.period_type).lower())
-        ht = str(self.height_type).lower()
-        if pt not in PERIOD_TYPES:
-            raise InputError(f"allowed: {', '.join(PERIOD_TYPES)}", source=self.path or None, key="period",
-                             value=self.period_type)
-        if ht not in HEIGHT_TYPES:
-            raise InputError(f"allowed: {', '.join(HEIGHT_TYPES)}", source=self.path or None, key="height",
-                             value=self.height_type)
-        object.__setattr__(self, "period_type", pt)
-        object.__setattr__(self, "height_type", ht)
-        h = np.array(self.heights, dtype=float)
-        t = np.array(self.periods, dtype=float)
-        p = np.array(self.probability, dtype=float)
-        src = self.path or None
-        if p.shape != (len(h), len(t)):
-            raise InputError(f"probability must have shape (n_height, n_period) = ({len(h)}, {len(t)}), got {p.shape}",
-                             source=src, key="probability")
-        _check_bins(h, "height", src)
-        _check_bins(t, "period", src)
-        bad = np.argwhere(~np.isfinite(p) | (p < 0))
-        if len(bad):
-            i, j = bad[0]
-            raise InputError("probability must be finite and >= 0", source=src,
-                             key=self.cell_name(h[i], t[j]), value=float(p[i, j]))
-        if abs(p.sum() - 1.0) > 1e-9:
-            raise InputError(f"probabilities must total 1, they total {p.sum():.9g}", source=src, key="total",
-                             value=float(p.sum()))
-        for a in (h, t, p):
-            a.setflags(write=False)
-        object.__setattr__(self, "heights", h)
-        object.__setattr__(self, "periods", t)
-        object.__setattr__(self, "probability", p)
-        object.__setattr__(self, "tide", check_tide_cases(self.tide, source=src) if self.tide else tuple())
-
-    # ------------------------------------------------------------ names
-    @property
-    def name(self) -> str:
-        """Short name (file stem, or the site name)."""
-        return Path(self.path).stem if self.path else self.site
-
-    @property
-    def period_label(self) -> str:
-        """``"Te"``, ``"Tp"``, ``"Tz"`` or ``"T01"``."""
-        return _PERIOD_LABEL[self.period_type]
-
-    @property
-    def height_label(self) -> str:
-        """``"Hm0"`` or ``"Hs"``."""
-        return _HEIGHT_LABEL[self.height_type]
-
-    def cell_name(self, height: float, period: float) -> str:
-        """Human name of a cell, e.g. ``"cell Te = 16 s, Hm0 = 0.75 m"``."""
-        return f"cell {self.period_label} = {period:g} s, {self.height_label} = {height:g} m"
-
-    # ------------------------------------------------------------ content
-    @property
-    def percent(self) -> np.ndarray:
-        """Occurrence [%], shape (n_height, n_period)."""
-        return self.probability * 100.0
-
-    @property
-    def n_non_empty(self) -> int:
-        """Number of cells with non-zero probability."""
-        return int(np.count_nonzero(self.probability))
-
-    def cells(self, *, min_percent: float | None = None) -> list[SeaStateCell]:
-        """Non-empty cells, optionally only those with occurrence strictly above a threshold.
-
-        Parameters
-        ----------
-        min_percent : float, optional
-            Keep cells with occurrence ``> min_percent`` [%] (the study's "> 0.5 %"
-            selection). ``None`` keeps every non-empty cell.
-
-        Returns
-        -------
-        list of SeaStateCell
-            Ordered by period, then height.
-        """
-        thr = 0.0 if min_percent is None else float(min_percent) / 100.0
-        if min_percent is not None and not (math.isfinite(thr) and thr >= 0):
-            raise InputError("threshold must be a non-negative percentage", key="min_percent", value=min_percent)
-        out = []
-        for j, t in enumerate(self.periods):
-            for i, h in enumerate(self.heights):
-                p = float(self.probability[i, j])
-                if p > thr:
-                    out.append(SeaStateCell(float(h), float(t), p, i, j))
-        return out
-
-    def to_dataframe(self, *, percent: bool = True):
-        """The table as a pandas DataFrame: rows period bins, columns height bins."""
-        import pandas as pd
-
-        values = (self.percent if percent else self.probability).T
-        return pd.DataFrame(
-            values,
-            index=pd.Index(self.periods, name=f"{self.period_label} [s]"),
-            columns=pd.Index(self.heights, name=f"{self.height_label} [m]"),
-        )
-
-    def to_xarray(self):
-        """The table as an xarray DataArray of probability, dims (height, period)."""
-        import xarray as xr
-
-        return xr.DataArray(
-            np.array(self.probability),
-            dims=("height", "period"),
-            coords={
-                "height": ("height", np.array(self.heights), {"units": "m", "long_name": self.height_label}),
-                "period": ("period", np.array(self.periods), {"units": "s", "long_name": self.period_label}),
-            },
-            name="probability",
-            attrs={"units": "1", "long_name": "occurrence probability", "site": self.site, "source": self.source},
-        )
-
-    def metadata(self) -> dict:
-        """Plain-data description for result attributes."""
-        return {
-            "site": self.site,
-            "source": self.source,
-            "period_type": self.period_type,
-            "height_type": self.height_type,
-            "values_kind": self.values_kind,
-            "raw_total": float(self.raw_total),
-            "directions": self.directions,
-            "path": self.path,
-            "tide": [(c.level, c.fraction) for c in self.tide],
-        }
-
-
-def _check_bins(values: np.ndarray, what: str, source: str | None) -> None:
-    if values.ndim != 1 or len(values) == 0:
-        raise InputError(f"{what} bins must be a non-empty 1-D array", source=source, key=f"{what} bins")
-    for v in values:
-        if not (math.isfinite(v) and v > 0):
-            raise InputError(f"{what} bins must be positive finite numbers", source=source, key=f"{what} bin",
-                             value=float(v))
-    d = np.diff(values)
-    if np.any(d <= 0):
-        i = int(np.argmax(d <= 0))
-        kind = "duplicate" if d[i] == 0 else "decreasing"
-        raise InputError(f"{what} bins must be strictly increasing ({kind} bin after {values[i]:g})",
-                         source=source, key=f"{what} bin {i + 2}", value=float(values[i + 1]))
 
 
 # ------------------------------------------------------------------ loading
@@ -391,7 +171,7 @@ def load_scatter_table(name_or_path) -> ScatterTable:
         raise InputError(
             f"missing header key(s) {', '.join(missing)}; the header needs '# key: value' lines for "
             f"{', '.join(_REQUIRED_KEYS)}", source=src, key="header")
-    period_type = _PERIOD_ALIASES.get(header["period"].lower(), header["period"].lower())
+    period_type = PERIOD_ALIASES.get(header["period"].lower(), header["period"].lower())
     if period_type not in PERIOD_TYPES:
         raise InputError(f"allowed: {', '.join(PERIOD_TYPES)}", source=src, key="period", value=header["period"])
     height_type = header["height"].lower()
@@ -537,268 +317,13 @@ def _check_bins_named(values: np.ndarray, what: str, source: str, where: str) ->
 
 
 def _cell_where(rows: str, row_bin: float, col_bin: float, period_type: str, height_type: str) -> str:
-    pl, hl = _PERIOD_LABEL[period_type], _HEIGHT_LABEL[height_type]
+    pl, hl = PERIOD_LABELS[period_type], HEIGHT_LABELS[height_type]
     if rows == "period":
         return f"cell {pl} = {row_bin:g} s, {hl} = {col_bin:g} m"
     return f"cell {hl} = {row_bin:g} m, {pl} = {col_bin:g} s"
 
 
-# --------------------------------------------------------------- resource
-def wavenumber(omega, *, depth: float | None = None, g: float = G) -> np.ndarray:
-    """Wave number from the linear dispersion relation ``omega^2 = g k tanh(k h)``.
-
-    Linear wave theory, DNV-RP-C205 (2010) section 3.2. Solved by Newton iterations from
-    the deep- or shallow-water value; ``depth=None`` gives deep water ``omega^2/g``.
-
-    Parameters
-    ----------
-    omega : array_like
-        Angular frequency [rad/s], any shape, > 0.
-    depth : float, optional
-        Water depth ``h`` [m].
-    g : float
-        Gravity [m/s^2].
-
-    Returns
-    -------
-    numpy.ndarray
-        ``k`` [rad/m], same shape as ``omega``.
-    """
-    w = np.asarray(omega, dtype=float)
-    k0 = w**2 / g
-    if depth is None or np.isinf(depth):
-        return k0
-    h = float(depth)
-    if not h > 0:
-        raise InputError("depth must be positive [m]", key="depth", value=depth)
-    k = np.where(k0 * h < 1.0, w / np.sqrt(g * h), k0)  # shallow / deep first guess
-    k = np.maximum(k, k0)
-    for _ in range(50):
-        th = np.tanh(k * h)
-        f = g * k * th - w**2
-        df = g * th + g * k * h * (1.0 - th**2)
-        step = f / df
-        k = k - step
-        if np.all(np.abs(step) <= 1e-13 * np.maximum(k, 1e-12)):
-            break
-    return k
-
-
-def group_velocity(omega, *, depth: float | None = None, g: float = G) -> np.ndarray:
-    """Linear group velocity ``c_g = (omega / k) / 2 (1 + 2 k h / sinh(2 k h))`` [m/s].
-
-    Linear wave theory, DNV-RP-C205 (2010) section 3.2; deep water ``g / (2 omega)``.
-
-    Parameters
-    ----------
-    omega : array_like
-        Angular frequency [rad/s], > 0, any shape.
-    depth : float, optional
-        Water depth [m]; ``None`` = deep water.
-    g : float
-        Gravity [m/s^2].
-
-    Returns
-    -------
-    numpy.ndarray
-        Same shape as ``omega`` [m/s].
-    """
-    w = np.asarray(omega, dtype=float)
-    if depth is None or np.isinf(depth):
-        return g / (2.0 * w)
-    k = wavenumber(w, depth=depth, g=g)
-    kh2 = 2.0 * k * float(depth)
-    n = 0.5 * (1.0 + np.where(kh2 < 700, kh2 / np.sinh(np.minimum(kh2, 700)), 0.0))
-    return n * w / k
-
-
-def wave_power_deep(*, hm0, te, rho: float = RHO, g: float = G):
-    """Deep-water wave power per metre of crest ``P = rho g^2 Hm0^2 Te / (64 pi)``.
-
-    IEC TS 62600-101:2015 (and model.md section 8); exact for any spectrum in
-    deep water since ``rho g int S c_g d omega = rho g^2 m_-1 / 2``.
-
-    Parameters
-    ----------
-    hm0 : float or array_like
-        Significant wave height [m].
-    te : float or array_like
-        Energy period ``T_-1,0`` [s] (broadcast with ``hm0``).
-    rho, g : float
-        Water density [kg/m^3] and gravity [m/s^2].
-
-    Returns
-    -------
-    float or numpy.ndarray
-        ``P`` [W/m].
-    """
-    return rho * g**2 * np.asarray(hm0, dtype=float) ** 2 * np.asarray(te, dtype=float) / (64.0 * math.pi)
-
-
-def wave_power_spectrum(omega, s, *, depth: float | None = None, rho: float = RHO, g: float = G) -> float:
-    """Wave power per metre of crest from a spectrum, ``P = rho g int S(omega) c_g(omega) d omega``.
-
-    IEC TS 62600-101:2015 (omnidirectional power from the variance density and
-    the linear group velocity of finite depth, :func:`group_velocity`).
-
-    Parameters
-    ----------
-    omega : array_like
-        Angular frequency [rad/s], shape (n,), increasing, > 0.
-    s : array_like
-        Spectral density [m^2 s/rad], shape (n,).
-    depth : float, optional
-        Water depth [m]; ``None`` = deep water.
-    rho, g : float
-        Water density [kg/m^3] and gravity [m/s^2].
-
-    Returns
-    -------
-    float
-        ``P`` [W/m].
-    """
-    w = np.asarray(omega, dtype=float)
-    s = np.asarray(s, dtype=float)
-    if np.any(w <= 0):
-        keep = w > 0
-        w, s = w[keep], s[keep]
-    return float(rho * g * np.trapezoid(s * group_velocity(w, depth=depth, g=g), w))
-
-
-#: Grid used for the finite-depth power of a sea state [rad/s], shape (4000,).
-_POWER_OMEGA = np.geomspace(0.02, 12.0, 4000)
-
-
-def wave_power(
-    *,
-    hm0: float,
-    te: float,
-    depth: float | None = None,
-    kind: str = "torsethaugen",
-    tp: float | None = None,
-    gamma: float | None = None,
-    rho: float = RHO,
-    g: float = G,
-) -> float:
-    """Wave power of a sea state per metre of crest, deep or finite depth.
-
-    Deep water (``depth=None``): :func:`wave_power_deep`, independent of the spectrum
-    shape. Finite depth: :func:`wave_power_spectrum` of the shape ``kind`` with Hm0 and Tp
-    (Tp given, or converted exactly from Te by the shape's moments, falling back to
-    ``Tp = Te / 0.9`` where the moments have no solution), scaled so that its deep-water
-    limit is exactly :func:`wave_power_deep`.
-
-    Parameters
-    ----------
-    hm0 : float
-        Significant wave height [m].
-    te : float
-        Energy period [s].
-    depth : float, optional
-        Water depth [m].
-    kind : str
-        Spectrum shape for the finite-depth integral.
-    tp : float, optional
-        Peak period [s] of the shape (skips the conversion).
-    gamma : float, optional
-        JONSWAP peak enhancement [-].
-    rho, g : float
-        Water density [kg/m^3] and gravity [m/s^2].
-
-    Returns
-    -------
-    float
-        ``P`` [W/m].
-    """
-    if depth is None:
-        return float(wave_power_deep(hm0=hm0, te=te, rho=rho, g=g))
-    if tp is None:
-        try:
-            tp = tp_from_te(te=te, hm0=hm0, kind=kind, method="moments", gamma=gamma)
-        except InputError:
-            tp = tp_from_te(te=te, hm0=hm0, kind=kind, method="ratio")
-    w = _POWER_OMEGA
-    s = spectral_density(w, kind=kind, hm0=hm0, tp=tp, gamma=gamma)
-    m = moments_on_grid(w, s, orders=(-1, 0))
-    # Scale the sampled spectrum to exactly hm0 (removes the grid's truncation error) and
-    # the result by te / Te_shape, so that the deep-water limit is exactly
-    # rho g^2 Hm0^2 Te / (64 pi) even where the fixed-ratio fallback gives the shape a
-    # slightly different Te (with the moment conversion Te_shape = te to 1e-6).
-    s = s * (hm0**2 / 16.0) / m[0]
-    te_shape = 2 * math.pi * m[-1] / m[0]
-    p = wave_power_spectrum(w, s, depth=depth, rho=rho, g=g)
-    return float(p * te / te_shape)
-
-
-def sea_state_power(table: ScatterTable, *, depth: float | None = None, kind: str = "jonswap",
-                    rho: float = RHO, g: float = G) -> np.ndarray:
-    """Wave power of every cell of a table [W/m], shape (n_height, n_period).
-
-    For tables whose period is not Te, Te is computed from the shape ``kind`` with the
-    cell's period (moments, :func:`moorfat.waves.spectra.peak_period`). Empty cells get 0.
-
-    Returns
-    -------
-    numpy.ndarray
-        Shape (n_height, n_period) [W/m].
-    """
-    out = np.zeros(table.probability.shape)
-    for c in table.cells():
-        te = energy_period(table, c, kind=kind)
-        out[c.i_height, c.i_period] = wave_power(hm0=c.hm0, te=te, depth=depth, kind=kind, rho=rho, g=g)
-    return out
-
-
-def energy_period(table: ScatterTable, cell: SeaStateCell, *, kind: str = "jonswap") -> float:
-    """Energy period of a cell [s]: the bin value for Te tables, else from the shape's moments."""
-    if table.period_type == "te":
-        return float(cell.period)
-    kind = normalise_kind(kind)
-    name = {"tp": "tp", "tz": "t02", "t01": "t01"}[table.period_type]
-    try:
-        tp = cell.period if name == "tp" else peak_period(kind=kind, hm0=cell.hm0, **{name: cell.period})
-    except InputError as exc:
-        raise InputError(exc.reason, source=table.path or None,
-                         key=table.cell_name(cell.hm0, cell.period)) from None
-    return float(spectrum_periods(kind=kind, hm0=cell.hm0, tp=tp)["te"])
-
-
-def annual_energy(table: ScatterTable, *, depth: float | None = None, kind: str = "jonswap",
-                  rho: float = RHO, g: float = G, seconds_per_year: float = SECONDS_PER_YEAR) -> float:
-    """Annual available wave energy per metre of crest [MWh/m/year].
-
-    ``E = sum_i p_i P_i T_year / 3.6e9`` with ``P_i`` from :func:`sea_state_power` and
-    ``T_year`` from :data:`moorfat.constants.SECONDS_PER_YEAR` (365.25 days).
-
-    Parameters
-    ----------
-    table : ScatterTable
-        Site table.
-    depth : float, optional
-        Water depth [m] (``None``: deep water).
-    kind : str
-        Spectrum shape for Te conversions and the finite-depth integral.
-    rho, g : float
-        Water density [kg/m^3], gravity [m/s^2].
-    seconds_per_year : float
-        Length of the year [s].
-
-    Returns
-    -------
-    float
-        [MWh/m/year].
-    """
-    power = sea_state_power(table, depth=depth, kind=kind, rho=rho, g=g)
-    return float(np.sum(table.probability * power) * seconds_per_year / 3.6e9)
-
-
-def energy_per_cell(table: ScatterTable, *, depth: float | None = None, kind: str = "jonswap",
-                    rho: float = RHO, g: float = G, seconds_per_year: float = SECONDS_PER_YEAR) -> np.ndarray:
-    """Annual available energy of each cell [MWh/m/year], shape (n_height, n_period)."""
-    power = sea_state_power(table, depth=depth, kind=kind, rho=rho, g=g)
-    return table.probability * power * seconds_per_year / 3.6e9
-
-
+# ---------------------------------------------------------------- selection
 def cells_covering_energy(table: ScatterTable, fraction: float, *, depth: float | None = None,
                           kind: str = "jonswap") -> list[SeaStateCell]:
     """Fewest cells holding at least ``fraction`` of the annual available energy.
@@ -936,32 +461,3 @@ def sea_state_dataset(pairs, *, table: ScatterTable | None = None):
         for k, v in table.metadata().items():
             ds.attrs[f"table_{k}"] = str(v)
     return ds
-
-
-def plot_scatter(table: ScatterTable, *, ax=None, percent: bool = True):
-    """Draw a scatter table as a labelled heat map.
-
-    Parameters
-    ----------
-    table : ScatterTable
-        Table to draw.
-    ax : matplotlib.axes.Axes, optional
-        Axes (a new figure's if None).
-    percent : bool
-        Show percent (else probability).
-
-    Returns
-    -------
-    matplotlib.axes.Axes
-    """
-    if ax is None:
-        import matplotlib.pyplot as plt
-
-        _, ax = plt.subplots()
-    values = table.percent if percent else table.probability
-    im = ax.pcolormesh(table.heights, table.periods, np.ma.masked_equal(values.T, 0), shading="nearest")
-    ax.figure.colorbar(im, ax=ax, label="occurrence [%]" if percent else "probability [-]")
-    ax.set_xlabel(f"{table.height_label} [m]")
-    ax.set_ylabel(f"{table.period_label} [s]")
-    ax.set_title(table.site)
-    return ax
