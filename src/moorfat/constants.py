@@ -13,3 +13,6 @@ RHO: float = 1025.0
 G: float = 9.81
 #: Seconds in a (Julian) year [s], 365.25 days.
 SECONDS_PER_YEAR: float = 365.25 * 86400.0
+#: Default duration of a short-term stationary sea state (a "storm") [s]: 3 hours, the
+#: storm of the short-term extremes and the state duration of an environmental contour.
+STORM_DURATION: float = 10800.0

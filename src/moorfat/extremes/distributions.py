@@ -36,6 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..constants import STORM_DURATION  # noqa: F401 (re-exported: the default storm of 3 hours)
 from ..errors import InputError
 
 __all__ = [
@@ -62,8 +63,6 @@ __all__ = [
 MPM_QUANTILE: float = 0.37
 #: Upper quantile reported beside it [-] (qats convention).
 Q90_QUANTILE: float = 0.90
-#: Default storm (short-term sea state) duration [s]: 3 hours.
-STORM_DURATION: float = 10800.0
 #: Euler-Mascheroni constant (Gumbel mean = location + gamma_E scale).
 EULER_GAMMA: float = 0.5772156649015329
 #: Fewest peaks a Weibull fit accepts.
