@@ -46,6 +46,13 @@ import numpy as np
 
 from ..datafiles import data_folder
 from ..errors import InputError
+from .factors import (  # noqa: F401 (re-exported: the grade factors and DFFs live in moorfat.fatigue.factors)
+    chain_mbs,
+    check_number,
+    design_fatigue_factor,
+    load_chain_grades,
+    load_design_fatigue_factors,
+)
 
 logger = logging.getLogger(__name__)
 
@@ -262,17 +269,6 @@ def _folder() -> Path:
     return data_folder("sn_curves")
 
 
-def _check_number(value, *, source: str, key: str, allow: str = "positive") -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(float(value)):
-        raise InputError("must be a finite number", source=source, key=key, value=value)
-    value = float(value)
-    if allow == "positive" and value <= 0:
-        raise InputError("must be > 0", source=source, key=key, value=value)
-    if allow == "non-negative" and value < 0:
-        raise InputError("must be >= 0", source=source, key=key, value=value)
-    return value
-
-
 def _build_curve(name: str, params: Mapping, *, form: str, component: str | None, source: str, key: str,
                  cite: str = "", description: str = "") -> SNCurve:
     if form not in _FORMS:
@@ -292,7 +288,7 @@ def _build_curve(name: str, params: Mapping, *, form: str, component: str | None
                 raw = float(raw)
             except ValueError:
                 raise InputError("must be a number", source=source, key=f"{key}.{p}", value=params[p]) from None
-        values[p] = _check_number(raw, source=source, key=f"{key}.{p}", allow=allow)
+        values[p] = check_number(raw, source=source, key=f"{key}.{p}", allow=allow)
         low, high = _PARAMETER_RANGES.get(p, (None, None))
         if (low is not None and values[p] < low) or (high is not None and values[p] > high):
             raise InputError(f"out of range: allowed {low:g} <= {p} <= {high:g}", source=source, key=f"{key}.{p}",
@@ -483,68 +479,6 @@ def load_curve(name_or_path: str | Path | SNCurve) -> SNCurve:
                      key="curve", value=text)
 
 
-# ----------------------------------------------------------------------------- chain MBS
-def load_chain_grades(path: str | Path | None = None) -> dict[str, float]:
-    """Grade factors ``c`` of the chain MBS formula [kN/mm^2], by grade name.
-
-    Parameters
-    ----------
-    path : str or pathlib.Path, optional
-        Grades file; default the bundled ``sn_curves/chain_grades.toml``.
-
-    Returns
-    -------
-    dict of str to float
-        ``{"R3": c, ...}``; the formula coefficients under the key ``"_formula"`` as a
-        tuple ``(a, b)`` of ``MBS = c d^2 (a - b d)``.
-    """
-    path = Path(path) if path is not None else _folder() / "chain_grades.toml"
-    src = str(path)
-    data = tomllib.loads(path.read_text())
-    formula = data.get("formula", {})
-    a = _check_number(formula.get("a"), source=src, key="formula.a")
-    b = _check_number(formula.get("b"), source=src, key="formula.b", allow="non-negative")
-    grades = data.get("grades")
-    if not isinstance(grades, dict) or not grades:
-        raise InputError("no [grades.<name>] tables", source=src, key="grades")
-    out: dict = {g: _check_number(v.get("c"), source=src, key=f"grades.{g}.c") for g, v in grades.items()}
-    out["_formula"] = (a, b)
-    return out
-
-
-def chain_mbs(*, diameter: float, grade: str, grades_file: str | Path | None = None) -> float:
-    """Minimum breaking strength of a chain from its grade formula [N].
-
-    ``MBS = c d^2 (44 - 0.08 d)`` in kN with ``d`` in mm (DNV-OS-E302; the factors ``c``
-    and the formula coefficients come from ``sn_curves/chain_grades.toml``).
-
-    Parameters
-    ----------
-    diameter : float
-        Nominal chain diameter [m].
-    grade : str
-        Grade name, e.g. ``"R4"``.
-    grades_file : str or pathlib.Path, optional
-        Alternative grades file.
-
-    Returns
-    -------
-    float
-        MBS [N].
-    """
-    grades = load_chain_grades(grades_file)
-    a, b = grades.pop("_formula")
-    key = str(grade).upper()
-    if key not in grades:
-        raise InputError(f"unknown chain grade; allowed: {sorted(grades)}", key="grade", value=grade)
-    d = float(diameter) * 1000.0
-    mbs = grades[key] * d**2 * (a - b * d) * 1000.0 if math.isfinite(d) and 0 < d < 1e7 else math.nan
-    if not (math.isfinite(mbs) and mbs > 0):
-        raise InputError(f"outside the range of the grade formula (MBS = c d^2 ({a:g} - {b:g} d) is positive only for "
-                         f"d < {a / b:g} mm)", key="diameter", value=diameter, rule="range")
-    return mbs
-
-
 def make_component(*, curve: str | Path | SNCurve, diameter: float, grade: str | None = None,
                    mbs: float | None = None, name: str | None = None, kind: str | None = None,
                    corrosion_allowance: float = 0.0, corroded_fraction: float = 0.0, area: float | None = None,
@@ -597,16 +531,16 @@ def make_component(*, curve: str | Path | SNCurve, diameter: float, grade: str |
             raise InputError("must be a string", source=source, key=key, value=text, rule="type")
     c = load_curve(curve)
     label = name or c.name
-    diameter = _check_number(diameter, source=source, key=f"{label}.diameter")
+    diameter = check_number(diameter, source=source, key=f"{label}.diameter")
     if mbs is not None:
-        mbs = _check_number(mbs, source=source, key=f"{label}.mbs")
+        mbs = check_number(mbs, source=source, key=f"{label}.mbs")
     if area is not None:
-        area = _check_number(area, source=source, key=f"{label}.area")
-    corroded_fraction = _check_number(corroded_fraction, source=source, key=f"{label}.corroded_fraction",
+        area = check_number(area, source=source, key=f"{label}.area")
+    corroded_fraction = check_number(corroded_fraction, source=source, key=f"{label}.corroded_fraction",
                                       allow="non-negative")
     if not 0.0 <= corroded_fraction <= 1.0:
         raise InputError("must be within 0..1", source=source, key=f"{label}.corroded_fraction", value=corroded_fraction)
-    corrosion_allowance = _check_number(corrosion_allowance, source=source, key=f"{label}.corrosion_allowance",
+    corrosion_allowance = check_number(corrosion_allowance, source=source, key=f"{label}.corrosion_allowance",
                                         allow="non-negative")
     if corroded_fraction * corrosion_allowance >= diameter:
         raise InputError("corroded allowance consumes the whole diameter", source=source,
@@ -628,41 +562,3 @@ def make_component(*, curve: str | Path | SNCurve, diameter: float, grade: str |
         raise InputError("a tension-ratio (T-N) curve needs mbs or a chain grade", source=source, key=f"{label}.mbs")
     return Component(name=label, curve=c, diameter=diameter, kind=kind, grade=grade, mbs=mbs,
                      corrosion_allowance=corrosion_allowance, corroded_fraction=corroded_fraction, area=area)
-
-
-# ----------------------------------------------------------------------------- DFF
-def load_design_fatigue_factors(path: str | Path | None = None) -> dict[str, dict]:
-    """Design fatigue factors from a cited data file.
-
-    Parameters
-    ----------
-    path : str or pathlib.Path, optional
-        DFF file (schema in ``sn_curves/design_fatigue_factors.toml``); default the
-        bundled file, which is empty because no value could be sourced.
-
-    Returns
-    -------
-    dict of str to dict
-        ``{key: {"dff": float, "consequence_class": str, "inspectable": bool,
-        "source": str}}``.
-    """
-    path = Path(path) if path is not None else _folder() / "design_fatigue_factors.toml"
-    src = str(path)
-    data = tomllib.loads(path.read_text())
-    out = {}
-    for key, entry in (data.get("factors") or {}).items():
-        if not isinstance(entry, dict):
-            raise InputError("must be a table", source=src, key=f"factors.{key}")
-        if not entry.get("source"):
-            raise InputError("every factor must cite its source", source=src, key=f"factors.{key}.source")
-        out[key] = dict(entry, dff=_check_number(entry.get("dff"), source=src, key=f"factors.{key}.dff"))
-    return out
-
-
-def design_fatigue_factor(key: str, *, path: str | Path | None = None) -> float:
-    """One design fatigue factor by key from a DFF file [-] (see :func:`load_design_fatigue_factors`)."""
-    table = load_design_fatigue_factors(path)
-    if key not in table:
-        raise InputError(f"no such design fatigue factor; available: {sorted(table) or 'none (bundled file is empty: no sourced value)'}",
-                         source=str(path or "sn_curves/design_fatigue_factors.toml"), key=key)
-    return table[key]["dff"]

@@ -2,7 +2,7 @@
 comparison of both with the rainflow count of the same record (the report's check).
 
 Split from :mod:`moorfat.fatigue` (which re-exports every name); ``curve`` arguments are
-any :data:`moorfat.fatigue.CurveLike`.
+any :data:`moorfat.fatigue.miner.CurveLike`, resolved by :func:`moorfat.fatigue.miner.endurance`.
 
 References
 ----------
@@ -19,21 +19,10 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from .miner import endurance, record_damage
 
 __all__ = ["spectral_moments", "narrow_band_damage", "dirlik_damage", "spectral_damage", "spectral_comparison",
            "SPECTRAL_METHODS"]
-
-
-def _endurance(curve):
-    from .damage import _endurance as endurance  # the curve-like -> N(S) resolution lives there
-
-    return endurance(curve)
-
-
-def _record_damage(signal, **kw):
-    from .damage import record_damage
-
-    return record_damage(signal, **kw)
 
 
 def spectral_moments(frequency, psd, *, orders: Sequence[int] = (0, 1, 2, 4)) -> dict[int, float]:
@@ -65,7 +54,7 @@ def spectral_moments(frequency, psd, *, orders: Sequence[int] = (0, 1, 2, 4)) ->
 def _range_integral(pdf_z: Callable, *, scale: float, curve: Any, z_max: float) -> float:
     """``int p(S) / N(S) dS`` with ``S = scale * z`` and ``pdf_z`` the density of z."""
     z = np.linspace(0.0, z_max, 40001)[1:]
-    nf = _endurance(curve)(scale * z, None)
+    nf = endurance(curve)(scale * z, None)
     with np.errstate(divide="ignore", over="ignore", invalid="ignore"):  # N -> 0: not finite, judged by the callers
         return float(np.trapezoid(pdf_z(z) / nf, z))
 
@@ -193,7 +182,7 @@ def spectral_comparison(tension, *, sample_rate: float, curve: Any, nperseg: int
     f, psd = welch(x, fs=sample_rate, nperseg=min(x.size, nperseg or 4096), detrend="constant")
     mo = spectral_moments(f, psd)
     return {
-        "rainflow": _record_damage(x, curve=curve, counter=counter),
+        "rainflow": record_damage(x, curve=curve, counter=counter),
         "narrow_band": narrow_band_damage(f, psd, curve=curve, duration=duration),
         "dirlik": dirlik_damage(f, psd, curve=curve, duration=duration),
         "irregularity": mo[2] / math.sqrt(mo[0] * mo[4]),
