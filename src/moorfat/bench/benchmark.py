@@ -23,12 +23,10 @@ step shows as a miss.
 from __future__ import annotations
 
 import contextlib
-import datetime as _dt
 import json
 import logging
 import math
 import os
-import platform
 import statistics
 import subprocess
 import sys
@@ -36,14 +34,26 @@ import tempfile
 import time
 import types
 from collections.abc import Callable, Iterator
-from dataclasses import replace
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from ..sim import integrator
 from ..studies.pool import RecordSpec, default_workers, hydro_for_spec, run_record, simulate_batch
+from .machine import cpu_counters, machine_info, other_cpu_share  # noqa: F401 (re-exported)
+from .records import (  # noqa: F401 (re-exported: the timed records live in moorfat.bench.records)
+    BATCH_DAMPINGS,
+    CONVERGENCE_STEPS,
+    ENDSTOP_EXAMPLE,
+    QUICK_HYDRODYNAMICS,
+    batch_records,
+    benchmark_spec,
+    damper_spec,
+    endstop_spec,
+    many_records,
+    sea_states,
+    step_convergence,
+)
 
 LOG = logging.getLogger(__name__)
 
@@ -102,134 +112,6 @@ SIZES: dict[str, dict[str, Any]] = {
         "count_duration": 60.0, "bem_n_omega": 4, "bem_panel_size": 2.0, "moordyn_duration": 60.0,
     },
 }
-
-#: ``[hydrodynamics]`` overrides of the ``--quick`` run: coarse mesh [m], 30 frequencies.
-QUICK_HYDRODYNAMICS: dict[str, Any] = {"panel_size": 2.0, "n_omega": 30}
-
-#: Damping values of the batch figure [N s/m].
-BATCH_DAMPINGS: tuple[float, float] = (1.25e5, 2.5e5)
-
-
-# ===================================================================== records
-def benchmark_spec(duration: float = 1800.0, *, hydrodynamics: dict | None = None) -> RecordSpec:
-    """The benchmark record: bundled ``sphere-irregular.toml`` with its duration set.
-
-    Parameters
-    ----------
-    duration : float
-        Record length [s].
-    hydrodynamics : dict, optional
-        ``[hydrodynamics]`` keys to override (e.g. ``{"panel_size": 2.0}`` [m]).
-    """
-    from ..datafiles import examples_folder
-
-    overrides = [f"simulation.duration={float(duration)!r}"]
-    for key, value in (hydrodynamics or {}).items():
-        overrides.append(f"hydrodynamics.{key}={json.dumps(value)}")
-    # the simulator alone: the example's [fatigue] component is dropped (rainflow of a
-    # 30-minute record adds about 4 ms, measured separately by the site-fatigue runs)
-    spec = RecordSpec.from_file(examples_folder() / "sphere-irregular.toml", overrides, label="sphere Hs 2 m")
-    return spec.with_fatigue(())
-
-
-#: Bundled example of the end-stop figure (the chamfered cylinder in a sea state where its
-#: end stops engage); provided with the snatch-load issue, the figure is ``null`` until then.
-ENDSTOP_EXAMPLE = "cylinder-endstops.toml"
-
-
-def endstop_spec(duration: float = 1800.0, *, hydrodynamics: dict | None = None) -> RecordSpec | None:
-    """The end-stop benchmark record, or ``None`` while :data:`ENDSTOP_EXAMPLE` does not exist."""
-    from ..datafiles import examples_folder
-
-    path = examples_folder() / ENDSTOP_EXAMPLE
-    if not path.is_file():
-        return None
-    overrides = [f"simulation.duration={float(duration)!r}"]
-    overrides += [f"hydrodynamics.{k}={json.dumps(v)}" for k, v in (hydrodynamics or {}).items()]
-    return RecordSpec.from_file(path, overrides, label="cylinder with end stops").with_fatigue(())
-
-
-def damper_spec(duration: float = 1800.0, *, hydrodynamics: dict | None = None) -> RecordSpec | None:
-    """The end-stop record with the study's damper end-stop law (``end_stop_law = "damper"``)."""
-    spec = endstop_spec(duration, hydrodynamics=hydrodynamics)
-    return None if spec is None else replace(spec.with_device(end_stop_law="damper"), label="cylinder, damper stops")
-
-
-#: Time steps of the step-convergence check [s].
-CONVERGENCE_STEPS: tuple[float, ...] = (0.1, 0.05, 0.025)
-
-
-def step_convergence(duration: float = 1800.0, *, hydrodynamics: dict | None = None,
-                     steps: tuple[float, ...] = CONVERGENCE_STEPS) -> dict | None:
-    """Damage and peak tension of the end-stop record at several time steps.
-
-    The bundled :data:`ENDSTOP_EXAMPLE` with its ``[fatigue]`` tether, run at each ``dt``
-    (output step = ``dt``): rainflow damage of the record as the run's ``fatigue.json``
-    counts it (:func:`moorfat.studies.pool.fatigue_columns`: samples merged with the turning
-    points of every sub-step) and the summary's ``max_tension_N``. A regression that lets
-    the snatch peaks depend on the step shows here.
-
-    Returns
-    -------
-    dict or None
-        ``dt`` [s], ``damage`` [-] (the first component's, per record), ``max_tension_N``
-        [N] (lists over ``steps``), ``component`` and the relative changes of damage and
-        peak of each step against the finest; ``None`` without the example.
-    """
-    from ..studies.pool import fatigue_columns
-    from ..datafiles import examples_folder
-
-    path = examples_folder() / ENDSTOP_EXAMPLE
-    if not path.is_file():
-        return None
-    overrides = [f"simulation.duration={float(duration)!r}"]
-    overrides += [f"hydrodynamics.{k}={json.dumps(v)}" for k, v in (hydrodynamics or {}).items()]
-    base = RecordSpec.from_file(path, overrides, label="step convergence")
-    if not base.fatigue:
-        return None
-    name = base.fatigue[0][0].name
-    hydro = hydro_for_spec(base)
-    damage, peak = [], []
-    for dt in steps:
-        spec = base.with_settings(dt=float(dt), output_step=None)
-        ds = run_record(spec, hydro)
-        damage.append(fatigue_columns(ds, spec)[f"fatigue.{name}.damage_per_record"])
-        peak.append(json.loads(ds.attrs["summary"])["max_tension_N"])
-    return {
-        "dt": list(steps), "damage": damage, "max_tension_N": peak, "component": name,
-        "damage_change": [abs(d / damage[-1] - 1.0) for d in damage],
-        "peak_change": [abs(x / peak[-1] - 1.0) for x in peak],
-    }
-
-
-def sea_states(n: int) -> list[tuple[float, float]]:
-    """``n`` JONSWAP sea states (Hs [m], Tp [s]) on a grid of 6 heights x 4 periods.
-
-    The full grid (n = 24) is Hs 0.5-3.0 m in 0.5 m steps x Tp 6, 8, 10, 12 s (the same
-    number of states as the study's campaign 1; the cost of a record does not depend on
-    the sea state).
-    """
-    grid = [(hs, tp) for hs in (0.5, 1.0, 1.5, 2.0, 2.5, 3.0) for tp in (6.0, 8.0, 10.0, 12.0)]
-    return [grid[i % len(grid)] for i in range(n)]
-
-
-def batch_records(base: RecordSpec, n_sea_states: int, duration: float,
-                  dampings: tuple[float, ...] = BATCH_DAMPINGS) -> list[RecordSpec]:
-    """Records of ``n_sea_states`` sea states x ``dampings`` [N s/m], seeds 1, 2, ..."""
-    out = []
-    base = base.with_settings(duration=float(duration))
-    for k, (hs, tp) in enumerate(sea_states(n_sea_states)):
-        for c in dampings:
-            spec = base.with_waves(hs=hs, tp=tp).with_device(pto_damping=c)
-            out.append(replace(spec, seed=k + 1, label=f"Hs {hs} Tp {tp} C {c:.3g}"))
-    return out
-
-
-def many_records(base: RecordSpec, n: int, duration: float) -> list[RecordSpec]:
-    """``n`` records of the base sea state with seeds 1..n and alternating damping."""
-    base = base.with_settings(duration=float(duration))
-    return [base.with_device(pto_damping=BATCH_DAMPINGS[i % 2]).with_seed(i + 1) for i in range(n)]
-
 
 # ===================================================================== reference
 def uncompiled_integrator() -> dict[str, Any]:
@@ -343,78 +225,6 @@ def loglog_slope(x: list[float], y: list[float]) -> float:
 
 def _rel_diff(a: dict, b: dict, keys: tuple[str, ...] = ("mean_power_W", "max_tension_N", "std_tension_N")) -> float:
     return max(abs(a[k] - b[k]) / max(abs(b[k]), 1e-30) for k in keys)
-
-
-# ===================================================================== machine
-def machine_info() -> dict:
-    """CPU model, cores, load, Python and library versions, git commit, date (UTC)."""
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.lower().startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    import numba
-
-    from .. import __version__
-
-    info = {
-        "cpu_model": cpu,
-        "cores": os.cpu_count(),
-        "cores_available": default_workers(),
-        "python": platform.python_version(),
-        "numpy": np.__version__,
-        "numba": numba.__version__,
-        "moorfat": __version__,
-        "platform": platform.platform(),
-        "date_utc": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
-        "git_commit": _git_commit(),
-    }
-    try:
-        info["load_average_start"] = [round(v, 2) for v in os.getloadavg()]
-    except OSError:  # pragma: no cover
-        pass
-    return info
-
-
-def _git_commit() -> str | None:
-    here = Path(__file__).resolve().parents[1]  # the package
-    try:
-        sha = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=here, capture_output=True, text=True,
-                             timeout=10, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", str(here)], cwd=here,
-                               capture_output=True, text=True, timeout=10).stdout.strip()
-        return sha + ("+dirty" if dirty else "")
-    except (OSError, subprocess.SubprocessError):
-        return None
-
-
-def _cpu_counters() -> tuple[float, float, float] | None:
-    """(machine busy CPU seconds from /proc/stat, this process + waited children CPU s, wall s)."""
-    try:
-        fields = Path("/proc/stat").read_text().splitlines()[0].split()[1:]
-        ticks = os.sysconf("SC_CLK_TCK")
-    except (OSError, ValueError, IndexError):
-        return None
-    vals = [int(v) for v in fields]
-    busy = sum(vals) - vals[3] - (vals[4] if len(vals) > 4 else 0)  # all but idle and iowait
-    t = os.times()
-    return busy / ticks, t.user + t.system + t.children_user + t.children_system, time.perf_counter()
-
-
-def other_cpu_share(start: tuple[float, float, float] | None) -> float | None:
-    """Share of the machine's CPU capacity used by other processes since ``start`` [-].
-
-    0 means the benchmark had the machine to itself; 0.5 on two cores means one core's worth
-    of other work ran beside it.
-    """
-    end = _cpu_counters()
-    if start is None or end is None:
-        return None
-    busy, own, wall = (e - s for e, s in zip(end, start))
-    return max(0.0, (busy - own) / (wall * (os.cpu_count() or 1)))
 
 
 # ===================================================================== pieces
@@ -534,7 +344,7 @@ def run_benchmark(*, quick: bool = False, progress: Callable[[str], None] | None
     say = progress or (lambda text: LOG.info("%s", text))
     size = SIZES["quick" if quick else "full"]
     t_begin = time.perf_counter()
-    counters = _cpu_counters()
+    counters = cpu_counters()
     machine = machine_info()
     hydro_kw = QUICK_HYDRODYNAMICS if quick else None
     details: dict[str, Any] = {}

@@ -123,7 +123,7 @@ def measure_rerun(*, quick: bool = False) -> dict:
         imports: its floor), ``n_records``, ``reused`` (the rerun kept tables and
         report: their files untouched), ``command``.
     """
-    from .benchmark import QUICK_HYDRODYNAMICS
+    from .records import QUICK_HYDRODYNAMICS
     from ..datafiles import examples_folder
 
     with tempfile.TemporaryDirectory(prefix="moorfat-bench-") as tmp:
