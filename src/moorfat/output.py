@@ -1,14 +1,19 @@
-"""Writing run outputs: time series (NetCDF) and summary (JSON), atomically.
+"""Writing outputs: every file atomically, the plain JSON of results, and the commit they
+were made from.
 
 A run directory holds ``timeseries.nc`` and ``summary.json``. Both are first written to
 temporary names in the same directory and renamed when complete, so an interrupted or
-failed run never leaves a half-written file behind.
+failed run never leaves a half-written file behind; every other output goes through
+:func:`atomic_write` too. :func:`git_commit` is the provenance the outputs record (a
+study's ``study.json``, the benchmark's machine).
 """
 
 from __future__ import annotations
 
+import functools
 import json
 import os
+import subprocess
 import tempfile
 from pathlib import Path
 
@@ -126,3 +131,27 @@ def write_run(out_dir: str | Path, ds, summary: dict) -> tuple[Path, Path]:
     """
     out_dir = Path(out_dir)
     return write_timeseries(out_dir / "timeseries.nc", ds), write_json(out_dir / "summary.json", summary)
+
+
+@functools.lru_cache(maxsize=1)
+def git_commit() -> str | None:
+    """The git commit of the installed source tree, when it is a checkout.
+
+    Returns
+    -------
+    str or None
+        The short hash of ``HEAD``, with ``"+dirty"`` appended when tracked files of the
+        package differ from it; ``None`` when the package is not in a git checkout (an
+        installed wheel) or git is missing. Read once per process.
+    """
+    here = Path(__file__).resolve().parent  # the package
+    try:
+        head = subprocess.run(["git", "-C", str(here), "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True, timeout=10)
+        if head.returncode != 0 or not head.stdout.strip():
+            return None
+        status = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no", "--", "."],
+                                capture_output=True, text=True, timeout=10)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return head.stdout.strip() + ("+dirty" if status.returncode == 0 and status.stdout.strip() else "")

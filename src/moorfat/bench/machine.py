@@ -9,12 +9,12 @@ from __future__ import annotations
 import datetime as _dt
 import os
 import platform
-import subprocess
 import time
 from pathlib import Path
 
 import numpy as np
 
+from ..output import git_commit
 from ..studies.pool import default_workers
 
 __all__ = ["machine_info", "cpu_counters", "other_cpu_share"]
@@ -44,25 +44,13 @@ def machine_info() -> dict:
         "moorfat": __version__,
         "platform": platform.platform(),
         "date_utc": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
-        "git_commit": _git_commit(),
+        "git_commit": git_commit(),
     }
     try:
         info["load_average_start"] = [round(v, 2) for v in os.getloadavg()]
     except OSError:  # pragma: no cover
         pass
     return info
-
-
-def _git_commit() -> str | None:
-    here = Path(__file__).resolve().parents[1]  # the package
-    try:
-        sha = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=here, capture_output=True, text=True,
-                             timeout=10, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", str(here)], cwd=here,
-                               capture_output=True, text=True, timeout=10).stdout.strip()
-        return sha + ("+dirty" if dirty else "")
-    except (OSError, subprocess.SubprocessError):
-        return None
 
 
 def cpu_counters() -> tuple[float, float, float] | None:

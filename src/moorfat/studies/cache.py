@@ -42,10 +42,11 @@ import logging
 import math
 import os
 import pickle
-import subprocess
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
+
+from ..output import git_commit  # noqa: F401 (re-exported: the commit of the source tree, one helper)
 
 logger = logging.getLogger(__name__)
 
@@ -127,18 +128,6 @@ def library_versions(names: Iterable[str]) -> dict[str, str | None]:
                 v = None
         out[name] = v
     return out
-
-
-@functools.lru_cache(maxsize=1)
-def git_commit() -> str | None:
-    """The git commit of the installed source tree, when it is a checkout."""
-    here = Path(__file__).resolve().parent
-    try:
-        out = subprocess.run(["git", "-C", str(here), "rev-parse", "--short", "HEAD"], capture_output=True,
-                             text=True, timeout=5)
-    except (OSError, subprocess.SubprocessError):
-        return None
-    return out.stdout.strip() or None if out.returncode == 0 else None
 
 
 # ============================================================================ stamps
