@@ -12,10 +12,14 @@ from __future__ import annotations
 
 import functools
 import json
+import math
 import os
 import subprocess
+import sys
 import tempfile
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 
 def _umask() -> int:
@@ -67,28 +71,98 @@ def atomic_write(path: str | Path, write) -> None:
         raise
 
 
-def _strict(value, where: str):
-    """``value`` with infinite floats as ``None`` (valid JSON); a NaN is a bug and raises."""
-    if isinstance(value, float):
-        if value != value:
-            raise ValueError(f"NaN in an output at {where}")
-        return None if value in (float("inf"), float("-inf")) else value
-    if isinstance(value, dict):
-        return {k: _strict(v, f"{where}.{k}") for k, v in value.items()}
+#: The rules of :func:`plain_json` for a float that is not finite (NaN, +inf, -inf).
+NONFINITE_RULES = ("null", "missing", "raise", "text")
+
+
+def plain_json(value: Any, *, nonfinite: str) -> Any:
+    """A copy of ``value`` as plain JSON data, with an explicit rule for non-finite floats.
+
+    Mappings become dicts with ``str`` keys, lists and tuples lists, numpy scalars Python
+    numbers (numpy arrays nested lists); other values are kept as they are. The rule says
+    what a NaN (also pandas ``NA`` / ``NaT``) and an infinite float become, because the
+    callers truly differ there:
+
+    ``"null"``
+        NaN and +-inf -> ``None``: results whose missing and unbounded values are both
+        ``null`` in their JSON (``study.json``, ``site_fatigue.json``, the journal's rows,
+        the fatigue and verification fields).
+    ``"missing"``
+        NaN -> ``None``, +-inf kept: values read back from a study's files for the report
+        and the extremes' estimates, where an infinite value (a life, a tension) is a value
+        and only NaN means "none".
+    ``"raise"``
+        NaN raises ``ValueError`` naming where it is, +-inf -> ``None``: every file written
+        by :func:`write_json` (an output never holds a NaN; that is a bug).
+    ``"text"``
+        NaN -> the string ``"nan"``, +-inf kept (``json.dumps`` writes ``Infinity``): the
+        canonical JSON of a record key (:func:`moorfat.sim.record.record_key`), as the keys
+        have always been made.
+
+    Parameters
+    ----------
+    value : object
+        Nested dicts, lists, tuples, numbers, strings, numpy scalars or arrays.
+    nonfinite : str
+        One of :data:`NONFINITE_RULES`.
+
+    Returns
+    -------
+    object
+        The plain copy (``value`` itself where nothing changes).
+    """
+    if nonfinite not in NONFINITE_RULES:
+        raise ValueError(f"nonfinite = {nonfinite!r}: allowed {', '.join(NONFINITE_RULES)}")
+    return _plain(value, nonfinite, "$")
+
+
+def _plain(value: Any, rule: str, where: str) -> Any:
+    if isinstance(value, Mapping):
+        return {str(k): _plain(v, rule, f"{where}.{k}" if rule == "raise" else where) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_strict(v, f"{where}[{i}]") for i, v in enumerate(value)]
-    return value
+        return [_plain(v, rule, f"{where}[{i}]" if rule == "raise" else where) for i, v in enumerate(value)]
+    if value is None or isinstance(value, (str, bytes, bool)):
+        return value
+    if hasattr(value, "dtype") and hasattr(value, "item"):  # numpy scalars and arrays
+        value = value.item() if getattr(value, "ndim", 0) == 0 else value.tolist()
+        if isinstance(value, list):
+            return _plain(value, rule, where)
+    if isinstance(value, float):
+        if value == value and value not in (math.inf, -math.inf):
+            return value
+        nan = value != value
+    elif _is_na(value):
+        nan = True
+    else:
+        return value
+    if rule == "null":
+        return None
+    if rule == "missing":
+        return None if nan else value
+    if rule == "raise":
+        if nan:
+            raise ValueError(f"NaN in an output at {where}")
+        return None
+    return "nan" if nan else value  # "text"
+
+
+def _is_na(value: Any) -> bool:
+    """pandas' missing-value scalars (``NA``, ``NaT``), without importing pandas."""
+    pd = sys.modules.get("pandas")
+    return pd is not None and (value is pd.NA or value is pd.NaT)
 
 
 def write_json(path: str | Path, data: dict, *, default=None) -> Path:
     """Write ``data`` as indented, strictly valid JSON, atomically; returns the path.
 
     Infinite values (no rated-power cap, an infinite fatigue life) are written as
-    ``null``; a NaN raises ``ValueError`` (a bug: outputs never hold NaN). ``default`` is
-    passed to :func:`json.dumps` (e.g. ``str`` for non-JSON values).
+    ``null``; a NaN raises ``ValueError`` (a bug: outputs never hold NaN): the ``"raise"``
+    rule of :func:`plain_json`, which also turns numpy scalars into numbers. ``default``
+    is passed to :func:`json.dumps` (e.g. ``str`` for non-JSON values).
     """
     path = Path(path)
-    text = json.dumps(_strict(data, "$"), indent=2, sort_keys=False, default=default, allow_nan=False) + "\n"
+    text = json.dumps(plain_json(data, nonfinite="raise"), indent=2, sort_keys=False, default=default,
+                      allow_nan=False) + "\n"
     atomic_write(path, lambda tmp: Path(tmp).write_text(text))
     return path
 

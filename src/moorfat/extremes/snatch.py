@@ -55,6 +55,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import InputError
+from ..output import plain_json
 from .distributions import (MIN_EXCEEDANCES, MIN_PEAKS, MPM_QUANTILE, Q90_QUANTILE, STORM_DURATION, GPDFit,
                             StormMaximum, as_finite_series, fit_gpd, fit_weibull, storm_maximum)
 from .short_term import BootstrapInterval, PeakSample, SeedMaxima, gumbel_seed_maxima, pool_peaks
@@ -95,7 +96,7 @@ def _positive(value, key: str) -> float:
 
 
 def _num(v: float) -> float | None:
-    return None if math.isnan(v) else float(v)
+    return plain_json(float(v), nonfinite="missing")
 
 
 # ============================================================================ populations

@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from ..output import plain_json
 from .distributions import MIN_EXCEEDANCES, MPM_QUANTILE, Q90_QUANTILE, STORM_DURATION
 from .short_term import BootstrapInterval, SeedMaxima
 from .snatch import (EVENT_TAIL_QUANTILE, MIN_SEEDS, POT_QUANTILE, CompetingRiskStorm, PopulationSample,
@@ -45,7 +46,7 @@ MAX_PEAK_RATIO: float = 2.0
 
 
 def _num(v: float) -> float | None:
-    return None if math.isnan(v) else float(v)
+    return plain_json(float(v), nonfinite="missing")
 
 
 @dataclass(frozen=True, eq=False)

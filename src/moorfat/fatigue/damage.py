@@ -68,6 +68,7 @@ from .counting import (  # noqa: F401  (re-exported: the counting layer lives in
 )
 from .curves import Component, make_component
 from ..errors import InputError
+from ..output import plain_json
 from .miner import (  # noqa: F401 (re-exported: the Miner layer lives in moorfat.fatigue.miner)
     CurveLike,
     curve_slope,
@@ -413,8 +414,7 @@ def result_fields(row: Mapping[str, Any]) -> dict[str, float | None]:
         row has them.
     """
     def num(v) -> float | None:
-        v = float(v)
-        return v if math.isfinite(v) else None
+        return plain_json(float(v), nonfinite="null")
 
     out = {"n_cycles": num(row["n_cycles"]), "damage_per_record": num(row["damage_per_record"]),
            "damage_per_year": num(row["damage_per_year"]), "del_N": num(row["del"]), "del_m": num(row["del_m"]),

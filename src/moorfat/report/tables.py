@@ -8,8 +8,9 @@ values (``None`` for a missing number). Values are copied from the files, never 
 
 from __future__ import annotations
 
-import math
 from typing import Any
+
+from ..output import plain_json
 
 __all__ = ["DEVICE_FIELDS", "column", "table_of", "plain", "as_bool", "as_number", "key_label", "key_columns",
            "configuration_label", "device_rows", "scatter_grid", "need_columns"]
@@ -58,24 +59,9 @@ _FLOATER_FIELDS = {"radius": ("floater radius", "m"), "height": ("floater height
 
 # ============================================================================ small helpers
 def plain(value: Any) -> Any:
-    """A numpy / pandas scalar as plain Python; NaN and NA become None."""
-    if value is None:
-        return None
-    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
-        try:
-            value = value.item()
-        except (ValueError, AttributeError):
-            pass
-    if isinstance(value, float) and math.isnan(value):
-        return None
-    try:
-        import pandas as pd
-
-        if value is pd.NA or value is pd.NaT:
-            return None
-    except ImportError:  # pragma: no cover
-        pass
-    return value
+    """A numpy / pandas scalar as plain Python; NaN and NA become None, infinities stay (the
+    ``"missing"`` rule of :func:`moorfat.output.plain_json`)."""
+    return plain_json(value, nonfinite="missing")
 
 
 def as_bool(value: Any) -> bool | None:

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import MISSING, asdict, dataclass, field, fields, replace
@@ -26,6 +25,7 @@ from typing import Any
 
 from ..model.devices import Device
 from ..errors import InputError
+from ..output import plain_json
 from .simulation import SimulationSettings
 
 __all__ = ["MODEL_VERSION", "CalmWater", "RegularWave", "IrregularSea", "MeasuredRecord", "waves_from_section",
@@ -446,16 +446,9 @@ def _file_hash(path: str, source: str) -> str:
 
 
 def _plain(value: Any) -> Any:
-    """JSON-able copy: tuples -> lists, numpy scalars -> Python, keys sorted on dump."""
-    if isinstance(value, Mapping):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
-        return value.item()
-    if isinstance(value, float) and math.isnan(value):
-        return "nan"
-    return value
+    """JSON-able copy for the key: tuples -> lists, numpy scalars -> Python, NaN -> ``"nan"``
+    (the ``"text"`` rule of :func:`moorfat.output.plain_json`; keys sorted on dump)."""
+    return plain_json(value, nonfinite="text")
 
 
 def record_key(spec: RecordSpec) -> str:

@@ -28,6 +28,7 @@ from ..constants import SECONDS_PER_YEAR
 from ..sim.record import RecordSpec
 from ..waves.scatter import ScatterTable, SeaStateCell
 from ..model.tide import TideCase
+from ..output import plain_json
 
 logger = logging.getLogger(__name__)
 
@@ -187,8 +188,7 @@ class SiteFatigue:
     def to_dict(self) -> dict[str, Any]:
         """Plain-JSON summary (the content of ``site_fatigue.json``)."""
         def num(v):
-            v = float(v)
-            return None if not math.isfinite(v) else v
+            return plain_json(float(v), nonfinite="null")
 
         comps = {}
         for name, r in self.annual.iterrows():

@@ -12,13 +12,12 @@ from __future__ import annotations
 
 import json
 import logging
-import math
 import os
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-import numpy as np
+from ..output import plain_json
 
 logger = logging.getLogger(__name__)
 
@@ -29,15 +28,9 @@ JOURNAL = "records.jsonl"
 
 
 def json_safe(row: dict) -> dict:
-    """A row with numpy scalars as Python numbers and NaN/inf as None (plain JSON)."""
-    out = {}
-    for k, v in row.items():
-        if isinstance(v, (np.floating, np.integer, np.bool_)):
-            v = v.item()
-        if isinstance(v, float) and not math.isfinite(v):
-            v = None
-        out[k] = v
-    return out
+    """A row with numpy scalars as Python numbers and NaN/inf as None (plain JSON: the ``"null"``
+    rule of :func:`moorfat.output.plain_json`)."""
+    return plain_json(row, nonfinite="null")
 
 
 class ResultStore:

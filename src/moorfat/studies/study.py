@@ -622,15 +622,10 @@ def _recommended(configurations: pd.DataFrame, spec: StudySpec) -> dict | None:
 
 
 def _plain(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if isinstance(value, (np.floating, np.integer, np.bool_)):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
+    """``study.json``'s plain JSON: NaN and infinities as ``null`` (:func:`moorfat.output.plain_json`)."""
+    from ..output import plain_json
+
+    return plain_json(value, nonfinite="null")
 
 
 def _shown_path(path: str) -> str:

@@ -42,6 +42,7 @@ import numpy as np
 
 from ..constants import G, RHO
 from ..datafiles import package_data
+from ..output import plain_json
 
 logger = logging.getLogger(__name__)
 
@@ -55,7 +56,7 @@ def _num(value: Any) -> float | None:
         v = float(value)
     except (TypeError, ValueError):
         return None
-    return v if math.isfinite(v) else None
+    return plain_json(v, nonfinite="null")
 
 
 def make_check(name: str, *, what: str, reference: str, value: float, expected: float, tolerance: float,
