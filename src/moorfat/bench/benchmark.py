@@ -55,7 +55,7 @@ from .records import (  # noqa: F401 (re-exported: the timed records live in moo
     step_convergence,
 )
 
-LOG = logging.getLogger(__name__)
+logger = logging.getLogger(__name__)
 
 #: Target per figure: (comparison, value) with comparison ">=", "<=" or "in" (a range).
 TARGETS: dict[str, tuple[str, Any]] = {
@@ -341,7 +341,7 @@ def run_benchmark(*, quick: bool = False, progress: Callable[[str], None] | None
         times and side figures), ``machine`` (:func:`machine_info`), ``mode`` and
         ``elapsed_seconds``.
     """
-    say = progress or (lambda text: LOG.info("%s", text))
+    say = progress or (lambda text: logger.info("%s", text))
     size = SIZES["quick" if quick else "full"]
     t_begin = time.perf_counter()
     counters = cpu_counters()

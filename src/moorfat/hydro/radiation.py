@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-LOG = logging.getLogger(__name__)
+logger = logging.getLogger(__name__)
 
 #: Upper end of the analytic tail integration [rad/s].
 TAIL_OMEGA_MAX = 60.0
@@ -390,7 +390,7 @@ def fit_state_space(
     model = StateSpace(a=a, b=np.array(vec_b), c=np.array(vec_c), kernel_error=err)
     d = max(0.0, -min_real_part(model))  # what the constrained fit left (round-off level)
     model = StateSpace(a=a, b=model.b, c=model.c, kernel_error=err, d=d)
-    LOG.debug("radiation state space: order %d, kernel error %.3g, passivity d %.3g", model.order, err, d)
+    logger.debug("radiation state space: order %d, kernel error %.3g, passivity d %.3g", model.order, err, d)
     return model
 
 

@@ -36,7 +36,7 @@ import numpy as np
 from ..constants import G, RHO
 from ..errors import InputError, SimulationError
 
-LOG = logging.getLogger(__name__)
+logger = logging.getLogger(__name__)
 
 __all__ = ["MoorDynLine", "LineModel", "line_statics", "travel_time", "moordyn_available"]
 

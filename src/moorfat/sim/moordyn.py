@@ -60,7 +60,7 @@ from .integrator import (N_EVENT_COLS, N_STATS, S_E_RAD, S_E_STOP, S_EFFECTIVE, 
                          S_SLACK_STEPS, S_SPAN, S_SUM, S_SUM2, S_T_MAX, S_T_MIN, S_W_EXC, _open_event, _quad)
 from ..lines.moordyn import LineModel, MoorDynLine, line_statics, travel_time
 
-LOG = logging.getLogger(__name__)
+logger = logging.getLogger(__name__)
 
 __all__ = ["simulate_moordyn", "compare_with_spring_line"]
 
@@ -436,7 +436,7 @@ def simulate_moordyn(device, hydro, waves, line: MoorDynLine, *, translator_mass
     n = len(y)
     dy, tmp, acc, extra, kin = np.zeros(n), np.zeros(n), np.zeros(n + 5), np.zeros(9), np.zeros(12)
     k_from = summary_from * n_sub
-    LOG.info("MoorDyn tether: %d segments, coupling step %.3g s (%d per dt), internal step %.3g s, travel time "
+    logger.info("MoorDyn tether: %d segments, coupling step %.3g s (%d per dt), internal step %.3g s, travel time "
              "%.4g s", line.n_segments, h, n_sub, dtm, travel_time(line, l0, rho=rho))
     resolved = replace(line, water_depth=device.water_depth, rho=device.rho, g=device.g)
     with LineModel(resolved, bottom=ends[0:3], top=ends[3:6], unstretched_length=l0,

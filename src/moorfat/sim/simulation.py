@@ -39,7 +39,7 @@ from ..model.devices import Device
 from ..hydro.radiation import HydroModel
 from ..waves.synthesis import WaveComponents, WaveRecord, excitation_impulse_response, half_cosine_ramp, synthesize
 
-LOG = logging.getLogger(__name__)
+logger = logging.getLogger(__name__)
 
 RADIATION_METHODS = ("state_space", "convolution")
 

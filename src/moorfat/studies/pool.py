@@ -54,7 +54,7 @@ from ..sim.record import RecordSpec
 from ..sim.reducers import evaluate_record, fatigue_columns, run_record, threshold_columns  # noqa: F401 - interface
 from ..sim.simulation import SimulationSettings
 
-LOG = logging.getLogger(__name__)
+logger = logging.getLogger(__name__)
 
 __all__ = ["RecordSpec", "BatchResult", "Deferred", "simulate_batch", "iter_batch", "prepare_hydro", "run_record",
            "evaluate_record", "hydro_for_spec", "default_workers", "fatigue_columns", "threshold_columns", "record_row"]
@@ -86,7 +86,7 @@ def hydro_for_spec(spec: RecordSpec) -> HydroModel:
     if model is None:
         t0 = time.perf_counter()
         model = config.hydro_for(spec.device, spec.hydro_section)
-        LOG.info("hydrodynamic model for %s in %.2f s", spec.device.floater.kind, time.perf_counter() - t0)
+        logger.info("hydrodynamic model for %s in %.2f s", spec.device.floater.kind, time.perf_counter() - t0)
         if len(_HYDRO_MEMO) >= _HYDRO_MEMO_MAX:
             _HYDRO_MEMO.pop(next(iter(_HYDRO_MEMO)))
         _HYDRO_MEMO[key] = model
@@ -116,7 +116,7 @@ def _row(index: int, spec: RecordSpec, hydro: HydroModel | None, hydro_error: st
         row.update(values)
     except Exception as exc:  # noqa: BLE001 - a failing record is reported, not raised
         row["error"] = f"{type(exc).__name__}: {exc}"
-        LOG.debug("record %d failed:\n%s", index, traceback.format_exc())
+        logger.debug("record %d failed:\n%s", index, traceback.format_exc())
         ds = None
     row["wall_seconds"] = time.perf_counter() - t0
     row["worker_pid"] = os.getpid()
@@ -148,7 +148,7 @@ def _init_worker(models: dict[str, HydroModel], errors: dict[str, str], warm: bo
         try:
             _warm_up(next(iter(models.values())))
         except Exception:  # noqa: BLE001 - warm-up is an optimisation only
-            LOG.debug("JIT warm-up failed:\n%s", traceback.format_exc())
+            logger.debug("JIT warm-up failed:\n%s", traceback.format_exc())
     _WORKER["warm_seconds"] = time.perf_counter() - t0
 
 
@@ -210,7 +210,7 @@ def _resolve(key: str, models: dict, errors: dict, timing: dict, threads: int | 
     except Exception as exc:  # noqa: BLE001 - reported in the rows of that geometry
         del models[key]
         errors[key] = f"{type(exc).__name__}: {exc}"
-        LOG.warning("hydrodynamic model failed for %s: %s", spec.label or spec.device.name, exc)
+        logger.warning("hydrodynamic model failed for %s: %s", spec.label or spec.device.name, exc)
     timing["hydro_seconds"] = timing.get("hydro_seconds", 0.0) + time.perf_counter() - t0
 
 
@@ -386,7 +386,7 @@ def prepare_hydro(specs: Sequence[RecordSpec], *, n_workers: int = 1, mp_context
             models[k] = hydro_for_spec(first[k])
         except Exception as exc:  # noqa: BLE001 - reported in the rows of that geometry
             errors[k] = f"{type(exc).__name__}: {exc}"
-            LOG.warning("hydrodynamic model failed for %s: %s", first[k].label or first[k].device.name, exc)
+            logger.warning("hydrodynamic model failed for %s: %s", first[k].label or first[k].device.name, exc)
     return keys, models, errors
 
 
@@ -429,7 +429,7 @@ def iter_batch(specs: Sequence[RecordSpec], *, n_workers: int, keys: list[str], 
         if not broken:
             return
         restarts += 1
-        LOG.warning("worker pool broke (%s); %s", broken,
+        logger.warning("worker pool broke (%s); %s", broken,
                     "restarting it" if restarts <= MAX_POOL_RESTARTS else "giving up on the remaining records")
         if restarts > MAX_POOL_RESTARTS:
             for chunk in [*carry, *held, *tasks]:
@@ -564,7 +564,7 @@ def simulate_batch(
     # one hydrodynamic model per distinct geometry, built before the records run
     keys, models, errors = prepare_hydro(specs, n_workers=n_workers, mp_context=mp_context)
     hydro_seconds = time.perf_counter() - t_start
-    LOG.info("batch: %d records, %d geometries, %d workers", len(specs), len(models) + len(errors), n_workers)
+    logger.info("batch: %d records, %d geometries, %d workers", len(specs), len(models) + len(errors), n_workers)
 
     rows: list[dict | None] = [None] * len(specs)
     series: list | None = [None] * len(specs) if keep_timeseries else None
@@ -598,7 +598,7 @@ def simulate_batch(
         parent_rss_MB=parent,
         worker_rss_MB=max(worker_rss.values(), default=0.0),
     )
-    LOG.info("batch: %d records in %.2f s (%d failed)", len(specs), wall, result.n_failed if len(frame) else 0)
+    logger.info("batch: %d records in %.2f s (%d failed)", len(specs), wall, result.n_failed if len(frame) else 0)
     return result
 
 
