@@ -7,12 +7,12 @@ details of every figure and the raw JSON; :func:`write_report` writes it.
 from __future__ import annotations
 
 import json
-import math
 import os
 import statistics
 from pathlib import Path
 from typing import Any
 
+from ..output import atomic_write
 from .benchmark import ENDSTOP_EXAMPLE, FIGURES, TARGETS
 
 __all__ = ["format_table", "render_report", "write_report"]
@@ -247,8 +247,6 @@ def render_report(result: dict) -> str:
 def write_report(result: dict, path: str | os.PathLike = "reports/benchmarks.md") -> Path:
     """Write :func:`render_report` to ``path`` (atomically); returns the path."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(render_report(result))
-    os.replace(tmp, path)
+    text = render_report(result)
+    atomic_write(path, lambda tmp: Path(tmp).write_text(text))
     return path

@@ -76,6 +76,7 @@ from .mesh import (  # noqa: F401 - the meshing is part of this module's interfa
 from ..constants import G, RHO
 from ..errors import InputError
 from ..model.geometry import Floater
+from ..output import atomic_write
 from ..waves.resource import wavenumber
 
 logger = logging.getLogger(__name__)
@@ -212,19 +213,6 @@ def _from_file(ds: xr.Dataset) -> xr.Dataset:
     for name, (units, long_name) in _VAR_META.items():
         out[name].attrs.update(units=units, long_name=long_name)
     return out
-
-
-def _write_atomic(ds: xr.Dataset, path: Path) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.stem + ".", suffix=".tmp.nc", dir=path.parent)
-    os.close(fd)
-    try:
-        _to_file(ds).to_netcdf(tmp, engine="h5netcdf")
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.remove(tmp)
-        raise
 
 
 def _read(path: Path) -> xr.Dataset | None:
@@ -481,8 +469,8 @@ def solve_bem(
     )
     if use_cache:
         try:
-            _write_atomic(ds, path)
-        except OSError as exc:
+            atomic_write(path, lambda tmp: _to_file(ds).to_netcdf(tmp, engine="h5netcdf"))
+        except InputError as exc:  # a cache directory that cannot be written: the coefficients are still returned
             logger.warning("could not write BEM cache file %s (%s)", path, exc)
     return ds
 
