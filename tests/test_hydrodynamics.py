@@ -337,13 +337,13 @@ def test_haskind_relation_deep_water(cache):
 def test_cache_hit_skips_solver_and_changed_inputs_miss(tmp_path, monkeypatch):
     base = dict(immersion=0.0, water_depth=60.0, omega=np.array([0.5, 1.0]), panel_size=2.5)
     calls = []
-    real = hy._run_bem
+    real = hy.run_bem
 
     def counting(*a, **kw):
         calls.append(1)
         return real(*a, **kw)
 
-    monkeypatch.setattr(hy, "_run_bem", counting)
+    monkeypatch.setattr(hy, "run_bem", counting)
     first = hy.solve_bem(SPHERE, cache_dir=tmp_path, **base)
     assert len(calls) == 1
     files = list(tmp_path.glob("*.nc"))
@@ -352,13 +352,13 @@ def test_cache_hit_skips_solver_and_changed_inputs_miss(tmp_path, monkeypatch):
     def boom(*a, **kw):
         raise AssertionError("BEM solver called on a cache hit")
 
-    monkeypatch.setattr(hy, "_run_bem", boom)
+    monkeypatch.setattr(hy, "run_bem", boom)
     second = hy.solve_bem(SPHERE, cache_dir=tmp_path, **base)
     xr.testing.assert_identical(first, second)
     assert np.iscomplexobj(second.excitation_force.values)
     assert second.attrs["lid"] is True
 
-    monkeypatch.setattr(hy, "_run_bem", counting)
+    monkeypatch.setattr(hy, "run_bem", counting)
     changes = [
         {"water_depth": 70.0},
         {"water_depth": np.inf},
@@ -546,7 +546,7 @@ def test_mirrored_wedge_engine_equals_capytaine_default(floater, immersion, wate
     assert wedge_is_mirror_symmetric(mesh.floating_body().mesh_including_lid)
     omega = np.array([0.3, 0.8, 1.6])
     ref = _capytaine_reference(mesh, omega, water_depth)
-    new = hy._run_bem(mesh, omega=omega, water_depth=water_depth, rho=RHO, g=G)
+    new = hy.run_bem(mesh, omega=omega, water_depth=water_depth, rho=RHO, g=G)
     assert set(new) == set(ref)
     for key in ref:
         scale = np.abs(ref[key]).max()

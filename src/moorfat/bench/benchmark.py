@@ -248,7 +248,7 @@ def measure_bem(*, n_omega: int | None = None, panel_size: float | None = None) 
         alternated), ``bem_stock_seconds``, ``bem_engine_seconds`` [s].
     """
     from ..hydro.engine import reference_solve
-    from ..hydro.bem import _run_bem, build_mesh, solve_bem
+    from ..hydro.bem import build_mesh, run_bem, solve_bem
 
     spec = benchmark_spec()
     h = spec.hydro_section
@@ -265,7 +265,7 @@ def measure_bem(*, n_omega: int | None = None, panel_size: float | None = None) 
     env = {"water_depth": kw["water_depth"], "rho": kw["rho"], "g": kw["g"]}
     t_stock, t_engine = [], []
     for _ in range(2):
-        t_engine += _timed(lambda: _run_bem(mesh, omega=w, **env))[0]
+        t_engine += _timed(lambda: run_bem(mesh, omega=w, **env))[0]
         t_stock += _timed(lambda: reference_solve(mesh.floating_body(), w, **env))[0]
     return {
         "bem_engine_speedup": min(t_stock) / min(t_engine),

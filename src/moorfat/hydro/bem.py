@@ -88,6 +88,7 @@ __all__ = [
     "build_mesh",
     "default_panel_size",
     "solve_bem",
+    "run_bem",
     "default_cache_dir",
     "cache_key",
     "benchmark_bem",
@@ -253,10 +254,13 @@ def _solver() -> Any:
     return _SOLVER
 
 
-def _run_bem(
+def run_bem(
     mesh: BEMMesh, *, omega: np.ndarray, water_depth: float, rho: float, g: float
 ) -> dict[str, np.ndarray]:
-    """Run capytaine; returns moorfat-convention arrays (see :func:`solve_bem`).
+    """Run capytaine on a mesh, uncached; returns moorfat-convention arrays (see :func:`solve_bem`).
+
+    :func:`solve_bem` is this plus the mesh rule, the checks and the disk cache; ``moorfat
+    bench`` times it against capytaine's stock engine on the same mesh.
 
     The problems are solved one by one with ``BEMSolver.solve``, frequency by frequency
     (the surge and heave radiation problems and the diffraction problem of one frequency
@@ -438,7 +442,7 @@ def solve_bem(
             return ds
 
     t0 = time.perf_counter()
-    arrays = _run_bem(mesh, omega=w, water_depth=wd, rho=rho, g=g)
+    arrays = run_bem(mesh, omega=w, water_depth=wd, rho=rho, g=g)
     elapsed = time.perf_counter() - t0
     logger.info(
         "BEM: %d hull + %d lid panels, %d frequencies in %.2f s", mesh.n_panels, mesh.n_lid_panels, len(w), elapsed
