@@ -9,7 +9,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from moorfat.inputs.config import HYDRO_DEFAULTS, build_device, hydro_for
+from moorfat.inputs.config import HYDRO_DEFAULTS, build_device, build_environment, environment_table, hydro_for
+from moorfat.model.statics import equilibrium
 
 SPHERE = {
     "floater": "sphere", "radius": 7.5, "immersion": 0.0, "water_depth": 60.0, "tether_length": 60.0,
@@ -23,14 +24,24 @@ CYLINDER = {
 }
 
 
+def point_of(section: dict):
+    """The operating point of a ``[device]`` table (its water keys, the old names, give the environment)."""
+    return equilibrium(build_device(section), build_environment(environment_table({"device": section})))
+
+
 @pytest.fixture(scope="session")
 def sphere_device():
     return build_device(SPHERE)
 
 
 @pytest.fixture(scope="session")
-def sphere_hydro(sphere_device):
-    return hydro_for(sphere_device, dict(HYDRO_DEFAULTS))
+def sphere_point():
+    return point_of(SPHERE)
+
+
+@pytest.fixture(scope="session")
+def sphere_hydro(sphere_point):
+    return hydro_for(sphere_point, dict(HYDRO_DEFAULTS))
 
 
 @pytest.fixture(scope="session")
@@ -39,8 +50,13 @@ def cylinder_device():
 
 
 @pytest.fixture(scope="session")
-def cylinder_hydro(cylinder_device):
-    return hydro_for(cylinder_device, dict(HYDRO_DEFAULTS))
+def cylinder_point():
+    return point_of(CYLINDER)
+
+
+@pytest.fixture(scope="session")
+def cylinder_hydro(cylinder_point):
+    return hydro_for(cylinder_point, dict(HYDRO_DEFAULTS))
 
 
 def harmonic_amplitude(t: np.ndarray, y: np.ndarray, omega: float, t_from: float) -> complex:

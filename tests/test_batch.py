@@ -7,6 +7,7 @@ targets are judged from the benchmark's JSON.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import pickle
 
@@ -16,6 +17,7 @@ import pytest
 from moorfat import cli
 from moorfat.studies import pool as batch
 from moorfat.bench import benchmark as benchmark
+from moorfat.hydro import library
 from moorfat.inputs import config as config
 from moorfat.studies.pool import RecordSpec, simulate_batch
 from moorfat.cli.simulate import run_and_write
@@ -34,9 +36,9 @@ def bem_cache(tmp_path_factory):
     mp = pytest.MonkeyPatch()
     path = tmp_path_factory.mktemp("bem-cache")
     mp.setenv("MOORFAT_CACHE_DIR", str(path))
-    batch._HYDRO_MEMO.clear()
+    library.clear()
     yield path
-    batch._HYDRO_MEMO.clear()
+    library.clear()
     mp.undo()
 
 
@@ -70,7 +72,7 @@ def test_batch_equals_simulate_bit_for_bit(base, tmp_path):
     seed = 7
     spec = RecordSpec.from_file(EXAMPLE, SHORT, seed=seed)
     other = spec.with_device(pto_damping=1.25e5)
-    batch._HYDRO_MEMO.clear()
+    library.clear()
     res = simulate_batch([other, spec, other], n_workers=2, keep_timeseries=True)
     assert res.n_failed == 0
     # the command line path: summary written by `moorfat simulate`
@@ -107,14 +109,14 @@ def test_order_and_worker_independence(base):
 
 def test_hydro_model_built_once_per_geometry(base, monkeypatch):
     calls = []
-    real = config.hydro_for
+    real = library.solve
 
-    def counting(device, section):
-        calls.append(device.name)
-        return real(device, section)
+    def counting(point, bem):
+        calls.append(point.device.name)
+        return real(point, bem)
 
-    monkeypatch.setattr(config, "hydro_for", counting)
-    batch._HYDRO_MEMO.clear()
+    monkeypatch.setattr(library, "solve", counting)
+    library.clear()
     res = simulate_batch(_records(base)[:4], n_workers=2)
     assert res.n_failed == 0 and len(calls) == 1
 
@@ -197,7 +199,7 @@ def test_killed_worker_is_reported_and_the_batch_goes_on(base, monkeypatch):
         return real(spec, hydro)
 
     monkeypatch.setattr(reducers, "run_record", maybe_die)
-    records = [base.with_settings(duration=60.0), base.__class__(**{**base.__dict__, "label": "crash"}),
+    records = [base.with_settings(duration=60.0), dataclasses.replace(base, label="crash"),
                base.with_settings(duration=60.0), base.with_settings(duration=60.0)]
     res = simulate_batch(records, n_workers=2, max_in_flight=1, mp_context="fork")
     rows = res.summaries
@@ -254,7 +256,7 @@ def test_deferred_geometries_are_solved_while_the_records_run(base, monkeypatch)
     keys, models, errors = batch.prepare_hydro(records)
     plain = {r["index"]: r for r, _ in batch.iter_batch(records, n_workers=1, keys=keys, models=models,
                                                           errors=errors)}
-    batch._HYDRO_MEMO.clear()
+    library.clear()
     bad = records[2].hydro_key()
     real = batch.hydro_for_spec
 

@@ -26,6 +26,8 @@ from moorfat.studies.pool import RecordSpec
 from moorfat.cli import main
 from moorfat.datafiles import examples_folder
 from moorfat.errors import InputError
+from moorfat.waves.specs import wave_components
+from dataclasses import replace
 
 EXAMPLES = {p.stem: data for p in sorted(examples_folder().glob("*.toml"))
             if "device" in (data := tomllib.loads(p.read_text())) and "study" not in data}  # run configurations
@@ -119,20 +121,20 @@ def test_generated_configurations_validate_or_raise_input_error(case):
             return
         # an accepted configuration is honest: its budget is finite and its record's Hm0
         # is the asked hs (the spectrum-band rule against the real synthesis)
-        rec, bem = validation.estimate_run(cfg.device, cfg.settings, cfg.waves, cfg.hydrodynamics)
+        rec, bem = validation.estimate_run(cfg.spec)
         assert rec.bytes > 0 and bem.bytes > 0
-        if cfg.waves["kind"] == "irregular" and rec.n_wave_components <= 50_000:
+        if cfg.waves.kind == "irregular" and rec.n_wave_components <= 50_000:
             duration = cfg.settings.n_steps * cfg.settings.dt
             # the rule is about the discretised spectrum: its components' Hm0 (amplitudes
             # from the spectrum) is the asked hs
-            spectral = config.build_waves({**cfg.waves, "random_amplitudes": False}, duration=duration,
-                                          source=cfg.source)
-            assert spectral.hm0() == pytest.approx(float(cfg.waves["hs"]), rel=validation.HM0_TOLERANCE + 1e-9), ops
-            if cfg.waves.get("random_amplitudes"):
+            spectral = wave_components(replace(cfg.spec.run_waves, random_amplitudes=False), duration=duration,
+                                       source=cfg.source)
+            assert spectral.hm0() == pytest.approx(float(cfg.waves.hs), rel=validation.HM0_TOLERANCE + 1e-9), ops
+            if cfg.waves.random_amplitudes:
                 # Rayleigh amplitudes: each component's variance is the spectral one times an
                 # Exp(1) draw, so the record's m0 scatters about the spectrum's with the
                 # standard deviation sqrt(sum var_i^2); within 6 of them
-                comps = config.build_waves(cfg.waves, duration=duration, source=cfg.source)
+                comps = wave_components(cfg.spec.run_waves, duration=duration, source=cfg.source)
                 var = 0.5 * spectral.amplitude**2
                 m0 = 0.5 * float(np.sum(comps.amplitude**2))
                 assert abs(m0 - var.sum()) <= 6.0 * math.sqrt(float(np.sum(var**2))), ops
@@ -145,7 +147,7 @@ def hydro_models(sphere_hydro, cylinder_hydro):
     for name, data in EXAMPLES.items():
         spec = RecordSpec.from_data(data, source=str(examples_folder() / f"{name}.toml"))
         if data["device"]["floater"] == "file":  # the model of its BEM file (read, not solved)
-            models[spec.hydro_key()] = config.hydro_for(spec.device, spec.hydro_section)
+            models[spec.hydro_key()] = config.hydro_for(spec.operating_point, spec.bem)
         else:
             models[spec.hydro_key()] = sphere_hydro if data["device"]["floater"] == "sphere" else cylinder_hydro
     return models
@@ -177,7 +179,7 @@ def test_generated_runs_are_finite_and_written_whole(hydro_models, tmp_path_fact
             if cfg is None:
                 stats["refused"] += 1
                 return
-            hydro = _model_for(hydro_models, cfg.device, cfg.hydrodynamics)
+            hydro = _model_for(hydro_models, cfg.point, cfg.bem)
             try:
                 ds = config.run(cfg, hydro=hydro)
             except InputError as exc:  # e.g. SimulationError: the record runs away
@@ -238,22 +240,21 @@ def test_generated_simulate_command_files(hydro_models, tmp_path_factory, monkey
     assert codes.count(0) >= 5 and codes.count(2) >= 50, (codes.count(0), codes.count(2))
 
 
-def _model_for(models, device, hydrodynamics):
+def _model_for(models, point, bem):
     """The cached model of this geometry, else that of the same hull kind (a pretension
     change moves a hull whose mass is given: the run is then approximate, which does not
     matter to these tests, whose point is that nothing crashes)."""
-    from moorfat.sim.simulation import SimulationSettings
+    from moorfat.hydro.library import model_key
 
-    key = RecordSpec(device=device, waves={"kind": "calm"}, settings=SimulationSettings(),
-                     hydrodynamics=tuple(sorted(hydrodynamics.items()))).hydro_key()
+    key = model_key(point, bem)
     if key in models:
         return models[key]
-    return next(m for k, m in models.items() if f'"kind": "{device.floater.kind}"' in k)
+    return next(m for k, m in models.items() if f'"kind": "{point.device.floater.kind}"' in k)
 
 
 def _cached_hydro_for(models):
-    def hydro_for(device, hydrodynamics):
-        return _model_for(models, device, hydrodynamics)
+    def hydro_for(point, bem):
+        return _model_for(models, point, bem)
 
     return hydro_for
 
@@ -315,7 +316,7 @@ def test_spectrum_outside_the_bem_range_is_refused():
     assert info.value.rule == "memory-budget" and info.value.key == "hydrodynamics.panel_size"
     assert "omega_max" in str(info.value)
     data["hydrodynamics"]["panel_size"] = 1.14  # a coarse mesh given: runs (with a warning)
-    assert config.validate(data).waves["tp"] == 2.0
+    assert config.validate(data).waves.tp == 2.0
 
 
 def test_did_you_mean_for_misspelt_keys_and_choices():

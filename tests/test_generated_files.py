@@ -272,10 +272,12 @@ def wave_record_text(draw) -> tuple[str, float]:
 @profile(max_examples=220)
 @given(wave_record_text(), st.sampled_from([60.0, 150.0, 1e5]))
 def test_generated_wave_records_read_and_check_or_raise(tmp_path_factory, sphere_device, case, duration):
-    from moorfat.inputs.config import HYDRO_DEFAULTS
+    from moorfat.inputs.validation import check_record
+    from moorfat.model.environment import Environment
+    from moorfat.sim.record import RecordSpec
     from moorfat.sim.simulation import SimulationSettings
-    from moorfat.inputs.validation import check_run
     from moorfat.waves import read_wave_record
+    from moorfat.waves.specs import MeasuredRecord
 
     text, _ = case
     path = _folder(tmp_path_factory.getbasetemp()) / "eta.csv"
@@ -288,8 +290,10 @@ def test_generated_wave_records_read_and_check_or_raise(tmp_path_factory, sphere
             assert "\n" not in str(exc)
             return
         assert np.all(np.isfinite(record.eta)) and record.dt > 0
-        problems = check_run(sphere_device, SimulationSettings(duration=duration, dt=0.1),
-                             {"kind": "record", "file": str(path)}, dict(HYDRO_DEFAULTS), source="gen.toml")
+        spec = RecordSpec(device=sphere_device, environment=Environment(water_depth=60.0),
+                          waves=MeasuredRecord(file=str(path)), settings=SimulationSettings(duration=duration, dt=0.1),
+                          source="gen.toml")
+        problems = check_record(spec)
         event("refused by the rules" if problems else "accepted")
         for p in problems:
             assert "\n" not in p.to_error().args[0]

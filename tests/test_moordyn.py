@@ -142,12 +142,12 @@ def _spring_line_release(device, hydro, settings, stroke0):
 
 
 @pytest.fixture(scope="module")
-def release(cylinder_device, cylinder_hydro):
+def release(cylinder_point, cylinder_hydro):
     """Calm-water release: floater and translator pushed 3 m down (line at F_p), the translator
     meets the upper stop (0.5 m above rest) at speed; spring-line reference and its peak."""
-    device = cylinder_device.with_(**STOPS)
+    device = cylinder_point.with_device(**STOPS)
     settings = SimulationSettings(duration=3.0, dt=0.01, initial_heave=-3.0, ramp_duration=0.0, summary_start=0.0)
-    tp = _spring_line_release(device.with_(tether_stiffness=EA), cylinder_hydro, settings, -3.0)
+    tp = _spring_line_release(device.with_device(tether_stiffness=EA), cylinder_hydro, settings, -3.0)
     return device, settings, tp
 
 
@@ -167,8 +167,8 @@ def test_release_onto_the_stop_matches_the_spring_line(release, cylinder_hydro):
     device, settings, tp = release
     peak_ref = tp[:, 1].max()
     assert peak_ref > 5e6  # a real snatch: several times the pretension
-    rise = 0.5 * math.pi * math.sqrt((device.rigid_mass + cylinder_hydro.added_mass_inf[1])
-                                     / (1 / (1 / (EA / device.tether_length) + 1 / device.contact_stiffness)))
+    rise = 0.5 * math.pi * math.sqrt((device.mass + cylinder_hydro.added_mass_inf[1])
+                                     / (1 / (1 / (EA / device.tether_length) + 1 / device.device.contact_stiffness)))
     peaks = {}
     for case, line, mass in (("light", _neutral_line(1.0), 1000.0),
                              ("chain without drag", MoorDynLine(**{**CHAIN, "cd_normal": 0.0, "cd_axial": 0.0}), 1e4),
@@ -210,7 +210,7 @@ def test_heavy_line_release_shows_the_wave_travel(release, cylinder_hydro):
     assert abs(top.value.max() / tp[:, 1].max() - 1) > 0.02
 
 
-def test_small_regular_waves_match_the_spring_line(cylinder_device, cylinder_hydro):
+def test_small_regular_waves_match_the_spring_line(cylinder_point, cylinder_hydro):
     """Linear case (no stops, 0.3 m waves of 9 s): fairlead and unit tension amplitudes, heave and
     power within 1 % of the spring line's (measured: 0.16, 0.10, 0.27, 0.57 %); the unit's mean
     tension lies below the fairlead's by the chain's weight in water (0.5 %)."""
@@ -218,9 +218,9 @@ def test_small_regular_waves_match_the_spring_line(cylinder_device, cylinder_hyd
     omega = 2 * math.pi / period
     waves = regular_wave(amplitude=a, period=period)
     settings = SimulationSettings(duration=20 * period, dt=0.05, ramp_duration=4 * period)
-    ref = simulate(cylinder_device.with_(tether_stiffness=EA), cylinder_hydro, waves, settings)
+    ref = simulate(cylinder_point.with_device(tether_stiffness=EA), cylinder_hydro, waves, settings)
     line = MoorDynLine(**CHAIN, n_segments=10)
-    ds = simulate_moordyn(cylinder_device, cylinder_hydro, waves, line, translator_mass=2000.0, settings=settings)
+    ds = simulate_moordyn(cylinder_point, cylinder_hydro, waves, line, translator_mass=2000.0, settings=settings)
     t = ds.time.values
     t_from = 10 * period
     for name in ("tension_fairlead", "tension_pto", "heave"):
@@ -229,18 +229,18 @@ def test_small_regular_waves_match_the_spring_line(cylinder_device, cylinder_hyd
         assert amp == pytest.approx(amp_ref, rel=0.01), name
     sel = t >= t_from
     assert ds.pto_power.values[sel].mean() == pytest.approx(ref.pto_power.values[sel].mean(), rel=0.01)
-    ws_l0 = line_statics(line, span=cylinder_device.tether_length, top_tension=1e6)["weight_in_water"]
+    ws_l0 = line_statics(line, span=cylinder_point.tether_length, top_tension=1e6)["weight_in_water"]
     gap = ds.tension_fairlead.values[sel].mean() - ds.tension_pto.values[sel].mean()
     assert gap == pytest.approx(ws_l0, rel=0.005)
 
 
 @pytest.mark.parametrize("case", ["drag-free", "chain"])
-def test_energy_balance_with_stop_contacts(cylinder_device, cylinder_hydro, case):
+def test_energy_balance_with_stop_contacts(cylinder_point, cylinder_hydro, case):
     """Regular 2.5 m waves of 9 s hitting the stops every cycle: excitation work = PTO + stop
     dissipation + radiated within 0.5 % for a drag-free line with light internal damping (the
     explicit force exchange neither injects nor loses energy); with the chain's drag the line
     dissipates 1-10 % of it."""
-    device = cylinder_device.with_(end_stop_law="spring_damper", stroke_total=2.5, end_stop_height=0.15)
+    device = cylinder_point.with_device(end_stop_law="spring_damper", stroke_total=2.5, end_stop_height=0.15)
     period = 9.0
     settings = SimulationSettings(duration=60 + 20 * period, dt=0.05, ramp_duration=40.0, summary_start=60.0)
     extra = dict(cd_normal=0.0, cd_axial=0.0, damping_ratio=0.1) if case == "drag-free" else {}
@@ -256,15 +256,15 @@ def test_energy_balance_with_stop_contacts(cylinder_device, cylinder_hydro, case
 
 
 @pytest.fixture(scope="module")
-def sea_records(cylinder_device, cylinder_hydro):
+def sea_records(cylinder_point, cylinder_hydro):
     """The realistic device with its stops in Hm0 4.25 m (120 s): spring line and MoorDyn line at the
     automatic coupling step and at half of it."""
-    device = cylinder_device.with_(end_stop_law="spring_damper", stroke_total=2.5, end_stop_height=0.15)
+    device = cylinder_point.with_device(end_stop_law="spring_damper", stroke_total=2.5, end_stop_height=0.15)
     waves = irregular_wave(lambda w: spectral_density(w, kind="torsethaugen", hm0=4.25, te=12.0), duration=300.0,
                            seed=2)
     settings = SimulationSettings(duration=120.0, dt=0.1)
     line = MoorDynLine(**CHAIN, n_segments=10)
-    ref = simulate(device.with_(tether_stiffness=EA), cylinder_hydro, waves, settings)
+    ref = simulate(device.with_device(tether_stiffness=EA), cylinder_hydro, waves, settings)
     auto = simulate_moordyn(device, cylinder_hydro, waves, line, translator_mass=1.0e4, settings=settings)
     h = json.loads(auto.attrs["moordyn"])["coupling_step_s"]
     half = simulate_moordyn(device, cylinder_hydro, waves, line, translator_mass=1.0e4, settings=settings,
@@ -309,10 +309,10 @@ def test_record_reads_like_a_spring_line_record(sea_records):
     assert meta["translator_mass_kg"] == 1.0e4 and meta["travel_time_s"] == pytest.approx(0.0224, rel=0.02)
 
 
-def test_comparison_with_the_spring_line(cylinder_device, cylinder_hydro):
+def test_comparison_with_the_spring_line(cylinder_point, cylinder_hydro):
     """compare_with_spring_line (the check that runs a device both ways): the two records' figures,
     their ratios and the times that say whether the line's dynamics matter."""
-    device = cylinder_device.with_(end_stop_law="spring_damper", stroke_total=2.5, end_stop_height=0.15)
+    device = cylinder_point.with_device(end_stop_law="spring_damper", stroke_total=2.5, end_stop_height=0.15)
     waves = irregular_wave(lambda w: spectral_density(w, kind="torsethaugen", hm0=4.25, te=12.0), duration=300.0,
                            seed=2)
     comp = make_component(curve="dnv-studless-chain", diameter=0.076, grade="R4", name="tether")
@@ -328,25 +328,25 @@ def test_comparison_with_the_spring_line(cylinder_device, cylinder_hydro):
     assert out["slowdown"] > 1 and a["wall_seconds"] > 0
     t = out["times"]
     k_line = EA / device.tether_length
-    k_s = 1 / (1 / k_line + 1 / device.contact_stiffness)
+    k_s = 1 / (1 / k_line + 1 / device.device.contact_stiffness)
     assert t["stop_rise_time"] == pytest.approx(0.5 * math.pi * math.sqrt(
-        (device.rigid_mass + cylinder_hydro.added_mass_inf[1]) / k_s))
-    assert t["slack_maxwell_time"] == pytest.approx(device.pto_damping / k_line)
+        (device.mass + cylinder_hydro.added_mass_inf[1]) / k_s))
+    assert t["slack_maxwell_time"] == pytest.approx(device.device.pto_damping / k_line)
     assert t["travel_time"] == pytest.approx(0.0225, rel=0.01)
     assert t["travel_time"] < 0.05 * t["stop_rise_time"] and t["travel_time"] > 0.5 * t["slack_maxwell_time"]
     json.dumps(out)  # plain data (for verification.json)
 
 
-def test_unsupported_inputs_are_input_errors(cylinder_device, cylinder_hydro):
+def test_unsupported_inputs_are_input_errors(cylinder_point, cylinder_hydro):
     line = MoorDynLine(**CHAIN)
     settings = SimulationSettings(duration=10.0, dt=0.1)
     with pytest.raises(InputError, match="translator_mass"):
-        simulate_moordyn(cylinder_device, cylinder_hydro, None, line, translator_mass=0.0, settings=settings)
+        simulate_moordyn(cylinder_point, cylinder_hydro, None, line, translator_mass=0.0, settings=settings)
     with pytest.raises(InputError, match="end_stop_law"):
-        simulate_moordyn(cylinder_device.with_(end_stop_law="damper", stroke_total=2.5), cylinder_hydro, None, line,
+        simulate_moordyn(cylinder_point.with_device(end_stop_law="damper", stroke_total=2.5), cylinder_hydro, None, line,
                          translator_mass=1e4, settings=settings)
     with pytest.raises(InputError, match="line.rho"):
-        simulate_moordyn(cylinder_device, cylinder_hydro, None, MoorDynLine(**CHAIN, rho=1000.0),
+        simulate_moordyn(cylinder_point, cylinder_hydro, None, MoorDynLine(**CHAIN, rho=1000.0),
                          translator_mass=1e4, settings=settings)
     with pytest.raises(InputError, match="line.n_segments"):
         MoorDynLine(**CHAIN, n_segments=1)

@@ -17,7 +17,7 @@ from moorfat.datafiles import examples_folder
 from moorfat.errors import InputError
 from moorfat.fatigue import assess_run, count_cycles
 from moorfat.studies.site_fatigue import JOURNAL, run_site_fatigue, site_cases
-from moorfat.waves.scatter import load_scatter_table, tide_equilibrium
+from moorfat.waves.scatter import load_scatter_table
 
 EXAMPLE = examples_folder() / "sphere-irregular.toml"
 TOY = """# site: toy site
@@ -57,11 +57,8 @@ def test_site_annual_damage_equals_the_hand_sum_of_single_runs(toy):
     hand_damage = hand_energy = hand_effective = hand_moment = 0.0
     for hm0, tp, p_ss in ((1.5, 7.0, 0.6), (2.5, 9.0, 0.4)):
         for level, p_tide in ((-0.5, 0.25), (0.5, 0.75)):
-            device = tide_equilibrium(base.device, level)
-            waves = {**base.waves, "hs": hm0, "tp": tp}
-            cfg = config.RunConfig(source=base.source, data=base.data, device=device, waves=waves,
-                                   settings=base.settings, hydrodynamics=base.hydrodynamics, fatigue=base.fatigue,
-                                   fatigue_options=base.fatigue_options)
+            spec = base.spec.at_level(level).with_waves(hs=hm0, tp=tp)  # the water at the level, the same device
+            cfg = config.RunConfig(source=base.source, data=base.data, spec=spec)
             ds = config.run(cfg)
             row = assess_run(ds, base.fatigue, spectral=False).iloc[0]
             hand_damage += row["damage_per_record"] * p_ss * p_tide * SECONDS_PER_YEAR / row["duration_s"]

@@ -11,7 +11,9 @@ import pytest
 from moorfat.constants import G, RHO
 from moorfat.model.devices import Device
 from moorfat.errors import InputError
+from moorfat.model.environment import Environment
 from moorfat.model.geometry import Floater
+from moorfat.model.statics import equilibrium
 from moorfat.waves.scatter import (
     ScatterTable,
     annual_energy,
@@ -21,8 +23,7 @@ from moorfat.waves.scatter import (
     load_scatter_table,
     parse_tide_cases,
     sea_states,
-    tide_devices,
-    tide_equilibrium,
+    tide_operating_points,
     wave_power,
     wave_power_deep,
     wave_power_spectrum,
@@ -243,68 +244,73 @@ def test_sea_states_record_the_te_to_tp_method_and_name_failing_cell():
 
 
 # ---------------------------------------------------------------- tide
-def cylinder() -> Device:
+def cylinder() -> tuple[Device, Environment]:
     # reference_devices.toml [chamfered_cylinder]
     return Device(
         floater=Floater(kind="chamfered_cylinder", radius=7.5, height=12.812, chamfer_length=3.75),
-        immersion=0.0, water_depth=72.0, tether_length=53.594, pretension=1.0e6, spring_stiffness=1.8e5,
+        immersion=0.0, tether_length=53.594, pretension=1.0e6, spring_stiffness=1.8e5,
         pto_damping=1.0e6, mass=8.0359e5, power_unit_height=12.0, fairlead_offset=6.406,
-    )
+    ), Environment(water_depth=72.0)
 
 
-def sphere() -> Device:
+def sphere() -> tuple[Device, Environment]:
     # reference_devices.toml [sphere]
-    return Device(floater=Floater(kind="sphere", radius=7.5), immersion=0.0, water_depth=60.0,
-                  tether_length=60.0, pretension=1.0e6, spring_stiffness=1.5e5, pto_damping=2.5e5, mass=8.0362e5)
+    return Device(floater=Floater(kind="sphere", radius=7.5), immersion=0.0, tether_length=60.0, pretension=1.0e6,
+                  spring_stiffness=1.5e5, pto_damping=2.5e5, mass=8.0362e5), Environment(water_depth=60.0)
 
 
 @pytest.mark.parametrize("make", [cylinder, sphere])
 @pytest.mark.parametrize("level", [-0.8, 0.8])
 def test_tide_equilibrium_satisfies_force_balance(make, level):
-    dev = make()
-    new = tide_equilibrium(dev, level)
-    m = dev.rigid_mass
-    d0, d1 = dev.equilibrium_immersion, new.equilibrium_immersion
+    dev, water = make()
+    base = equilibrium(dev, water)
+    new = equilibrium(dev, water.at_level(level))
+    m = base.mass
+    d0, d1 = base.immersion, new.immersion
     buoyancy = RHO * G * dev.floater.submerged_volume(d1)
     assert buoyancy == pytest.approx(m * G + new.pretension, rel=1e-10)  # after: rho g V = m g + F_p'
     u = new.tether_length - dev.tether_length
+    assert u == pytest.approx(new.static_stroke, rel=1e-12)
     assert u + (d1 - d0) == pytest.approx(level, abs=1e-9)  # floater rise + immersion change = level
     assert new.pretension - dev.pretension == pytest.approx(dev.spring_stiffness * u, rel=1e-9)
-    assert new.water_depth == pytest.approx(dev.water_depth + level)
-    assert new.mass == pytest.approx(m) and dev.water_depth in (60.0, 72.0)  # input unchanged
+    assert new.water_depth == pytest.approx(water.water_depth + level)
+    assert new.mass == pytest.approx(m) and new.device is dev  # the hardware unchanged
 
 
 def test_cylinder_immersion_changes_by_about_a_tenth_of_the_level():
-    dev = cylinder()
+    dev, water = cylinder()
     s = math.pi * 7.5**2  # waterplane of the straight wall
     k = dev.spring_stiffness
-    expected = k / (RHO * G * s + k)  # 0.092 (derivation in tide_equilibrium)
+    expected = k / (RHO * G * s + k)  # 0.092 (derivation in moorfat.model.statics)
+    base = equilibrium(dev, water)
     for level in (-0.8, 0.8):
-        new = tide_equilibrium(dev, level)
-        ratio = (new.equilibrium_immersion - dev.equilibrium_immersion) / level
+        new = equilibrium(dev, water.at_level(level))
+        ratio = (new.immersion - base.immersion) / level
         assert ratio == pytest.approx(expected, rel=1e-6)  # wall-sided: the linear form is exact
         assert 0.09 < ratio < 0.1
 
 
-def test_tide_pretension_override_and_tide_devices():
-    dev = cylinder()
+def test_tide_pretension_override_and_tide_operating_points():
+    dev, water = cylinder()
+    base = equilibrium(dev, water)
     cases = parse_tide_cases("-0.8 0.5; 0.8 0.5")
-    pairs = tide_devices(dev, cases, pretensions=[0.855e6, 1.145e6])
-    assert [d.pretension for _, d in pairs] == [0.855e6, 1.145e6]
-    for c, d in pairs:
-        assert RHO * G * d.floater.submerged_volume(d.equilibrium_immersion) == pytest.approx(
-            dev.rigid_mass * G + d.pretension, rel=1e-10)
-        assert (d.tether_length - dev.tether_length) + (d.equilibrium_immersion - dev.equilibrium_immersion) == \
+    pairs = tide_operating_points(dev, water, cases, pretensions=[0.855e6, 1.145e6])
+    assert [op.pretension for _, op in pairs] == [0.855e6, 1.145e6]
+    for c, op in pairs:
+        assert RHO * G * dev.floater.submerged_volume(op.immersion) == pytest.approx(
+            base.mass * G + op.pretension, rel=1e-10)
+        assert (op.tether_length - dev.tether_length) + (op.immersion - base.immersion) == \
             pytest.approx(c.level, abs=1e-9)
     with pytest.raises(InputError, match="one pretension per tide case"):
-        tide_devices(dev, cases, pretensions=[1e6])
+        tide_operating_points(dev, water, cases, pretensions=[1e6])
 
 
 def test_submerged_floater_keeps_its_pretension():
-    dev = Device(floater=Floater(kind="sphere", radius=7.5), immersion=18.75, water_depth=60.0,
-                 tether_length=41.25, pretension=1.0e6, spring_stiffness=1.5e5, pto_damping=2.5e5)
-    new = tide_equilibrium(dev, 0.8)
-    assert new.pretension == pytest.approx(1.0e6) and new.immersion == pytest.approx(19.55)
+    dev = Device(floater=Floater(kind="sphere", radius=7.5), immersion=18.75, tether_length=41.25, pretension=1.0e6,
+                 spring_stiffness=1.5e5, pto_damping=2.5e5)
+    new = equilibrium(dev, Environment(water_depth=60.0, level=0.8))
+    assert new.pretension == pytest.approx(1.0e6) and new.nominal_immersion == pytest.approx(19.55)
+    assert new.immersion == pytest.approx(19.55) and new.static_stroke == pytest.approx(0.0, abs=1e-12)
 
 
 def test_bad_tide_cases_are_refused():

@@ -124,8 +124,10 @@ def test_moment_conversion_fails_clearly_where_no_solution_and_ratio_works():
         tp_from_te(te=16.0, hm0=0.75, kind="torsethaugen", method="moments")
     assert "te" in str(exc.value) and "moments-clipped" in str(exc.value) and "fixed ratio" in str(exc.value)
     assert tp_from_te(te=16.0, hm0=0.75, method="ratio") == pytest.approx(16.0 / 0.9)
-    ss = SeaState.from_te(hm0=0.75, te=16.0, tp_method="ratio")
-    assert ss.tp_method == "ratio" and ss.to_dict()["tp_method"] == "ratio" and ss.te == 16.0
+    ss = SeaState.from_te(hs=0.75, te=16.0, spectrum="torsethaugen", tp_method="ratio")
+    assert ss.tp_method == "ratio" and ss.to_dict()["tp_method"] == "ratio" and ss.te_target == 16.0
+    # the state is defined by its Tp (the record's waves), Te is where it came from
+    assert ss.period_name == "tp" and ss.tp == pytest.approx(16.0 / 0.9) and "te" not in ss.to_section()
 
 
 @pytest.mark.parametrize(

@@ -81,7 +81,7 @@ def test_study_configurations_equal_site_fatigue_runs(toy_run):
     for c in range(4):
         row = conf[conf["configuration"] == c].iloc[0]
         spec = base.with_device(pto_damping=float(row["device.pto_damping"]), control=str(row["device.control"]))
-        spec = replace(spec, peak_threshold=2.0e5)
+        spec = spec.with_assessment(peak_threshold=2.0e5)
         site = run_site_fatigue(spec, table, tides=[(0.0, 1.0)], seeds=(1, 2), n_workers=1)
         assert row["aep_MWh"] == pytest.approx(site.effective_energy_MWh_per_year, rel=1e-12)
         assert row["aep_absorbed_MWh"] == pytest.approx(site.energy_MWh_per_year, rel=1e-12)
@@ -206,14 +206,17 @@ def test_record_key_changes_with_every_physical_input():
         k = record_key(changed)
         assert k != key, f.name
         seen.add(f.name)
-    assert {"pretension", "spring_stiffness", "pto_damping", "immersion", "water_depth", "tether_length",
+    assert {"pretension", "spring_stiffness", "pto_damping", "immersion", "tether_length",
             "loss_factor", "rated_power", "stroke_total", "contact_stiffness", "control"} <= seen
+    env = spec.environment
     others = [spec.with_device(floater=replace(d.floater, radius=d.floater.radius * 1.01)),
+              spec.with_environment(water_depth=env.water_depth * 1.01), spec.with_environment(rho=1030.0),
+              spec.with_environment(g=9.8), spec.at_level(0.5), spec.at_level(0.5, pretension=1.1e6),
               spec.with_waves(hs=spec.waves.hs * 1.01), spec.with_waves(te=spec.waves.te * 1.01),
               spec.with_waves(gamma=2.0), spec.with_waves(spectrum="jonswap"), spec.with_seed(7),
               spec.with_settings(dt=0.05), spec.with_settings(duration=900.0), spec.with_settings(output_step=0.2),
-              replace(spec, hydrodynamics=tuple((k, (v + 1 if k == "n_omega" else v)) for k, v in spec.hydrodynamics)),
-              replace(spec, peak_threshold=1.0e5), spec.with_fatigue(()),
+              replace(spec, bem=replace(spec.bem, n_omega=spec.bem.n_omega + 1)),
+              spec.with_assessment(peak_threshold=1.0e5), spec.with_fatigue(()),
               spec.with_fatigue(spec.fatigue, n_ref=1.0e7)]
     keys = {record_key(s) for s in others}
     assert key not in keys and len(keys) == len(others)
@@ -228,22 +231,22 @@ def test_record_key_carries_the_default_mesh(monkeypatch):
 
     for name in ("sphere-irregular.toml", "cylinder-irregular.toml"):
         spec = RecordSpec.from_file(examples_folder() / name)
-        assert dict(spec.hydrodynamics).get("panel_size") is None
+        assert spec.bem.panel_size is None
         assert spec.hydro_section["panel_size"] == 1.14  # the bundled 7.5 m devices' mesh
         assert spec.to_dict()["hydrodynamics"]["panel_size"] == 1.14
     key, hkey = record_key(spec), spec.hydro_key()
-    explicit = replace(spec, hydrodynamics=spec.hydrodynamics + (("panel_size", 1.14),))
+    explicit = replace(spec, bem=replace(spec.bem, panel_size=1.14))
     assert record_key(explicit) == key and explicit.hydro_key() == hkey  # the same mesh, the same key
     # the memory estimate meshes the default with the same rule
     d, h = spec.device, spec.hydro_section
-    bem = estimate_run(d, spec.settings, spec.waves_section, {**h, "panel_size": None})[1]
-    assert bem == estimate_bem(d.floater, panel_size=1.14, n_omega=h["n_omega"], immersion=d.equilibrium_immersion)
+    bem = estimate_run(spec)[1]
+    assert bem == estimate_bem(d.floater, panel_size=1.14, n_omega=h["n_omega"], immersion=spec.operating_point.immersion)
     # another rule (a smaller mesh) changes the record key, the geometry key and the estimate
     monkeypatch.setattr(bem_mesh, "default_panel_size", lambda *a, **k: 0.57)
     assert spec.hydro_section["panel_size"] == 0.57
     assert record_key(spec) != key and spec.hydro_key() != hkey
     assert record_key(explicit) == key
-    fine = estimate_run(d, spec.settings, spec.waves_section, {**h, "panel_size": None})[1]
+    fine = estimate_run(spec)[1]
     assert fine.n_panels > 3 * bem.n_panels
 
 
@@ -260,12 +263,13 @@ def test_small_body_default_mesh_in_the_record_and_the_estimate():
         f"device.pto_damping={2.5e5 / s**2.5}", "hydrodynamics.omega_max=17.0"])
     d = small.device
     ps = small.hydro_section["panel_size"]
+    assert small.environment.water_depth == 60 / s  # the old key name device.water_depth sets the water
     assert ps == pytest.approx(0.152 * 0.227, rel=1e-15)
     assert small.to_dict()["hydrodynamics"]["panel_size"] == ps
-    old = replace(small, hydrodynamics=small.hydrodynamics + (("panel_size", 1.14),))
+    old = replace(small, bem=replace(small.bem, panel_size=1.14))
     assert record_key(old) != record_key(small)
-    mesh = build_mesh(d.floater, immersion=d.equilibrium_immersion, panel_size=ps)
-    bem = estimate_run(d, small.settings, small.waves_section, {**small.hydro_section, "panel_size": None})[1]
+    mesh = build_mesh(d.floater, immersion=small.operating_point.immersion, panel_size=ps)
+    bem = estimate_run(small)[1]
     assert mesh.n_panels + mesh.n_lid_panels <= bem.n_panels < 2 * (mesh.n_panels + mesh.n_lid_panels)
     assert mesh.n_panels + mesh.n_lid_panels > 1000
 

@@ -15,8 +15,8 @@ from moorfat.model.environment import Environment
 from moorfat.errors import InputError
 from moorfat.sim.simulation import SimulationSettings, simulate
 from moorfat.waves.spectra import closest_tp, spectrum_periods
-from moorfat.model.statics import equilibrium, operating_device
-from moorfat.model.tide import TideCase, check_tide_cases, tide_devices, tide_equilibrium, with_mean_level_reference
+from moorfat.model.statics import equilibrium
+from moorfat.model.tide import TideCase, check_tide_cases, tide_operating_points, with_mean_level_reference
 from moorfat.waves import regular_wave
 
 from conftest import CYLINDER
@@ -29,8 +29,15 @@ STOPS = {
 }
 
 
+WATER = Environment(water_depth=CYLINDER["water_depth"])
+
+
 def device(stops: dict):
     return build_device({**CYLINDER, "end_stop_law": "spring_damper", **stops})
+
+
+def at_level(dev, level: float, pretension: float | None = None):
+    return equilibrium(dev, WATER.at_level(level), pretension=pretension)
 
 
 @pytest.mark.parametrize("name", sorted(STOPS))
@@ -39,47 +46,67 @@ def test_stops_stay_in_the_power_unit(name, level):
     dev = device(STOPS[name])
     lower, upper = dev.stroke_limits
     up, down = upper, -lower
-    new = tide_equilibrium(dev, level)
-    u = (new.pretension - dev.pretension) / dev.spring_stiffness
+    op = at_level(dev, level)
+    u = (op.pretension - dev.pretension) / dev.spring_stiffness
     assert abs(u) > 0.7  # the floater follows most of the 0.8 m level change
-    lo_new, up_new = new.stroke_limits
+    assert op.static_stroke == pytest.approx(u, rel=1e-12)
+    lo_new, up_new = op.stroke_limits
     assert up_new == pytest.approx(up - u, rel=1e-9)
     assert -lo_new == pytest.approx(down + u, rel=1e-9)
     # the travel between the stops is geometry: unchanged (stator_height is not recomputed
     # from the new pretension)
     assert up_new - lo_new == pytest.approx(up + down, rel=1e-12)
-    # the same through the operating point
-    op = equilibrium(dev, Environment.of_device(dev, level))
-    assert op.static_stroke == pytest.approx(u, rel=1e-12)
     assert (op.stroke_up, op.stroke_down) == (pytest.approx(up - u, rel=1e-12), pytest.approx(down + u, rel=1e-12))
+    # the device is never rewritten: the point holds the hardware as it was
+    assert op.device is dev and op.environment.level == level
 
 
 @pytest.mark.parametrize("name", sorted(STOPS))
-def test_mean_level_device_is_unchanged(name):
+def test_mean_level_point_is_the_design_point(name):
     dev = device(STOPS[name])
-    assert tide_equilibrium(dev, 0.0) is dev
-    op = equilibrium(dev)
-    assert op.static_stroke == 0.0 and op.pretension == dev.pretension
-    assert operating_device(dev, op) is dev
+    op = at_level(dev, 0.0)
+    assert op.at_design_point and op.static_stroke == 0.0 and op.pretension == dev.pretension
+    assert op.stroke_limits == dev.stroke_limits  # bit for bit
+    assert op.tether_length == dev.tether_length and op.nominal_immersion == dev.immersion
+    d = op.device_dict()
+    assert (d["stroke_total"], d["stator_height"]) == (dev.stroke_total, dev.stator_height)
+    assert d["water_depth"] == WATER.water_depth and d["mass"] == dev.mass
+
+
+def test_device_dict_at_a_tide_level_holds_the_point():
+    """Away from the mean level the record's device dict is the device as the simulator sees it."""
+    dev = device(STOPS["stator_height"])
+    op = at_level(dev, 0.8)
+    d = op.device_dict()
+    assert d["water_depth"] == WATER.water_depth + 0.8 and d["pretension"] == op.pretension
+    assert d["tether_length"] == op.tether_length and d["equilibrium_immersion"] == op.immersion
+    assert (d["stroke_up"], d["stroke_down"], d["stroke_total"], d["stator_height"]) == \
+        (op.stroke_up, op.stroke_down, None, None)
+    assert d["mass"] == d["rigid_mass"] == op.mass
+    # the simulated immersion balances the buoyancy at the new pretension
+    fl = dev.floater
+    assert WATER.rho * WATER.g * fl.submerged_volume(op.immersion) == pytest.approx(
+        op.mass * WATER.g + op.pretension, rel=1e-10)
 
 
 def test_pretension_override_gets_the_same_stop_geometry():
     dev = device(STOPS["stroke_total"])
     cases = [TideCase(-0.8, 0.5), TideCase(0.8, 0.5)]
-    pairs = tide_devices(dev, cases, pretensions=[0.855e6, 1.145e6])
-    for (case, new), fp in zip(pairs, (0.855e6, 1.145e6)):
-        assert new.pretension == fp
+    pairs = tide_operating_points(dev, WATER, cases, pretensions=[0.855e6, 1.145e6])
+    base = at_level(dev, 0.0)
+    for (case, op), fp in zip(pairs, (0.855e6, 1.145e6)):
+        assert op.pretension == fp
         # floater rise from the geometry: level minus the immersion change
-        u = case.level - (new.equilibrium_immersion - dev.equilibrium_immersion)
-        lo, up = new.stroke_limits
+        u = case.level - (op.immersion - base.immersion)
+        lo, up = op.stroke_limits
         assert up == pytest.approx(1.25 - u, rel=1e-9) and -lo == pytest.approx(1.25 + u, rel=1e-9)
 
 
 def test_static_position_past_a_stop_runs_and_warns(caplog):
     dev = device({"stroke_up": 0.5, "stroke_down": 2.0})
     with caplog.at_level("WARNING", logger="moorfat.model.tide"):
-        (_, new), = tide_devices(dev, [TideCase(0.8, 1.0)])
-    lo, up = new.stroke_limits
+        (_, op), = tide_operating_points(dev, WATER, [TideCase(0.8, 1.0)])
+    lo, up = op.stroke_limits
     assert up < 0 < -lo  # the translator rests past the upper stop
     assert "rests on it" in caplog.text and "upper" in caplog.text
 
@@ -101,9 +128,8 @@ def test_regular_waves_hit_the_near_stop_more_often(cylinder_hydro):
     settings = SimulationSettings(duration=300.0, dt=0.05)
     hits = {}
     for level in (-0.8, 0.0, 0.8):
-        new = tide_equilibrium(dev, level)
         # the mean-level BEM is used at every level here: the test is about where the stops are
-        s = simulate(new, cylinder_hydro, waves, settings).attrs["summary"]
+        s = simulate(at_level(dev, level), cylinder_hydro, waves, settings).attrs["summary"]
         import json
 
         summary = json.loads(s)

@@ -139,11 +139,11 @@ def test_records_without_contacts_count_the_sampled_series_unchanged():
     assert record_fatigue(ds, cfg)["components"][comp.name]["damage_per_record"] == by_hand
 
 
-def test_convolution_reference_records_turning_points_too(sphere_device, sphere_hydro):
+def test_convolution_reference_records_turning_points_too(sphere_point, sphere_hydro):
     from moorfat.waves import regular_wave
 
     st = simulation.SimulationSettings(duration=60.0, dt=0.05, output_step=0.2, radiation="convolution")
-    ds = simulation.simulate(sphere_device, sphere_hydro, regular_wave(amplitude=1.0, period=8.0), st)
+    ds = simulation.simulate(sphere_point, sphere_hydro, regular_wave(amplitude=1.0, period=8.0), st)
     s = json.loads(ds.attrs["summary"])
     h = counting.tension_history(ds, "tension_fairlead", start=s["summary_start_s"])
     assert s["max_tension_N"] == h.value.max() >= ds.tension_fairlead.values.max()
@@ -259,7 +259,7 @@ def test_record_peaks_for_extremes_see_the_snatch_peaks():
     from moorfat.extremes import record_peaks
 
     for path, contacts in ((ENDSTOPS, True), (SPHERE, False)):
-        spec = replace(RecordSpec.from_file(path, ["simulation.duration=600.0"]), peak_threshold=1.0e6, extremes=True)
+        spec = RecordSpec.from_file(path, ["simulation.duration=600.0"]).with_assessment(peak_threshold=1.0e6, extremes=True)
         ds = run_record(spec, hydro_for_spec(spec))
         peaks = threshold_columns(ds, spec)["peaks"]
         s = json.loads(ds.attrs["summary"])

@@ -39,15 +39,15 @@ def test_same_seed_same_record_and_no_repetition():
     assert np.corrcoef(eta[:1800], eta[1800:])[0, 1] < 0.2
 
 
-def test_direct_and_impulse_response_excitation_agree(sphere_device, sphere_hydro):
+def test_direct_and_impulse_response_excitation_agree(sphere_point, sphere_hydro):
     """Same free surface through both excitation routes: heave within 2 % RMS."""
     duration, dt = 900.0, 0.1
     waves = irregular_wave(_density, duration=duration, seed=11)
     eta = synthesize(waves, np.ones(len(waves.omega)), dt=0.05, n_samples=int(duration / 0.05) + 1)
     record = WaveRecord(dt=0.05, eta=eta)
     settings = SimulationSettings(duration=duration, dt=dt, ramp_duration=40.0)
-    a = simulate(sphere_device, sphere_hydro, waves, settings)
-    b = simulate(sphere_device, sphere_hydro, record, settings)
+    a = simulate(sphere_point, sphere_hydro, waves, settings)
+    b = simulate(sphere_point, sphere_hydro, record, settings)
     sel = (a.time.values > 100) & (a.time.values < duration - 100)
     za, zb = a.heave.values[sel], b.heave.values[sel]
     assert np.sqrt(np.mean((za - zb) ** 2)) / np.std(za) < 0.02

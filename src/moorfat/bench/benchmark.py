@@ -443,15 +443,16 @@ def measure_bem(*, n_omega: int | None = None, panel_size: float | None = None) 
     spec = benchmark_spec()
     h = spec.hydro_section
     w = np.linspace(h["omega_min"], h["omega_max"], int(n_omega or h["n_omega"]))
-    dev = spec.device
-    kw = {"immersion": dev.equilibrium_immersion, "water_depth": dev.water_depth, "rho": dev.rho, "g": dev.g,
+    point = spec.operating_point
+    dev = point.device
+    kw = {"immersion": point.immersion, "water_depth": point.water_depth, "rho": point.rho, "g": point.g,
           "lid": bool(h.get("lid", True)), "panel_size": panel_size}
     with tempfile.TemporaryDirectory(prefix="moorfat-bench-bem-") as tmp:
         solve_bem(dev.floater, omega=w[:1], cache_dir=tmp, use_cache=False, **kw)  # solver set-up, imports
         t_solve, ds = _timed(lambda: solve_bem(dev.floater, omega=w, cache_dir=tmp, **kw))
         t_hit, _ = _timed(lambda: solve_bem(dev.floater, omega=w, cache_dir=tmp, **kw), repeats=3)
     mesh = build_mesh(dev.floater, immersion=kw["immersion"], panel_size=panel_size, lid=kw["lid"],
-                      omega_max=float(w[-1]), water_depth=dev.water_depth, g=dev.g)
+                      omega_max=float(w[-1]), water_depth=point.water_depth, g=point.g)
     env = {"water_depth": kw["water_depth"], "rho": kw["rho"], "g": kw["g"]}
     t_stock, t_engine = [], []
     for _ in range(2):
@@ -649,9 +650,9 @@ def run_benchmark(*, quick: bool = False, progress: Callable[[str], None] | None
     details["batch_fatigue_failed"] = res_f.n_failed
     details["batch_fatigue_records_per_second"] = len(recs_f) / min(t_f)
     details["fatigue_overhead"] = min(t_f) / min(t_b)
-    from ..studies import pool as _batch
+    from ..hydro import library
 
-    _batch._HYDRO_MEMO.clear()
+    library.clear()
     t_cold, _ = _timed(lambda: simulate_batch(recs, n_workers=n_workers))
     details["batch_records_per_second_cold"] = len(recs) / t_cold[0]
     hydro = hydro_for_spec(spec)

@@ -56,8 +56,8 @@ def measure_moordyn(spec, hydro, *, duration: float) -> tuple[dict[str, Any], di
     """
     from dataclasses import replace
 
-    from ..inputs.config import build_waves
     from ..lines.moordyn import moordyn_available
+    from ..waves.specs import wave_components
 
     if not moordyn_available():
         return ({"moordyn_realtime_factor": None, "moordyn_slowdown": None},
@@ -66,10 +66,10 @@ def measure_moordyn(spec, hydro, *, duration: float) -> tuple[dict[str, Any], di
     from ..sim.moordyn import compare_with_spring_line
 
     settings = replace(spec.settings, duration=float(duration))
-    waves = build_waves(spec.waves_section, duration=settings.n_steps * settings.dt, source=spec.source)
+    waves = wave_components(spec.run_waves, duration=settings.n_steps * settings.dt, source=spec.source)
     components = [c for c, _ in spec.fatigue] or [make_component(curve="dnv-studless-chain", diameter=0.076,
                                                                  grade="R4", name="tether")]
-    out = compare_with_spring_line(spec.device, hydro, waves, bench_line(), translator_mass=BENCH_TRANSLATOR_MASS,
+    out = compare_with_spring_line(spec.operating_point, hydro, waves, bench_line(), translator_mass=BENCH_TRANSLATOR_MASS,
                                    settings=settings, components=components)
     figures = {"moordyn_realtime_factor": settings.duration / out["moordyn"]["wall_seconds"],
                "moordyn_slowdown": out["slowdown"]}

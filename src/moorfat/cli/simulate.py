@@ -59,11 +59,10 @@ def run_and_write(config_path: str, out: str, overrides: list[str], plot: str | 
     check_outputs(out, plot)
     cfg = config.load(config_path, overrides)
     if memory_limit is not None:
-        config.check_inputs(cfg.device, cfg.settings, cfg.waves, cfg.hydrodynamics, source=cfg.source,
-                            max_memory=memory_limit)
+        config.check_inputs(cfg.spec, max_memory=memory_limit, schema=False)
     ds = config.run(cfg)
     summary = {**summarize(ds), "moorfat_version": __version__, "config_file": str(config_path), "inputs": cfg.data,
-               "device_resolved": cfg.device.to_dict()}
+               "device_resolved": cfg.point.device_dict()}
     ds.attrs["inputs"] = json.dumps(cfg.data)
     write_run(out, ds, summary)
     if cfg.fatigue:

@@ -15,8 +15,8 @@ import numpy as np
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``moorfat site-fatigue``; returns the exit status."""
-    from ..studies.pool import RecordSpec
     from ..errors import InputError
+    from ..inputs import config
     from ..studies.site_fatigue import run_site_fatigue
     from ..waves.scatter import load_scatter_table
 
@@ -25,9 +25,9 @@ def run(args: argparse.Namespace) -> int:
     from .simulate import check_outputs, max_memory
 
     check_outputs(args.out, args.plot)
-    spec = RecordSpec.from_file(args.config, args.set)
+    spec = config.load(args.config, args.set).spec
     workers = args.workers if args.workers is not None else default_workers()
-    record, bem = estimate_run(spec.device, spec.settings, spec.waves_section, spec.hydro_section)
+    record, bem = estimate_run(spec)
     raise_problems(check_budget(record, bem, max_memory=max_memory(args), workers=workers, source=args.config))
     if not spec.fatigue:
         raise InputError("needs fatigue components: add [[fatigue.components]] to the configuration",

@@ -332,47 +332,57 @@ def _assemble(data: Mapping[str, Any], path: Path) -> xr.Dataset:
 
 
 # ============================================================================ device and keys
-def check_device(ds: xr.Dataset, device: Any) -> list:
-    """Problems of a file's coefficients against the device they are used for.
+def check_device(ds: xr.Dataset, point: Any) -> list:
+    """Problems of a file's coefficients against the operating point they are used at.
 
-    Density and gravity must equal the device's (capytaine, Nemoh: the file's own; to
-    :data:`ENVIRONMENT_TOLERANCE`), a finite water depth of the file the device's; the
-    file's heave hydrostatic stiffness must be ``rho g S`` of the device's waterplane
-    within :data:`STIFFNESS_TOLERANCE` (without one, the heave excitation at the lowest
-    frequency its long-wave limit ``rho g S`` within :data:`LONG_WAVE_TOLERANCE`, when
-    that frequency is long-wave): a WAMIT length scale or a hull that is not the
-    device's fails here.
+    Density and gravity must equal the water's (capytaine, Nemoh: the file's own; to
+    :data:`ENVIRONMENT_TOLERANCE`), a finite water depth of the file the point's; the
+    file's heave hydrostatic stiffness must be ``rho g S`` of the device's waterplane at
+    its equilibrium immersion within :data:`STIFFNESS_TOLERANCE` (without one, the heave
+    excitation at the lowest frequency its long-wave limit ``rho g S`` within
+    :data:`LONG_WAVE_TOLERANCE`, when that frequency is long-wave): a WAMIT length scale
+    or a hull that is not the device's fails here.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The file's coefficients (:func:`read_bem_file`).
+    point : moorfat.model.statics.OperatingPoint
+        The device in its water.
 
     Returns
     -------
-    list of moorfat.inputs.validation.Problem
+    list of moorfat.errors.Problem
+        Keys ``environment.rho``, ``environment.g``, ``environment.water_depth`` (the
+        water) or the hull's and the length scale's.
     """
     from ..waves.scatter import wavenumber
-    from ..inputs.validation import Problem
+    from ..errors import Problem
 
     name = json.loads(ds.attrs["source_files"])[0]["name"]
     fmt = ds.attrs["format"]
+    device = point.device
     out = []
     if fmt != "wamit":
         for key in ("rho", "g"):
-            mine, theirs = float(getattr(device, key)), float(ds.attrs[key])
+            mine, theirs = float(getattr(point, key)), float(ds.attrs[key])
             if math.isfinite(theirs) and abs(theirs / mine - 1) > ENVIRONMENT_TOLERANCE:
-                out.append(Problem(f"{name} was computed with {key} = {theirs:g}; the device has {mine:g} (set "
-                                   f"device.{key} = {theirs:g} or recompute the coefficients)", f"device.{key}",
-                                   mine, "bem-environment"))
+                out.append(Problem(f"{name} was computed with {key} = {theirs:g}; the water has {mine:g} (set "
+                                   f"environment.{key} = {theirs:g} or recompute the coefficients)",
+                                   f"environment.{key}", mine, "bem-environment"))
     depth = float(ds.attrs["water_depth"])
-    if math.isfinite(depth) and abs(depth / device.water_depth - 1) > ENVIRONMENT_TOLERANCE:
+    if math.isfinite(depth) and abs(depth / point.water_depth - 1) > ENVIRONMENT_TOLERANCE:
         out.append(Problem(f"{name} was computed for a water depth of {depth:g} m; the device stands in "
-                           f"{device.water_depth:g} m (finite-depth coefficients hold at their depth)",
-                           "device.water_depth", device.water_depth, "bem-environment"))
+                           f"{point.water_depth:g} m (finite-depth coefficients hold at their depth)",
+                           "environment.water_depth", point.water_depth, "bem-environment"))
     if math.isinf(depth) and depth > 0:
-        logger.info("%s holds deep-water coefficients; used at the device's depth of %g m", name, device.water_depth)
-    if device.floater.kind == "file" and abs(device.equilibrium_immersion) > 1e-6 * device.floater.draft:
+        logger.info("%s holds deep-water coefficients; used at the device's depth of %g m", name, point.water_depth)
+    if device.floater.kind == "file" and abs(point.immersion) > 1e-6 * device.floater.draft:
         logger.warning("%s: the mass and pretension float the file hull %.3g m %s its design waterline; the "
                        "coefficients (computed at that waterline) are used unchanged", name,
-                       abs(device.equilibrium_immersion), "below" if device.equilibrium_immersion > 0 else "above")
-    s = float(device.floater.waterplane_area_at(device.equilibrium_immersion))
-    rho_g_s = float(device.rho * device.g * s)
+                       abs(point.immersion), "below" if point.immersion > 0 else "above")
+    s = float(device.floater.waterplane_area_at(point.immersion))
+    rho_g_s = float(point.rho * point.g * s)
     length_key = "hydrodynamics.length_scale" if fmt == "wamit" else None
     hull_key = "device.waterplane_area" if device.floater.kind == "file" else "device.floater"
     scale = float(ds.attrs.get("length_scale", 1.0))
@@ -386,9 +396,9 @@ def check_device(ds: xr.Dataset, device: Any) -> list:
             out.append(_statics_problem(name, what, ratio, STIFFNESS_TOLERANCE, rho_g_s, s, scale, length_key,
                                         hull_key, device))
         return out
-    size = max(math.sqrt(s / math.pi), float(device.displaced_volume) / s)
+    size = max(math.sqrt(s / math.pi), float(point.displaced_volume) / s)
     w0 = float(ds.omega[0])
-    k0 = float(wavenumber(w0, depth=device.water_depth, g=device.g))
+    k0 = float(wavenumber(w0, depth=point.water_depth, g=point.g))
     if k0 * size <= LONG_WAVE_KD:
         f3 = abs(complex(ds["excitation_force"].sel(dof="heave").isel(omega=0)))
         ratio = f3 / rho_g_s
@@ -405,7 +415,7 @@ def check_device(ds: xr.Dataset, device: Any) -> list:
 
 def _statics_problem(name: str, what: str, ratio: float, tolerance: float, rho_g_s: float, s: float, scale: float,
                      length_key: str | None, hull_key: str, device: Any):
-    from ..inputs.validation import Problem
+    from ..errors import Problem
 
     text = f"{name}: the {what} is {ratio:.4g} x rho g S = {rho_g_s:.6g} N/m of the device's waterplane " \
            f"(S = {s:.6g} m^2; allowed within {tolerance:.0%})"
@@ -454,9 +464,9 @@ def config_problems(device: Mapping[str, Any], hydrodynamics: Mapping[str, Any],
 
     Returns
     -------
-    list of moorfat.inputs.validation.Problem
+    list of moorfat.errors.Problem
     """
-    from ..inputs.validation import Problem
+    from ..errors import Problem
 
     out = []
     file_hull = isinstance(device, Mapping) and device.get("floater") == "file"
@@ -500,37 +510,37 @@ def file_path(hydrodynamics: Mapping[str, Any], source: str | None) -> Path:
     return path
 
 
-def file_hydrodynamics(hydrodynamics: Mapping[str, Any], device: Any, *, source: str | None = None) -> dict:
+def file_hydrodynamics(hydrodynamics: Mapping[str, Any], point: Any, *, source: str | None = None) -> dict:
     """The validated ``[hydrodynamics]`` table of a file-based configuration.
 
     Reads the file (memoised), checks it (:func:`read_bem_file`) and holds it against the
-    device (:func:`check_device`).
+    device at its operating point (:func:`check_device`).
 
     Returns
     -------
     dict
         ``file`` (absolute path), ``format``, ``length_scale`` (WAMIT) and the file's grid
         ``omega_min``, ``omega_max`` [rad/s], ``n_omega``, so the band rules of
-        :func:`moorfat.inputs.validation.check_run` hold the waves against it.
+        :func:`moorfat.inputs.validation.check_record` hold the waves against it.
 
     Raises
     ------
     InputError
         Naming the configuration file and ``hydrodynamics.file`` (or the key at fault).
     """
-    from ..inputs.validation import raise_problems
+    from ..errors import raise_problems
 
     path = file_path(hydrodynamics, source).resolve()
     shown = hydrodynamics["file"]
     try:
         fmt = _check_format(hydrodynamics.get("format"), path)
         scale = float(hydrodynamics.get("length_scale", 1.0))
-        ds = read_bem_file(path, format=fmt, rho=device.rho, g=device.g, length_scale=scale)
+        ds = read_bem_file(path, format=fmt, rho=point.rho, g=point.g, length_scale=scale)
     except InputError as exc:
         key = exc.key or "hydrodynamics.file"
         value = shown if key == "hydrodynamics.file" else exc.value
         raise InputError(exc.reason, source=source, key=key, value=value, rule=exc.rule) from None
-    problems = check_device(ds, device)
+    problems = check_device(ds, point)
     raise_problems([type(p)(p.message, p.key, p.value, p.rule, source) for p in problems])
     out = {"file": str(path), "format": fmt}
     if fmt == "wamit":

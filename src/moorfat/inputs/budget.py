@@ -21,7 +21,7 @@ import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from ..constants import G
 
@@ -173,7 +173,7 @@ def _count(ratio: float, rounding=round) -> int:
     return int(rounding(ratio)) if ratio < _MAX_COUNT else _MAX_COUNT
 
 
-def estimate_record(settings: Any, waves: Mapping[str, Any], *, hydro_omega_max: float = 3.0,
+def estimate_record(settings: Any, waves: Any, *, hydro_omega_max: float = 3.0,
                     record_samples: int = 0) -> RecordEstimate:
     """Steps, samples, wave components and peak memory of one record, building nothing.
 
@@ -181,9 +181,9 @@ def estimate_record(settings: Any, waves: Mapping[str, Any], *, hydro_omega_max:
     ----------
     settings : moorfat.sim.simulation.SimulationSettings
         Duration [s], time step [s], output step [s].
-    waves : mapping
-        The ``[waves]`` table (``kind``; ``omega_min``, ``omega_max`` [rad/s] of irregular
-        waves).
+    waves : moorfat.waves.specs.WaveSpec
+        The record's waves (``kind``; the synthesis band ``omega_min``, ``omega_max``
+        [rad/s] of an irregular sea).
     hydro_omega_max : float
         Highest BEM frequency [rad/s] (sets the impulse response of a measured record).
     record_samples : int
@@ -197,13 +197,13 @@ def estimate_record(settings: Any, waves: Mapping[str, Any], *, hydro_omega_max:
     n_steps = _count(duration / dt)
     out_every = max(1, _count((settings.output_step or dt) / dt))
     n_output = n_steps // out_every + 1
-    kind = waves.get("kind")
+    kind = waves.kind
     n_comp = 0
     if kind == "regular":
         n_comp = 1
     elif kind == "irregular":
         d_omega = 2 * math.pi / (n_steps * dt)
-        w_min, w_max = float(waves.get("omega_min", 0.1)), float(waves.get("omega_max", 3.0))
+        w_min, w_max = float(waves.omega_min), float(waves.omega_max)
         n_comp = max(0, _count(w_max / d_omega, rounding=math.floor) - max(1, _count(w_min / d_omega, rounding=math.ceil)) + 1)
     total = BYTES_PER_STEP * n_steps + BYTES_PER_OUTPUT * n_output + BYTES_PER_COMPONENT * n_comp + BYTES_FIXED
     if kind == "record":

@@ -1,133 +1,55 @@
-"""Run configuration files (TOML): schema, validation, dotted overrides, the run chain.
+"""Run configuration files (TOML) into the typed record: overrides, the tables' builders, the run.
 
-A configuration has four sections plus an optional fifth (all keys SI, see README
-"Configuration")::
+A configuration has these tables (all keys SI, see README "Configuration")::
 
-    [device]         floater, mooring and PTO  -> moorfat.model.devices.Device
-    [hydrodynamics]  BEM frequency grid, mesh   -> moorfat.hydro.bem.solve_bem
-                     or a BEM result file       -> moorfat.hydro.io.read_bem_file
-    [waves]          calm | regular | irregular -> moorfat.waves
-    [simulation]     duration, dt, ramp, ...    -> moorfat.sim.simulation.SimulationSettings
-    [fatigue]        [[fatigue.components]]     -> moorfat.fatigue.components_from_config
+    [device]         floater, mooring and PTO       -> moorfat.model.devices.Device
+    [environment]    water depth, density, gravity  -> moorfat.model.environment.Environment
+    [hydrodynamics]  BEM frequency grid, mesh        -> moorfat.hydro.library.BemSettings
+                     or a BEM result file            -> moorfat.hydro.library.BemFile
+    [waves]          calm | regular | irregular | record -> moorfat.waves.specs
+    [simulation]     duration, dt, ramp, ...         -> moorfat.sim.simulation.SimulationSettings
+    [fatigue]        [[fatigue.components]]          -> moorfat.sim.record.Assessment
+
+and becomes one :class:`moorfat.sim.record.RecordSpec` (:attr:`RunConfig.spec`). This
+module only turns TOML into those objects: the schema is :mod:`moorfat.inputs.schema`'s,
+the rules across keys :mod:`moorfat.inputs.validation`'s, the hydrodynamic model the hydro
+library's. ``device.water_depth``, ``device.rho`` and ``device.g`` are the old names of
+the ``[environment]`` keys (one release).
 
 Every problem is reported as one :class:`moorfat.errors.InputError` naming the file, the
-dotted key, the value and what is allowed. Nothing is computed before the whole file has
-been validated.
+dotted key (as the file wrote it), the value and what is allowed. Nothing is computed
+before the whole file has been validated.
 """
 
 from __future__ import annotations
 
 import copy
-import math
 import tomllib
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-import numpy as np
+from ..errors import InputError, raise_problems, suggest
+from .schema import OLD_NAMES, REQUIRED_SECTIONS, check_config_data, run_schema  # noqa: F401
 
-from ..errors import InputError
-from ..model.geometry import HULL_KINDS, FileHull, Floater
+__all__ = ["RunConfig", "load", "validate", "parse_override", "apply_overrides", "set_value", "environment_table",
+           "build_environment", "build_device", "build_settings", "build_bem", "build_fatigue", "check_inputs",
+           "hydro_for", "run", "HYDRO_DEFAULTS", "REQUIRED_SECTIONS"]
 
 _NUMBER = (int, float)
+_WATER = ("water_depth", "rho", "g")
 
-# key -> (type(s), required, allowed description)
-SCHEMA: dict[str, dict[str, tuple[Any, bool, str]]] = {
-    "device": {
-        "name": (str, False, "a label"),
-        "description": (str, False, "free text"),
-        "floater": (str, True, f"one of {', '.join(HULL_KINDS)}"),
-        "radius": (_NUMBER, False, "a positive radius [m]"),
-        "height": (_NUMBER, False, "a positive cylinder height [m]"),
-        "chamfer_length": (_NUMBER, False, "a chamfer leg >= 0 [m]"),
-        "profile": (list, False, "a list of [r, z] points [m], bottom to top"),
-        "displaced_volume": (_NUMBER, False, "a positive displaced volume at the design waterline [m^3] (floater = "
-                                             "\"file\")"),
-        "waterplane_area": (_NUMBER, False, "a positive waterplane area [m^2] (floater = \"file\")"),
-        "draft": (_NUMBER, False, "a positive draft, keel below the design waterline [m] (floater = \"file\")"),
-        "immersion": (_NUMBER, True, "depth of the floater centre below the calm surface [m], positive down"),
-        "water_depth": (_NUMBER, True, "a positive water depth [m]"),
-        "tether_length": ((int, float, str), True, 'a positive tether length [m] or "auto" (the water column from '
-                                                    'the power unit to the fairlead)'),
-        "power_unit_height": (_NUMBER, False, "a height >= 0 [m]"),
-        "fairlead_offset": (_NUMBER, False, "a distance >= 0 below the floater centre [m]"),
-        "mass": (_NUMBER, False, "a positive mass [kg]"),
-        "pretension": (_NUMBER, True, "a tension >= 0 [N]"),
-        "spring_stiffness": (_NUMBER, True, "a stiffness >= 0 [N/m]"),
-        "pto_damping": (_NUMBER, True, "a damping >= 0 [N s/m]"),
-        "pto_exponent": (_NUMBER, False, "an exponent > 0 (1 = linear PTO)"),
-        "tether_model": (str, False, "coupled or decoupled"),
-        "hydrostatics": (str, False, "nonlinear or linear"),
-        "end_stop_law": (str, False, "none, spring_damper or damper"),
-        "stroke_up": (_NUMBER, False, "a positive free travel above the static position [m]"),
-        "stroke_down": (_NUMBER, False, "a positive free travel below the static position [m]"),
-        "stroke_total": (_NUMBER, False, "a positive travel between the stops [m]"),
-        "end_stop_height": (_NUMBER, False, "a stop height >= 0 [m]"),
-        "stator_height": (_NUMBER, False, "a stator height >= 0 [m]"),
-        "end_stop_damping": (_NUMBER, False, "a damping >= 0 [N s/m]"),
-        "contact_stiffness": (_NUMBER, False, "a stiffness >= 0 [N/m]"),
-        "contact_damping_ratio": (_NUMBER, False, "a fraction of critical damping >= 0"),
-        "tether_stiffness": (_NUMBER, False, "an axial stiffness EA > 0 [N]"),
-        "loss_factor": (_NUMBER, False, "a factor in (0, 1]"),
-        "rated_power": (_NUMBER, False, "a positive power [W]"),
-        "control": (str, False, "none or latching"),
-        "latch_threshold": (_NUMBER, False, "an amplitude >= 0 [m]"),
-        "lock_model": (str, False, "kinematic or damper"),
-        "lock_damping": (_NUMBER, False, "a damping >= 0 [N s/m]"),
-        "slow_drift": (bool, False, "true or false"),
-        "drift_coefficients": (str, False, "hemisphere or a CSV path (omega_rad_s, c_refl)"),
-        "rho": (_NUMBER, False, "a positive density [kg/m^3]"),
-        "g": (_NUMBER, False, "a positive gravity [m/s^2]"),
-    },
-    "hydrodynamics": {
-        "omega_min": (_NUMBER, False, "a positive frequency [rad/s]"),
-        "omega_max": (_NUMBER, False, "a frequency > omega_min [rad/s]"),
-        "n_omega": (int, False, "an integer >= 8"),
-        "panel_size": (_NUMBER, False, "a positive panel size [m]"),
-        "lid": (bool, False, "true or false"),
-        "cache_dir": (str, False, "a directory path"),
-        "file": (str, False, "a BEM result file (capytaine .nc, WAMIT .1/.3/.hst, Nemoh .tec), relative to the "
-                             "configuration file"),
-        "format": (str, False, "capytaine, wamit or nemoh (default: from the file's extension)"),
-        "length_scale": (_NUMBER, False, "WAMIT's length scale ULEN [m] (default 1)"),
-    },
-    "waves": {
-        "kind": (str, True, "calm, regular, irregular or record"),
-        "file": (str, False, "a free-surface record (CSV time,eta or NetCDF eta), relative to the config file"),
-        "amplitude": (_NUMBER, False, "a wave amplitude >= 0 [m]"),
-        "period": (_NUMBER, False, "a positive wave period [s]"),
-        "phase": (_NUMBER, False, "a phase [rad]"),
-        "spectrum": (str, False, "jonswap, pierson-moskowitz or torsethaugen"),
-        "hs": (_NUMBER, False, "a positive significant wave height Hm0 [m]"),
-        "tp": (_NUMBER, False, "a positive peak period [s]"),
-        "te": (_NUMBER, False, "a positive energy period T_-1,0 [s]"),
-        "t02": (_NUMBER, False, "a positive mean zero-crossing period [s]"),
-        "t01": (_NUMBER, False, "a positive mean period [s]"),
-        "gamma": (_NUMBER, False, "a JONSWAP peak enhancement >= 1"),
-        "seed": (int, False, "an integer random seed"),
-        "random_amplitudes": (bool, False, "true or false"),
-        "omega_min": (_NUMBER, False, "a positive frequency [rad/s]"),
-        "omega_max": (_NUMBER, False, "a frequency > omega_min [rad/s]"),
-    },
-    "simulation": {
-        "duration": (_NUMBER, True, "a positive duration [s]"),
-        "dt": (_NUMBER, False, "a positive time step [s]"),
-        "ramp_duration": (_NUMBER, False, "a ramp duration >= 0 [s]"),
-        "output_step": (_NUMBER, False, "a positive multiple of dt [s]"),
-        "summary_start": (_NUMBER, False, "a time >= 0 [s]"),
-        "initial_surge": (_NUMBER, False, "an initial offset [m]"),
-        "initial_heave": (_NUMBER, False, "an initial offset [m]"),
-        "radiation": (str, False, "state_space or convolution"),
-    },
-    "fatigue": {
-        "components": (list, False, "a list of [[fatigue.components]] tables (see moorfat.fatigue)"),
-        "n_ref": (_NUMBER, False, "a positive DEL reference number of cycles (default: record length x 1 Hz)"),
-        "del_m": (_NUMBER, False, "a positive DEL slope (default: each curve's first slope)"),
-    },
-}
-REQUIRED_SECTIONS = ("device", "waves", "simulation")
 
-from ..sim.record import HYDRO_DEFAULTS  # noqa: E402 (the defaults live with the record)
+def __getattr__(name: str) -> Any:
+    # the schema under its old name (one release), made when first asked for
+    if name == "SCHEMA":
+        return run_schema()
+    if name == "HYDRO_DEFAULTS":
+        from ..sim.record import HYDRO_DEFAULTS
+
+        return HYDRO_DEFAULTS
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 @dataclass(frozen=True)
@@ -140,29 +62,61 @@ class RunConfig:
         File it came from.
     data : dict
         The validated configuration (overrides applied), plain TOML data.
-    device : moorfat.model.devices.Device
-    waves : dict
-        The ``[waves]`` section.
-    settings : moorfat.sim.simulation.SimulationSettings
-    hydrodynamics : dict
-        ``[hydrodynamics]`` with defaults filled in.
-    fatigue : tuple of (moorfat.fatigue.curves.Component, str)
-        Components of ``[[fatigue.components]]`` with the signal each is assessed on
-        (empty without a ``[fatigue]`` section).
-    fatigue_options : dict
-        ``n_ref`` and ``del_m`` of ``[fatigue]`` (``None`` when not given).
+    spec : moorfat.sim.record.RecordSpec
+        The typed record: device, environment, waves, settings, BEM table, assessment.
     """
 
     source: str
     data: dict
-    device: Any
-    waves: dict
-    settings: Any
-    hydrodynamics: dict
-    fatigue: tuple = ()
-    fatigue_options: Any = None
+    spec: Any
+
+    @property
+    def device(self):
+        """The :class:`moorfat.model.devices.Device`."""
+        return self.spec.device
+
+    @property
+    def environment(self):
+        """The :class:`moorfat.model.environment.Environment`."""
+        return self.spec.environment
+
+    @property
+    def point(self):
+        """The device's :class:`moorfat.model.statics.OperatingPoint` in its water."""
+        return self.spec.operating_point
+
+    @property
+    def waves(self):
+        """The typed waves (:mod:`moorfat.waves.specs`)."""
+        return self.spec.waves
+
+    @property
+    def settings(self):
+        """The :class:`moorfat.sim.simulation.SimulationSettings`."""
+        return self.spec.settings
+
+    @property
+    def bem(self):
+        """The typed ``[hydrodynamics]`` table (:mod:`moorfat.hydro.library`)."""
+        return self.spec.bem
+
+    @property
+    def hydrodynamics(self) -> dict:
+        """The ``[hydrodynamics]`` table as the model is made (defaults in, panel size resolved)."""
+        return self.spec.hydro_section
+
+    @property
+    def fatigue(self) -> tuple:
+        """Components of ``[[fatigue.components]]`` with the signal each is assessed on."""
+        return self.spec.assessment.fatigue
+
+    @property
+    def fatigue_options(self) -> dict:
+        """``n_ref`` and ``del_m`` of ``[fatigue]`` (``None`` when not given)."""
+        return self.spec.assessment.options
 
 
+# ================================================================ overrides and old names
 def parse_override(text: str) -> tuple[str, Any]:
     """Parse ``section.key=value`` (value as a TOML literal, else a string)."""
     if "=" not in text:
@@ -176,9 +130,30 @@ def parse_override(text: str) -> tuple[str, Any]:
     return key, value
 
 
+def set_value(data: dict, key: str, value: Any) -> None:
+    """Set a dotted ``section.key`` of configuration data in place.
+
+    An old name and its new key are one value: it is set where the data already holds it
+    (``device.water_depth`` sets ``environment.water_depth`` of a file that gives that).
+    """
+    twins = {**OLD_NAMES, **{new: old for old, new in OLD_NAMES.items()}}
+    twin = twins.get(key)
+    if twin is not None and _holds(data, twin) and not _holds(data, key):
+        key = twin
+    section, name = key.split(".", 1)
+    data.setdefault(section, {})[name] = value
+
+
+def _holds(data: Mapping, key: str) -> bool:
+    section, name = key.split(".", 1)
+    table = data.get(section)
+    return isinstance(table, Mapping) and name in table
+
+
 def apply_overrides(data: dict, overrides: list[str], *, source: str) -> dict:
     """Return a copy of ``data`` with dotted-key overrides applied (``section.key=value``)."""
     out = copy.deepcopy(data)
+    schema = run_schema()
     for text in overrides:
         key, value = parse_override(text)
         parts = key.split(".")
@@ -186,41 +161,66 @@ def apply_overrides(data: dict, overrides: list[str], *, source: str) -> dict:
             raise InputError("override keys have the form section.key", source="--set", key=key, value=value,
                              rule="type")
         section, name = parts
-        from .validation import suggest
-
-        if section not in SCHEMA:
-            raise InputError(f"unknown section{suggest(section, SCHEMA)}; allowed: {', '.join(SCHEMA)}",
+        if section not in schema:
+            raise InputError(f"unknown section{suggest(section, schema)}; allowed: {', '.join(schema)}",
                              source="--set", key=key, rule="unknown-key")
-        if name not in SCHEMA[section]:
-            raise InputError(f"unknown key{suggest(name, SCHEMA[section])}; allowed: {', '.join(SCHEMA[section])}",
+        if name not in schema[section]:
+            raise InputError(f"unknown key{suggest(name, schema[section])}; allowed: {', '.join(schema[section])}",
                              source="--set", key=key, rule="unknown-key")
-        out.setdefault(section, {})[name] = value
+        set_value(out, key, value)
     return out
 
 
-def _check_types(data: dict, source: str) -> None:
-    """Schema of the whole file (:func:`moorfat.inputs.validation.check_config_data`): raise the first problem."""
-    from .validation import check_config_data, raise_problems
+def _as_written(exc: InputError, data: Mapping) -> InputError:
+    """The error naming a water key as the file wrote it (``device.water_depth``, its old name)."""
+    written = {new: old for old, new in OLD_NAMES.items() if _holds(data, old)}
+    if exc.key not in written:
+        return exc
+    err = InputError(exc.reason, source=exc.source, key=written[exc.key], value=exc.value, rule=exc.rule)
+    if hasattr(exc, "problems"):
+        err.problems = exc.problems
+    return err
 
-    raise_problems(check_config_data(data, source=source))
+
+# ========================================================================= the builders
+def environment_table(data: Mapping[str, Any]) -> dict[str, Any]:
+    """The water's keys of a configuration: ``[environment]`` and the old names in ``[device]``."""
+    device = data.get("device") if isinstance(data.get("device"), Mapping) else {}
+    env = data.get("environment") if isinstance(data.get("environment"), Mapping) else {}
+    return {**{k: device[k] for k in _WATER if k in device}, **env}
 
 
-def build_device(section: dict, *, source: str = "<config>"):
-    """Build a :class:`moorfat.model.devices.Device` from a ``[device]`` table."""
+def build_environment(table: Mapping[str, Any]):
+    """The :class:`moorfat.model.environment.Environment` of an ``[environment]`` table (at the mean level)."""
+    from ..model.environment import Environment
+
+    return Environment(**{k: float(v) for k, v in table.items() if k in _WATER})
+
+
+def build_device(section: Mapping[str, Any], *, environment: Any = None, source: str = "<config>"):
+    """The :class:`moorfat.model.devices.Device` of a ``[device]`` table (the water keys left to the environment).
+
+    Parameters
+    ----------
+    section : mapping
+        The ``[device]`` table (schema-checked).
+    environment : moorfat.model.environment.Environment, optional
+        The water (``tether_length = "auto"`` spans its column); default the old water
+        keys of the table itself.
+    source : str
+        File, for messages.
+    """
     from ..model.devices import Device
+    from ..model.geometry import FileHull, Floater
 
-    d = dict(section)
+    d = {k: v for k, v in section.items() if k not in _WATER}
+    if environment is None:
+        environment = build_environment(environment_table({"device": section}))
     if isinstance(d.get("tether_length"), str):
-        if d["tether_length"] != "auto":
-            raise InputError('must be a positive tether length [m] or "auto"', source=source,
-                             key="device.tether_length", value=d["tether_length"])
         # the line spans the water column from the power unit to the fairlead (a swept
         # immersion keeps the device consistent)
-        d["tether_length"] = float(d["water_depth"] - d["immersion"] - d.get("fairlead_offset", 0.0)
+        d["tether_length"] = float(environment.water_depth - d["immersion"] - d.get("fairlead_offset", 0.0)
                                    - d.get("power_unit_height", 0.0))
-    for key in ("radius", "immersion", "water_depth", "tether_length", "pretension", "height"):
-        if key in d and isinstance(d[key], _NUMBER) and d[key] < 0:
-            raise InputError("must not be negative", source=source, key=f"device.{key}", value=d[key])
     kind = d.pop("floater")
     statics = ("displaced_volume", "waterplane_area", "draft")
     shape = ("radius", "height", "chamfer_length", "profile")
@@ -232,7 +232,8 @@ def build_device(section: dict, *, source: str = "<config>"):
             raise InputError(what, source=source, key=f"device.{key}", value=d[key], rule="file-hull")
     floater_kw = {k: d.pop(k) for k in own if k in d}
     if kind == "file":
-        floater_kw = {k: float(v) for k, v in floater_kw.items()}  # a hull known by its statics (coefficients from a BEM file): linear hydrostatics
+        # a hull known by its statics (coefficients from a BEM file): linear hydrostatics
+        floater_kw = {k: float(v) for k, v in floater_kw.items()}
         d.setdefault("hydrostatics", "linear")
         for key in statics:
             if key not in floater_kw:
@@ -240,93 +241,73 @@ def build_device(section: dict, *, source: str = "<config>"):
                                  rule="missing")
     if "profile" in floater_kw:
         floater_kw["profile"] = tuple(tuple(map(float, p)) for p in floater_kw["profile"])
-
-    def make():
+    try:
         floater = FileHull(**floater_kw) if kind == "file" else Floater(kind=kind, **floater_kw)
-        return Device(floater=floater, **{k: (float(v) if isinstance(v, int) and not isinstance(v, bool) else v) for k, v in d.items()})
+        return Device(floater=floater, **{k: (float(v) if isinstance(v, int) and not isinstance(v, bool) else v)
+                                          for k, v in d.items()})
+    except InputError as exc:
+        raise exc.in_source(source) from None
+
+
+def build_settings(section: Mapping[str, Any], *, source: str = "<config>"):
+    """The :class:`moorfat.sim.simulation.SimulationSettings` of a ``[simulation]`` table."""
+    from ..sim.simulation import SimulationSettings
 
     try:
-        return make()
-    except ValueError as exc:
-        raise _as_input_error(exc, "device", section, source) from exc
+        return SimulationSettings(**{k: float(v) if isinstance(v, int) else v for k, v in section.items()})
+    except InputError as exc:
+        raise exc.in_source(source) from None
 
 
-def _as_input_error(exc: ValueError, section: str, values: dict, source: str) -> InputError:
-    """Turn a ``"key = value: reason"`` ValueError of a dataclass into an InputError."""
-    if isinstance(exc, InputError) and exc.key and not exc.source:
-        key = exc.key.rsplit(".", 1)[-1]
-        if key in SCHEMA[section]:
-            return InputError(exc.reason, source=source, key=f"{section}.{key}", value=values.get(key, exc.value),
-                              rule=exc.rule)
-    text = str(exc)
-    head, _, reason = text.partition(": ")
-    key = head.split(" = ", 1)[0].strip()
-    if reason and key in SCHEMA[section]:
-        return InputError(reason, source=source, key=f"{section}.{key}", value=values.get(key))
-    return InputError(text, source=source, key=section)
+def build_bem(section: Mapping[str, Any], point: Any, *, source: str = "<config>"):
+    """The typed ``[hydrodynamics]`` table; a BEM file is read and held against the operating point.
+
+    Returns
+    -------
+    moorfat.hydro.library.BemSettings or BemFile
+        Values as written (an integer stays an integer: the record key is the table's).
+    """
+    from ..hydro.library import BemFile, BemSettings
+
+    if "file" in section:
+        from ..hydro.io import file_hydrodynamics
+
+        return BemFile(**file_hydrodynamics(section, point, source=source))  # read and checked against the point
+    return BemSettings(**section)
 
 
-def build_waves(section: dict, *, duration: float, source: str = "<config>"):
-    """Wave components from a ``[waves]`` table (``None`` for calm water)."""
-    from ..waves.spectra import spectral_density
-    from ..waves.synthesis import irregular_wave, regular_wave
+def build_fatigue(section: Mapping[str, Any] | None, *, source: str = "<config>") -> tuple[tuple, dict]:
+    """Components and options of a ``[fatigue]`` table (empty without one).
 
-    from .validation import check_waves, raise_problems
+    Returns
+    -------
+    components : tuple of (moorfat.fatigue.curves.Component, str)
+        Each component with the name of the tension signal that loads it.
+    options : dict
+        ``n_ref`` [cycles] and ``del_m`` [-], ``None`` where not given.
+    """
+    if not section:
+        return (), {"n_ref": None, "del_m": None}
+    from ..fatigue.damage import components_from_config
 
-    raise_problems(check_waves(section, source=source))
-    kind = section["kind"]
-    if kind == "calm":
-        return None
-    if kind == "regular":
-        if section["period"] <= 0:
-            raise InputError("must be a positive period [s]", source=source, key="waves.period", value=section["period"])
-        if section["amplitude"] < 0:
-            raise InputError("must be >= 0 [m]", source=source, key="waves.amplitude", value=section["amplitude"])
-        return regular_wave(amplitude=section["amplitude"], period=section["period"], phase=section.get("phase", 0.0))
-    if kind == "irregular":
-        if "hs" not in section:
-            raise InputError("required for irregular waves", source=source, key="waves.hs")
-        periods = [k for k in ("tp", "te", "t02", "t01") if k in section]
-        if len(periods) != 1:
-            raise InputError("give exactly one of tp, te, t02, t01 for irregular waves", source=source, key="waves",
-                             value=periods or None)
-        for key in ["hs", *periods]:
-            if section[key] <= 0:
-                raise InputError("must be positive", source=source, key=f"waves.{key}", value=section[key])
-        from ..sim.record import waves_from_section
+    components = tuple(components_from_config(section, source=source))
+    names = [comp.name for comp, _ in components]
+    if len(set(names)) != len(names):
+        raise InputError("component names must be unique", source=source, key="fatigue.components.name", value=names,
+                         rule="unique")
+    options = {key: None if section.get(key) is None else float(section[key]) for key in ("n_ref", "del_m")}
+    return components, options
 
-        sea = waves_from_section(section, source=source)  # the defaults of IrregularSea
-        spectrum = sea.spectrum
-        kw = {periods[0]: float(section[periods[0]])}
-        if sea.gamma is not None:
-            kw["gamma"] = float(sea.gamma)
 
-        def density(omega):
-            return spectral_density(omega, kind=spectrum, hm0=float(section["hs"]), **kw)
+def _assessment(section: Mapping[str, Any] | None, source: str):
+    from ..sim.record import Assessment
 
-        try:
-            density(np.array([0.5, 1.0]))
-        except ValueError as exc:
-            raise InputError(str(exc), source=source, key="waves.spectrum", value=spectrum) from exc
-        return irregular_wave(
-            density,
-            duration=duration,
-            seed=int(sea.seed),
-            omega_min=float(sea.omega_min),
-            omega_max=float(sea.omega_max),
-            random_amplitudes=bool(sea.random_amplitudes),
-        )
-    if kind == "record":
-        from ..waves.synthesis import read_wave_record
-
-        from .validation import record_path
-
-        return read_wave_record(record_path(section, source))
-    raise InputError("allowed: calm, regular, irregular, record", source=source, key="waves.kind", value=kind)
+    components, options = build_fatigue(section, source=source)
+    return Assessment(fatigue=components, n_ref=options["n_ref"], del_m=options["del_m"])
 
 
 def validate(data: dict, *, source: str = "<config>") -> RunConfig:
-    """Validate configuration data and build the run objects.
+    """Validate configuration data and build the typed record.
 
     Parameters
     ----------
@@ -342,78 +323,56 @@ def validate(data: dict, *, source: str = "<config>") -> RunConfig:
     Raises
     ------
     InputError
+        The first problem: the schema's (:func:`moorfat.inputs.schema.check_config_data`),
+        a constructor's, or a rule's (:func:`moorfat.inputs.validation.check_record`) and
+        the memory budget's.
     """
-    from ..sim.simulation import SimulationSettings
-
-    _check_types(data, source)
     from ..hydro.io import config_problems
-    from .validation import raise_problems
+    from ..sim.record import RecordSpec
+    from ..waves.specs import waves_from_section
 
-    raise_problems(config_problems(data["device"], data.get("hydrodynamics", {}), source=source))
-    device = build_device(data["device"], source=source)
-    sim = dict(data["simulation"])
+    raise_problems(check_config_data(data, source=source))
     try:
-        settings = SimulationSettings(**{k: float(v) if isinstance(v, int) else v for k, v in sim.items()})
-    except ValueError as exc:
-        raise _as_input_error(exc, "simulation", sim, source) from exc
-    raw_hydro = data.get("hydrodynamics", {})
-    if "file" in raw_hydro:
-        from ..hydro.io import file_hydrodynamics
-
-        hydro = file_hydrodynamics(raw_hydro, device, source=source)  # read and checked against the device
-    else:
-        hydro = {**HYDRO_DEFAULTS, **raw_hydro}
-    waves = dict(data["waves"])
-    check_inputs(device, settings, waves, hydro, source=source)  # rules and memory, nothing built
-    fatigue, fatigue_options = build_fatigue(data.get("fatigue"), source=source)
-    return RunConfig(source=source, data=data, device=device, waves=waves, settings=settings, hydrodynamics=hydro,
-                     fatigue=fatigue, fatigue_options=fatigue_options)
+        raise_problems(config_problems(data["device"], data.get("hydrodynamics", {}), source=source))
+        environment = build_environment(environment_table(data))
+        device = build_device(data["device"], environment=environment, source=source)
+        settings = build_settings(data["simulation"], source=source)
+        waves = waves_from_section(data["waves"], source=source)
+        spec = RecordSpec(device=device, environment=environment, waves=waves, settings=settings, source=source)
+        bem = build_bem(data.get("hydrodynamics", {}), spec.operating_point, source=source)
+        spec = replace(spec, bem=bem, assessment=_assessment(data.get("fatigue"), source))
+        check_inputs(spec, schema=False)  # rules and memory, nothing built
+    except InputError as exc:
+        raise _as_written(exc.in_source(source), data) from None
+    return RunConfig(source=source, data=data, spec=spec)
 
 
-def check_inputs(device, settings, waves: dict, hydrodynamics: dict, *, source: str = "<config>", hydro=None,
-                 max_memory: int | None = None, workers: int = 1) -> None:
+def check_inputs(spec: Any, *, hydro: Any = None, max_memory: int | None = None, workers: int = 1,
+                 schema: bool = True) -> None:
     """Cross-field rules and the memory budget of one record (:mod:`moorfat.inputs.validation`).
 
     Builds nothing (no wave synthesis, no BEM). Raises the first problem as an
     :class:`~moorfat.errors.InputError`.
-    """
-    from .validation import check_budget, check_run, estimate_run, raise_problems
 
-    raise_problems(check_run(device, settings, waves, hydrodynamics, source=source, hydro=hydro))
-    record, bem = estimate_run(device, settings, waves, hydrodynamics)
+    Parameters
+    ----------
+    spec : moorfat.sim.record.RecordSpec
+    hydro : moorfat.hydro.radiation.HydroModel, optional
+        The model once known (its poles enter the time-step rule; no BEM budget then).
+    max_memory : int, optional
+        A user's limit [bytes] (``--max-memory``).
+    workers : int
+        Records held at once.
+    schema : bool
+        Hold the record's values against the schema too (see
+        :func:`moorfat.inputs.validation.check_record`).
+    """
+    from .validation import check_budget, check_record, estimate_run
+
+    raise_problems(check_record(spec, hydro=hydro, schema=schema))
+    record, bem = estimate_run(spec)
     raise_problems(check_budget(record, None if hydro is not None else bem, max_memory=max_memory, workers=workers,
-                                source=source))
-
-
-def build_fatigue(section: dict | None, *, source: str = "<config>") -> tuple[tuple, dict]:
-    """Components and options of a ``[fatigue]`` table (empty without one).
-
-    Returns
-    -------
-    components : tuple of (moorfat.fatigue.curves.Component, str)
-        Each component with the name of the tension signal that loads it.
-    options : dict
-        ``n_ref`` [cycles] and ``del_m`` [-], ``None`` where not given.
-    """
-    if not section:
-        return (), {"n_ref": None, "del_m": None}
-    from ..fatigue.damage import SIGNALS, components_from_config
-
-    components = tuple(components_from_config(section, source=source))
-    for i, (comp, signal) in enumerate(components):
-        if signal not in SIGNALS:
-            raise InputError(f"unknown signal; allowed: {', '.join(SIGNALS)}", source=source,
-                             key=f"fatigue.components[{i}].signal", value=signal)
-    names = [comp.name for comp, _ in components]
-    if len(set(names)) != len(names):
-        raise InputError("component names must be unique", source=source, key="fatigue.components.name", value=names)
-    options = {}
-    for key in ("n_ref", "del_m"):
-        value = section.get(key)
-        if value is not None and value <= 0:
-            raise InputError("must be positive", source=source, key=f"fatigue.{key}", value=value)
-        options[key] = None if value is None else float(value)
-    return components, options
+                                source=spec.source))
 
 
 def load(path: str | Path, overrides: list[str] | None = None) -> RunConfig:
@@ -445,38 +404,25 @@ def load(path: str | Path, overrides: list[str] | None = None) -> RunConfig:
     return validate(data, source=str(path))
 
 
-def hydro_for(device, hydrodynamics: dict):
-    """BEM coefficients (cached, or read from ``hydrodynamics["file"]``) and the time-domain model for a device.
+def hydro_for(point: Any, bem: Any):
+    """The hydrodynamic model of an operating point and ``[hydrodynamics]`` table (the hydro library's).
+
+    Parameters
+    ----------
+    point : moorfat.model.statics.OperatingPoint
+    bem : moorfat.hydro.library.BemSettings, BemFile or mapping
+        The typed table, or a plain one.
 
     Returns
     -------
     moorfat.hydro.radiation.HydroModel
+        :func:`moorfat.hydro.library.hydro_model` (memoised, BEM disk cache).
     """
-    from ..hydro.bem import solve_bem
-    from ..hydro.radiation import hydro_model
+    from ..hydro import library
 
-    if "file" in hydrodynamics:
-        from ..hydro.io import read_bem_file
-
-        return hydro_model(read_bem_file(hydrodynamics["file"], format=hydrodynamics.get("format"), rho=device.rho,
-                                         g=device.g, length_scale=float(hydrodynamics.get("length_scale", 1.0))))
-    omega = np.linspace(hydrodynamics["omega_min"], hydrodynamics["omega_max"], int(hydrodynamics["n_omega"]))
-    kw = {}
-    if hydrodynamics.get("panel_size") is not None:
-        kw["panel_size"] = float(hydrodynamics["panel_size"])
-    if hydrodynamics.get("cache_dir"):
-        kw["cache_dir"] = hydrodynamics["cache_dir"]
-    bem = solve_bem(
-        device.floater,
-        immersion=device.equilibrium_immersion,
-        water_depth=device.water_depth,
-        omega=omega,
-        rho=device.rho,
-        g=device.g,
-        lid=bool(hydrodynamics.get("lid", True)),
-        **kw,
-    )
-    return hydro_model(bem)
+    if isinstance(bem, Mapping):
+        bem = library.bem_from_section(bem)
+    return library.hydro_model(point, bem)
 
 
 def run(config: RunConfig, *, hydro=None):
@@ -488,17 +434,20 @@ def run(config: RunConfig, *, hydro=None):
         The record of :func:`moorfat.sim.simulation.simulate`.
     """
     from ..sim.simulation import simulate
+    from ..waves.specs import wave_components
 
-    hydro = hydro if hydro is not None else hydro_for(config.device, config.hydrodynamics)
-    check_inputs(config.device, config.settings, config.waves, config.hydrodynamics, source=config.source, hydro=hydro)
+    spec = config.spec
+    hydro = hydro if hydro is not None else hydro_for(spec.operating_point, spec.bem)
+    check_inputs(spec, hydro=hydro, schema=False)
+    settings = spec.settings
     try:
-        waves = build_waves(config.waves, duration=config.settings.n_steps * config.settings.dt, source=config.source)
-        return simulate(config.device, hydro, waves, config.settings)
+        waves = wave_components(spec.run_waves, duration=settings.n_steps * settings.dt, source=spec.source)
+        return simulate(spec.operating_point, hydro, waves, settings)
     except MemoryError:
         from .budget import format_bytes
         from .validation import estimate_run
 
-        need = estimate_run(config.device, config.settings, config.waves, config.hydrodynamics)[0].bytes
+        need = estimate_run(spec)[0].bytes
         raise InputError(f"out of memory while simulating the record (estimated {format_bytes(need)}); shorten "
                          "simulation.duration or lengthen simulation.dt", source=config.source,
-                         key="simulation.duration", value=config.settings.duration, rule="out-of-memory") from None
+                         key="simulation.duration", value=settings.duration, rule="out-of-memory") from None

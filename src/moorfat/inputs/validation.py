@@ -1,24 +1,26 @@
-"""One validation layer: typed schema, cross-field rules and the resource budget.
+"""One validation layer: the cross-field rules of a record and the resource budget.
 
-Every check here reads inputs and returns :class:`Problem` objects; nothing is built that
-a run would build (no wave synthesis, no BEM, no array of the record's size), so a
-configuration is judged in milliseconds whatever its duration. :func:`raise_problems`
-turns the first problem into the one documented exception, :class:`moorfat.errors.InputError`
-(``source``, ``key``, ``value``, ``rule``).
+Every check here reads inputs and returns :class:`moorfat.errors.Problem` objects; nothing
+is built that a run would build (no wave synthesis, no BEM, no array of the record's
+size), so a record is judged in milliseconds whatever its duration.
+:func:`moorfat.errors.raise_problems` turns the first problem into the one documented
+exception, :class:`moorfat.errors.InputError` (``source``, ``key``, ``value``, ``rule``).
 
 Layers
 ------
-* **Schema** (:class:`Field`, :func:`check_table`, :func:`check_config_data`): type,
-  finiteness, range with units, choices, required keys, unknown keys with a "did you
-  mean" suggestion (:func:`suggest`). The run configuration's schema is
-  :func:`run_schema` (types from :data:`moorfat.inputs.config.SCHEMA`, ranges from
-  :data:`RANGES`).
-* **Rules** across fields of a run (:func:`check_run`, :func:`check_record`), named by
-  ``rule``:
+* **Schema** (:mod:`moorfat.inputs.schema`): every key's type, range with units,
+  choices, required keys, unknown keys with a "did you mean" (re-exported here).
+* **Rules** across the fields of one record (:func:`check_record`, on the typed
+  :class:`moorfat.sim.record.RecordSpec`), each written once, named by ``rule``:
 
-  ``hydro-band``         ``0 < hydrodynamics.omega_min < omega_max``
+  ``statics``            the device has a design point and an operating point in its
+                         water (:func:`moorfat.model.statics.equilibrium`)
+  ``seabed-clearance``   the floater bottom above the seabed unit
+  ``out-of-water``       the floater not entirely out of the water
   ``tether-length``      the line spans the water column: seabed unit + tether + fairlead
                          offset + immersion equals the depth (from above and below)
+  ``hydro-band``         ``0 < hydrodynamics.omega_min < omega_max``
+  ``wave-band``          ``waves.omega_min < omega_max``
   ``dt-waves``           at least :data:`STEPS_PER_WAVE_PERIOD` steps per period of the
                          highest wave frequency that forces the body
   ``dt-stability``       every linear pole (heave and surge oscillators with the PTO
@@ -38,28 +40,28 @@ Layers
                          ``hydrodynamics.file``, the BEM range is the file's grid and the
                          three ``*-bem-band`` rules name the file)
   ``elastic-tether-damping``, ``convolution-contact``  model combinations the
-                         integrator does not support
+                         integrator does not support (:func:`moorfat.sim.simulation.model_problems`,
+                         the simulator's own rule, reported here before a run)
 * **Budget** (:func:`check_budget`, :mod:`moorfat.inputs.budget`): memory of the record(s) and
   of the BEM against the machine and ``--max-memory``.
 
-A study checker uses the same primitives: :func:`check_table` for its own tables,
-:func:`check_record` for every record it expands, :func:`check_budget` with its number
-of workers, and :func:`raise_problems` (or the list itself, to report them all).
+A study checker uses the same primitives: :func:`check_record` for every record it
+expands, :func:`check_budget` with its number of workers, and
+:func:`~moorfat.errors.raise_problems` (or the list itself, to report them all).
 """
 
 from __future__ import annotations
 
 import argparse
-import difflib
-import functools
 import math
 import os
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Iterable, Mapping, Sequence
+from typing import Any, Callable, Sequence
 
 from . import budget
-from ..errors import InputError
+from ..errors import InputError, Problem, raise_problems, suggest  # noqa: F401 (re-exported)
+from .schema import (Field, check_config_data, check_points, check_table, check_value,  # noqa: F401 (re-exported)
+                     component_fields, run_schema)
 
 #: Relative tolerance of the synthesised Hm0 against the asked ``hs`` [-].
 HM0_TOLERANCE = 0.05
@@ -72,365 +74,8 @@ MIN_WINDOW_SAMPLES = 10
 #: Wave components up to which the Hm0 check sums the exact grid (an integral beyond).
 EXACT_GRID_LIMIT = 20000
 
-_WAVE_KINDS = ("calm", "regular", "irregular", "record")
-_PERIOD_KEYS = ("tp", "te", "t02", "t01")
 
-
-# ============================================================================ problems
-@dataclass(frozen=True)
-class Problem:
-    """One thing wrong with an input.
-
-    Attributes
-    ----------
-    message : str
-        What is wrong and what is allowed.
-    key : str or None
-        Dotted key (``"simulation.dt"``) or option (``"--out"``).
-    value : object
-        The offending value (``None`` when there is none, e.g. a missing key).
-    rule : str
-        Name of the rule (``"type"``, ``"range"``, ``"choice"``, ``"unknown-key"``,
-        ``"missing"``, a cross-field rule of the module docstring, ``"memory-budget"``).
-    source : str or None
-        File or origin of the value.
-    """
-
-    message: str
-    key: str | None = None
-    value: Any = None
-    rule: str = "schema"
-    source: str | None = None
-
-    def to_error(self) -> InputError:
-        """This problem as the :class:`moorfat.errors.InputError` to raise."""
-        return InputError(self.message, source=self.source, key=self.key, value=self.value, rule=self.rule)
-
-
-def raise_problems(problems: Iterable[Problem]) -> None:
-    """Raise the first problem as an :class:`~moorfat.errors.InputError`; nothing if none.
-
-    The error's ``problems`` attribute holds the whole list; its message says how many
-    more there are.
-    """
-    problems = list(problems)
-    if not problems:
-        return
-    first = problems[0]
-    if len(problems) > 1:
-        n = len(problems) - 1
-        first = Problem(f"{first.message} ({n} more problem{'s' if n > 1 else ''} after this one)", first.key,
-                        first.value, first.rule, first.source)
-    err = first.to_error()
-    err.problems = problems
-    raise err
-
-
-def suggest(name: str, candidates: Iterable[str]) -> str:
-    """``" (did you mean 'x'?)"`` for the closest candidate (difflib), else ``""``."""
-    match = difflib.get_close_matches(str(name), [str(c) for c in candidates], n=1, cutoff=0.6)
-    return f" (did you mean {match[0]!r}?)" if match else ""
-
-
-# ============================================================================== schema
-@dataclass(frozen=True)
-class Field:
-    """Type, range and choices of one key.
-
-    Parameters
-    ----------
-    kind : str
-        ``"number"`` (int or float, finite), ``"integer"``, ``"string"``, ``"bool"``,
-        ``"list"`` or ``"table"``.
-    required : bool
-        The key must be present.
-    allowed : str
-        What is allowed, with the unit, as shown to the user.
-    low, high : float, optional
-        Range bounds (in the key's unit).
-    low_open, high_open : bool
-        Exclude the bound itself.
-    choices : tuple of str, optional
-        Allowed strings.
-    """
-
-    kind: str
-    required: bool = False
-    allowed: str = ""
-    low: float | None = None
-    high: float | None = None
-    low_open: bool = False
-    high_open: bool = False
-    choices: tuple[str, ...] | None = None
-
-    def range_text(self) -> str:
-        """The range as ``"0 < x <= 1000"``."""
-        parts = []
-        if self.low is not None:
-            parts.append(f"{self.low:g} {'<' if self.low_open else '<='} ")
-        parts.append("x")
-        if self.high is not None:
-            parts.append(f" {'<' if self.high_open else '<='} {self.high:g}")
-        return "".join(parts)
-
-
-_KIND_TEXT = {"number": "a number", "integer": "an integer", "string": "a string", "bool": "true or false",
-              "list": "a list", "table": "a table"}
-
-
-def check_value(value: Any, field: Field, *, key: str, source: str | None = None) -> Problem | None:
-    """The problem with one value of a key, or ``None`` if it is allowed."""
-    allowed = field.allowed or _KIND_TEXT[field.kind]
-    bad_type = Problem(f"must be {allowed} (got {type(value).__name__})", key, value, "type", source)
-    if field.kind in ("number", "integer"):
-        if isinstance(value, str) and field.choices is not None:  # a number or a keyword ("auto")
-            if value in field.choices:
-                return None
-            return Problem(f"must be {allowed}{suggest(value, field.choices)}", key, value, "choice", source)
-        if isinstance(value, bool) or not isinstance(value, (int, float) if field.kind == "number" else int):
-            return bad_type
-        if isinstance(value, float) and not math.isfinite(value):
-            return Problem(f"must be finite: {allowed}", key, value, "finite", source)
-        lo, hi = field.low, field.high
-        if (lo is not None and (value < lo or (field.low_open and value == lo))) or \
-                (hi is not None and (value > hi or (field.high_open and value == hi))):
-            return Problem(f"out of range: must be {allowed}, {field.range_text()}", key, value, "range", source)
-        return None
-    types = {"string": str, "bool": bool, "list": list, "table": dict}[field.kind]
-    if not isinstance(value, types):
-        return bad_type
-    if field.choices is not None and value not in field.choices:
-        return Problem(f"allowed: {', '.join(field.choices)}{suggest(value, field.choices)}", key, value, "choice",
-                       source)
-    return None
-
-
-def check_table(table: Any, fields: Mapping[str, Field], *, prefix: str = "", source: str | None = None,
-                required: bool = True) -> list[Problem]:
-    """Every schema problem of one table: unknown keys, types, ranges, missing keys.
-
-    Parameters
-    ----------
-    table : mapping
-        The values (e.g. one TOML table).
-    fields : mapping of str to Field
-        The schema.
-    prefix : str
-        Dotted prefix of the keys in messages (``"device"``).
-    source : str, optional
-        File, for messages.
-    required : bool
-        Check that required keys are present.
-    """
-    dot = f"{prefix}." if prefix else ""
-    if not isinstance(table, Mapping):
-        return [Problem("must be a table", prefix or None, table, "type", source)]
-    out: list[Problem] = []
-    for name, value in table.items():
-        field = fields.get(name)
-        if field is None:
-            out.append(Problem(f"unknown key{suggest(name, fields)}; allowed: {', '.join(fields)}", f"{dot}{name}",
-                               value, "unknown-key", source))
-            continue
-        problem = check_value(value, field, key=f"{dot}{name}", source=source)
-        if problem is not None:
-            out.append(problem)
-    if required:
-        for name, field in fields.items():
-            if field.required and name not in table:
-                out.append(Problem(f"missing required key ({field.allowed or _KIND_TEXT[field.kind]})", f"{dot}{name}",
-                                   None, "missing", source))
-    return out
-
-
-#: Ranges of the run configuration's numbers: ``"section.key" -> (low, high, low_open)``
-#: (units as in :data:`moorfat.inputs.config.SCHEMA`). The upper bounds are far beyond any
-#: wave energy converter; they keep a typo (``1e30``) from reaching the solvers.
-RANGES: dict[str, tuple[float | None, float | None, bool]] = {
-    "device.radius": (0.0, 1e3, True),
-    "device.height": (0.0, 1e3, True),
-    "device.chamfer_length": (0.0, 1e3, False),
-    "device.immersion": (-1e4, 1.1e4, False),
-    "device.water_depth": (0.0, 1.1e4, True),
-    "device.tether_length": (0.0, 1.1e4, True),
-    "device.power_unit_height": (0.0, 1.1e4, False),
-    "device.fairlead_offset": (0.0, 1e3, False),
-    "device.mass": (0.0, 1e10, True),
-    "device.pretension": (0.0, 1e10, False),
-    "device.spring_stiffness": (0.0, 1e12, False),
-    "device.pto_damping": (0.0, 1e12, False),
-    "device.pto_exponent": (0.0, 10.0, True),
-    "device.stroke_up": (0.0, 1e3, True),
-    "device.stroke_down": (0.0, 1e3, True),
-    "device.stroke_total": (0.0, 1e3, True),
-    "device.end_stop_height": (0.0, 1e2, False),
-    "device.stator_height": (0.0, 1e3, False),
-    "device.end_stop_damping": (0.0, 1e12, False),
-    "device.contact_stiffness": (0.0, 1e13, False),
-    "device.contact_damping_ratio": (0.0, 1e2, False),
-    "device.tether_stiffness": (0.0, 1e13, True),
-    "device.loss_factor": (0.0, 1.0, True),
-    "device.rated_power": (0.0, 1e10, True),
-    "device.latch_threshold": (0.0, 1e2, False),
-    "device.lock_damping": (0.0, 1e12, False),
-    "device.displaced_volume": (0.0, 1e9, True),
-    "device.waterplane_area": (0.0, 1e7, True),
-    "device.draft": (0.0, 1e3, True),
-    "device.rho": (0.0, 1e4, True),
-    "device.g": (0.0, 1e2, True),
-    "hydrodynamics.omega_min": (0.0, 1e2, True),
-    "hydrodynamics.omega_max": (0.0, 1e2, True),
-    "hydrodynamics.n_omega": (8, 10000, False),
-    "hydrodynamics.panel_size": (0.0, 1e3, True),
-    "hydrodynamics.length_scale": (0.0, 1e4, True),
-    "waves.amplitude": (0.0, 50.0, False),
-    "waves.period": (0.0, 1e3, True),
-    "waves.phase": (-1e6, 1e6, False),
-    "waves.hs": (0.0, 50.0, True),
-    "waves.tp": (0.0, 1e3, True),
-    "waves.te": (0.0, 1e3, True),
-    "waves.t02": (0.0, 1e3, True),
-    "waves.t01": (0.0, 1e3, True),
-    "waves.gamma": (1.0, 20.0, False),
-    "waves.seed": (0, 2**63 - 1, False),
-    "waves.omega_min": (0.0, 1e2, True),
-    "waves.omega_max": (0.0, 1e2, True),
-    "simulation.duration": (0.0, None, True),
-    "simulation.dt": (0.0, 3600.0, True),
-    "simulation.ramp_duration": (0.0, None, False),
-    "simulation.output_step": (0.0, None, True),
-    "simulation.summary_start": (0.0, None, False),
-    "simulation.initial_surge": (-1e4, 1e4, False),
-    "simulation.initial_heave": (-1e4, 1e4, False),
-    "fatigue.n_ref": (0.0, 1e15, True),
-    "fatigue.del_m": (0.0, 100.0, True),
-}
-
-
-#: Keywords a number key also accepts (``tether_length = "auto"``).
-KEYWORDS: dict[str, tuple[str, ...]] = {"device.tether_length": ("auto",)}
-
-
-@functools.lru_cache(maxsize=1)
-def _choices() -> dict[str, tuple[str, ...]]:
-    from ..model.devices import CONTROLS, END_STOP_LAWS, HYDROSTATICS_MODELS, LOCK_MODELS, TETHER_MODELS
-    from ..hydro.io import FORMATS
-    from ..model.geometry import HULL_KINDS
-
-    return {
-        "device.floater": HULL_KINDS,
-        "hydrodynamics.format": FORMATS,
-        "device.tether_model": TETHER_MODELS,
-        "device.hydrostatics": HYDROSTATICS_MODELS,
-        "device.end_stop_law": END_STOP_LAWS,
-        "device.control": CONTROLS,
-        "device.lock_model": LOCK_MODELS,
-        "waves.kind": _WAVE_KINDS,
-        "simulation.radiation": ("state_space", "convolution"),
-    }
-
-
-def run_schema() -> dict[str, dict[str, Field]]:
-    """Schema of the run configuration: ``section -> key -> Field``.
-
-    Types, required keys and the allowed text come from :data:`moorfat.inputs.config.SCHEMA`,
-    ranges from :data:`RANGES`, choices from the model modules' constants.
-    """
-    from .config import SCHEMA
-
-    choices = _choices()
-    out: dict[str, dict[str, Field]] = {}
-    for section, keys in SCHEMA.items():
-        out[section] = {}
-        for key, (types, required, allowed) in keys.items():
-            kinds = types if isinstance(types, tuple) else (types,)
-            kind = ("number" if float in kinds else "integer" if int in kinds else "string" if str in kinds else
-                    "bool" if bool in kinds else "list" if list in kinds else "table")
-            lo, hi, lo_open = RANGES.get(f"{section}.{key}", (None, None, False))
-            words = choices.get(f"{section}.{key}")
-            if kind == "number" and str in kinds:  # a number or a keyword
-                words = KEYWORDS.get(f"{section}.{key}", ("auto",))
-            out[section][key] = Field(kind, bool(required), allowed, lo, hi, lo_open, False, words)
-    return out
-
-
-@functools.lru_cache(maxsize=1)
-def _signals() -> tuple[str, ...]:
-    from ..fatigue.damage import SIGNALS
-
-    return tuple(SIGNALS)
-
-
-def component_fields() -> dict[str, Field]:
-    """Schema of one ``[[fatigue.components]]`` table."""
-    return {
-        "name": Field("string", allowed="a label"),
-        "curve": Field("string", True, "a curve short name or a .toml/.csv file[#key]"),
-        "diameter": Field("number", True, "a positive nominal diameter [m]", 0.0, 10.0, True),
-        "grade": Field("string", allowed="a chain grade (R3, R3S, R4, R4S, R5)"),
-        "mbs": Field("number", allowed="a positive breaking strength [N]", low=0.0, high=1e10, low_open=True),
-        "signal": Field("string", allowed="the tension signal that loads it", choices=_signals()),
-        "corrosion_allowance": Field("number", allowed="a diameter allowance >= 0 [m]", low=0.0, high=10.0),
-        "corroded_fraction": Field("number", allowed="a fraction of the allowance", low=0.0, high=1.0),
-        "kind": Field("string", allowed="chain, rope or structural"),
-        "area": Field("number", allowed="a positive nominal area [m^2]", low=0.0, high=100.0, low_open=True),
-    }
-
-
-def check_points(points: Any, *, key: str, source: str | None = None, min_points: int = 3) -> list[Problem]:
-    """A list of at least ``min_points`` ``[r, z]`` pairs of finite numbers [m]."""
-    ok = isinstance(points, list) and len(points) >= min_points and all(
-        isinstance(p, list) and len(p) == 2 and all(
-            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and abs(v) <= 1e3 for v in p)
-        for p in points)
-    if ok:
-        return []
-    return [Problem(f"must be a list of at least {min_points} [r, z] points of finite numbers within 1000 m",
-                    key, points, "type", source)]
-
-
-def check_config_data(data: Any, *, source: str | None = None) -> list[Problem]:
-    """Schema problems of a parsed run configuration (sections, keys, types, ranges).
-
-    Unknown sections and keys come first, then types and ranges, then missing sections
-    and keys; ``[[fatigue.components]]`` items must be tables (their keys are checked by
-    :func:`moorfat.fatigue.components_from_config`).
-    """
-    from .config import REQUIRED_SECTIONS
-
-    schema = run_schema()
-    if not isinstance(data, Mapping):
-        return [Problem("a configuration must be a table of sections", None, None, "type", source)]
-    out: list[Problem] = []
-    for section, table in data.items():
-        if section not in schema:
-            out.append(Problem(f"unknown section{suggest(section, schema)}; allowed: {', '.join(schema)}", section,
-                               None, "unknown-key", source))
-            continue
-        out.extend(check_table(table, schema[section], prefix=section, source=source, required=False))
-    comps = data.get("fatigue", {}).get("components", []) if isinstance(data.get("fatigue"), Mapping) else []
-    for i, item in enumerate(comps if isinstance(comps, list) else []):
-        if not isinstance(item, Mapping):
-            out.append(Problem("must be a table ([[fatigue.components]])", f"fatigue.components[{i}]", item, "type",
-                               source))
-        else:
-            out.extend(check_table(item, component_fields(), prefix=f"fatigue.components[{i}]", source=source))
-    device = data.get("device")
-    if isinstance(device, Mapping) and "profile" in device:
-        out.extend(check_points(device["profile"], key="device.profile", source=source))
-    for section in REQUIRED_SECTIONS:
-        if section not in data:
-            out.append(Problem("missing section", f"[{section}]", None, "missing", source))
-    for section, fields in schema.items():
-        table = data.get(section)
-        if isinstance(table, Mapping):
-            out.extend(p for p in check_table(table, fields, prefix=section, source=source) if p.rule == "missing")
-        elif section in REQUIRED_SECTIONS and section in data:
-            pass  # "must be a table" reported above
-    return out
-
-
-# ====================================================================== cross-field rules
+# ============================================================================ RK4 poles
 def rk4_amplification(z: complex) -> float:
     """``|R(z)|`` of classic RK4, ``R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24``, ``z = lambda dt``.
 
@@ -464,119 +109,102 @@ def _largest_stable_dt(poles: Sequence[complex], dt: float) -> float:
     return lo
 
 
-def _hydro_band(hydrodynamics: Mapping, source: str | None) -> list[Problem]:
-    w_lo, w_hi = hydrodynamics.get("omega_min", 0.1), hydrodynamics.get("omega_max", 3.0)
-    if not (0 < w_lo < w_hi):
+# ============================================================================ the rules
+def check_geometry(point: Any, *, source: str | None = None) -> list[Problem]:
+    """The floater and its line in the water column, at the design point.
+
+    Rules ``seabed-clearance`` (the hull bottom above the seabed unit), ``out-of-water``
+    and ``tether-length``: the line spans the water column from the seabed unit to the
+    fairlead, ``power_unit_height + tether_length + fairlead_offset + immersion =
+    water_depth`` (to 0.1 %), from above (the unit would sit below the seabed) and from
+    below (the line would end above the unit).
+
+    Parameters
+    ----------
+    point : moorfat.model.statics.OperatingPoint
+        Any operating point of the device (the rules hold at its environment's mean level).
+    """
+    d, fl = point.device, point.device.floater
+    depth = float(point.environment.water_depth)
+    out = []
+    bottom = d.immersion - fl.z_bottom  # depth of the hull bottom [m]
+    seabed_clear = depth - d.power_unit_height
+    if bottom >= seabed_clear:
+        out.append(Problem(
+            f"puts the floater bottom at {bottom:.3f} m depth, at or below the seabed unit at {seabed_clear:.3f} m; "
+            f"allowed immersion < {seabed_clear + fl.z_bottom:.3f} m", "device.immersion", d.immersion,
+            "seabed-clearance", source))
+    if d.immersion + fl.z_top < 0 and d.immersion - fl.z_bottom < 0:
+        out.append(Problem("the floater is entirely out of the water", "device.immersion", d.immersion,
+                           "out-of-water", source))
+    if out:
+        return out
+    gap = depth - d.power_unit_height - d.fairlead_offset - d.immersion
+    reach = d.immersion + d.fairlead_offset + d.tether_length + d.power_unit_height
+    if reach > depth * (1 + 1e-3) + 1e-6:
+        out.append(Problem(
+            f"longer than the water depth allows (immersion + fairlead_offset + tether_length + power_unit_height = "
+            f"{reach:.3f} m > water_depth = {depth} m); allowed tether_length <= {gap:.3f} m",
+            "device.tether_length", d.tether_length, "tether-length", source))
+    elif d.tether_length < gap * (1 - 1e-3) - 1e-6:
+        out.append(Problem(
+            f"shorter than the water column it spans: water_depth - power_unit_height - fairlead_offset - "
+            f"immersion = {gap:.6g} m; the line would end {gap - d.tether_length:.4g} m above the seabed unit. "
+            f"Allowed tether_length = {gap:.6g} m (or raise device.power_unit_height by "
+            f"{gap - d.tether_length:.4g} m)", "device.tether_length", d.tether_length, "tether-length", source))
+    return out
+
+
+def _hydro_band(bem: Any, source: str | None) -> list[Problem]:
+    w_lo, w_hi = bem.omega_min, bem.omega_max
+    if w_lo is not None and w_hi is not None and not (0 < w_lo < w_hi):
         return [Problem(f"need 0 < omega_min < omega_max = {w_hi!r} [rad/s]", "hydrodynamics.omega_min", w_lo,
                         "hydro-band", source)]
     return []
 
 
-def _tether(device: Any, source: str | None) -> list[Problem]:
-    """From below (the existing check in Device is from above): the line must reach."""
-    gap = device.water_depth - device.power_unit_height - device.fairlead_offset - device.immersion
-    if device.tether_length < gap * (1 - 1e-3) - 1e-6:
-        return [Problem(
-            f"shorter than the water column it spans: water_depth - power_unit_height - fairlead_offset - "
-            f"immersion = {gap:.6g} m; the line would end {gap - device.tether_length:.4g} m above the seabed unit. "
-            f"Allowed tether_length = {gap:.6g} m (or raise device.power_unit_height by "
-            f"{gap - device.tether_length:.4g} m)", "device.tether_length", device.tether_length, "tether-length",
-            source)]
+def check_waves(waves: Any, *, source: str | None = None) -> list[Problem]:
+    """The synthesis band and the spectrum of an irregular sea (its shape takes the values); builds nothing."""
+    import numpy as np
+
+    from ..waves.spectra import SeaState
+
+    if not isinstance(waves, SeaState):
+        return []
+    if not (waves.omega_min < waves.omega_max):
+        return [Problem(f"need omega_min < omega_max = {waves.omega_max!r} [rad/s]", "waves.omega_min",
+                        waves.omega_min, "wave-band", source)]
+    try:
+        waves.density(np.array([0.5, 1.0]))
+    except InputError as exc:
+        return [Problem(exc.reason, exc.key, exc.value, exc.rule or "spectrum", source)]
     return []
 
 
-def _period_key(waves: Mapping) -> str | None:
-    given = [k for k in _PERIOD_KEYS if k in waves]
-    return given[0] if len(given) == 1 else None
-
-
-def _forcing_omega(waves: Mapping, hydrodynamics: Mapping) -> float | None:
+def _forcing_omega(waves: Any, bem: Any) -> float | None:
     """Highest frequency of the wave forcing the body [rad/s] (None: calm)."""
-    kind = waves.get("kind")
-    h_max = float(hydrodynamics.get("omega_max", 3.0))
-    if kind == "regular":
-        return 2 * math.pi / float(waves["period"])
-    if kind == "irregular":
-        return min(float(waves.get("omega_max", 3.0)), h_max)
-    if kind == "record":
+    h_max = float(bem.omega_max)
+    if waves.kind == "regular":
+        return 2 * math.pi / float(waves.period)
+    if waves.kind == "irregular":
+        return min(float(waves.omega_max), h_max)
+    if waves.kind == "record":
         return h_max
     return None
 
 
-def check_waves(waves: Any, *, source: str | None = None) -> list[Problem]:
-    """Structure of a ``[waves]`` table per kind (keys present, spectrum known); builds nothing."""
-    if not isinstance(waves, Mapping):
-        return [Problem("must be a table", "waves", waves, "type", source)]
-    kind = waves.get("kind")
-    out: list[Problem] = []
-    if kind not in _WAVE_KINDS:
-        return [Problem(f"allowed: {', '.join(_WAVE_KINDS)}{suggest(kind, _WAVE_KINDS)}", "waves.kind", kind,
-                        "choice", source)]
-    from ..sim.record import waves_from_section
-
-    try:  # the typed waves: keys of the kind, required keys (the record chain's own check)
-        waves_from_section(waves, source=source or "<config>")
-    except InputError as exc:
-        return [Problem(exc.reason, exc.key, exc.value, exc.rule or "waves", source)]
-    if kind == "regular":
-        for key in ("amplitude", "period"):
-            if key not in waves:
-                out.append(Problem("required for regular waves", f"waves.{key}", None, "missing", source))
-    elif kind == "irregular":
-        if "hs" not in waves:
-            out.append(Problem("required for irregular waves", "waves.hs", None, "missing", source))
-        periods = [k for k in _PERIOD_KEYS if k in waves]
-        if len(periods) != 1:
-            out.append(Problem("give exactly one of tp, te, t02, t01 for irregular waves", "waves",
-                               periods or None, "missing" if not periods else "exclusive", source))
-        w_lo, w_hi = waves.get("omega_min", 0.1), waves.get("omega_max", 3.0)
-        if not (w_lo < w_hi):
-            out.append(Problem(f"need omega_min < omega_max = {w_hi!r} [rad/s]", "waves.omega_min", w_lo,
-                               "wave-band", source))
-        if not out:
-            from ..waves.spectra import spectral_density
-
-            kw = {periods[0]: float(waves[periods[0]])}
-            if "gamma" in waves:
-                kw["gamma"] = float(waves["gamma"])
-            try:
-                spectral_density([0.5, 1.0], kind=waves.get("spectrum", "jonswap"), hm0=float(waves["hs"]), **kw)
-            except InputError as exc:
-                key = {"hm0": "hs"}.get(exc.key, exc.key) if exc.key in ("hm0", "gamma", *_PERIOD_KEYS) else "spectrum"
-                out.append(Problem(exc.reason, f"waves.{key}", waves.get(key, exc.value), exc.rule or "spectrum",
-                                   source))
-    elif kind == "record" and "file" not in waves:
-        out.append(Problem("required for a measured record", "waves.file", None, "missing", source))
-    return out
-
-
-def record_path(waves: Mapping, source: str | None) -> Path:
-    """Path of ``waves.file``, relative paths resolved against the configuration file."""
-    path = Path(str(waves["file"]))
-    if not path.is_absolute() and source not in (None, "", "<config>", "<batch>"):
-        path = Path(source).parent / path
-    return path
-
-
-def _spectrum_band(waves: Mapping, settings: Any, hydrodynamics: Mapping, source: str | None) -> list[Problem]:
+def _spectrum_band(sea: Any, settings: Any, bem: Any, source: str | None) -> list[Problem]:
     """Hm0 of the synthesised components (and of their part in the BEM range) vs ``hs``."""
     import numpy as np
 
-    from ..waves.spectra import spectral_density
-
-    pkey = _period_key(waves)
-    hs = float(waves["hs"])
-    kw = {pkey: float(waves[pkey])}
-    if "gamma" in waves:
-        kw["gamma"] = float(waves["gamma"])
-    kind = waves.get("spectrum", "jonswap")
-
-    def density(w):
-        return spectral_density(w, kind=kind, hm0=hs, **kw)
-
-    w_lo, w_hi = float(waves.get("omega_min", 0.1)), float(waves.get("omega_max", 3.0))
-    b_lo, b_hi = float(hydrodynamics.get("omega_min", 0.1)), float(hydrodynamics.get("omega_max", 3.0))
-    est = budget.estimate_record(settings, waves)
+    pkey = sea.period_name
+    hs = float(sea.hs)
+    period = getattr(sea, pkey)
+    kind = sea.spectrum
+    density = sea.density
+    w_lo, w_hi = float(sea.omega_min), float(sea.omega_max)
+    b_lo, b_hi = float(bem.omega_min), float(bem.omega_max)
+    est = budget.estimate_record(settings, sea)
     d_omega = 2 * math.pi / (est.n_steps * float(settings.dt))
 
     def hm0_between(lo: float, hi: float, exact: bool) -> float:
@@ -595,9 +223,8 @@ def _spectrum_band(waves: Mapping, settings: Any, hydrodynamics: Mapping, source
 
     syn = hm0_between(w_lo, w_hi, True)
     where = _energy_band_text(density, hs)
-    shown = {pkey: waves[pkey], "hs": hs}
     if not math.isfinite(syn):
-        return [Problem("the spectrum is not finite on the frequency grid", f"waves.{pkey}", waves[pkey],
+        return [Problem("the spectrum is not finite on the frequency grid", f"waves.{pkey}", period,
                         "spectrum-band", source)]
     out = []
     if abs(syn / hs - 1) > HM0_TOLERANCE:
@@ -610,30 +237,32 @@ def _spectrum_band(waves: Mapping, settings: Any, hydrodynamics: Mapping, source
                 source))
         else:
             out.append(Problem(
-                f"the {kind} spectrum (hs = {hs:g} m, {pkey} = {waves[pkey]:g} s) holds {where}, but the record is "
+                f"the {kind} spectrum (hs = {hs:g} m, {pkey} = {period:g} s) holds {where}, but the record is "
                 f"synthesised over waves.omega_min..omega_max = {w_lo:g}..{w_hi:g} rad/s: its Hm0 would be "
                 f"{syn:.3g} m instead of {hs:g} m; change waves.{pkey} or the band (and hydrodynamics.omega_min/"
-                f"omega_max with it)", f"waves.{pkey}", shown[pkey], "spectrum-band", source))
+                f"omega_max with it)", f"waves.{pkey}", period, "spectrum-band", source))
         return out
-    bem = hm0_between(max(w_lo, b_lo), min(w_hi, b_hi), True)
-    if bem / hs < 1 - HM0_TOLERANCE:
-        text, key, value = _bem_range(hydrodynamics, f"waves.{pkey}", shown[pkey])
+    bem_hm0 = hm0_between(max(w_lo, b_lo), min(w_hi, b_hi), True)
+    if bem_hm0 / hs < 1 - HM0_TOLERANCE:
+        text, key, value = _bem_range(bem, f"waves.{pkey}", period)
         out.append(Problem(
-            f"the {kind} spectrum (hs = {hs:g} m, {pkey} = {waves[pkey]:g} s) holds {where}, but {text} forces only "
-            f"a part with Hm0 = {bem:.3g} m (outside it the excitation is zero); widen the BEM range", key, value,
+            f"the {kind} spectrum (hs = {hs:g} m, {pkey} = {period:g} s) holds {where}, but {text} forces only "
+            f"a part with Hm0 = {bem_hm0:.3g} m (outside it the excitation is zero); widen the BEM range", key, value,
             "spectrum-bem-band", source))
     return out
 
 
-def _bem_range(hydrodynamics: Mapping, key: str, value: Any) -> tuple[str, str, Any]:
+def _bem_range(bem: Any, key: str, value: Any) -> tuple[str, str, Any]:
     """How a message names the BEM frequency range, the key and value it points at.
 
     moorfat's own BEM: ``hydrodynamics.omega_min..omega_max`` and the given key; a BEM
     result file (``hydrodynamics.file``): the file, whose grid is the range.
     """
-    b_lo, b_hi = float(hydrodynamics.get("omega_min", 0.1)), float(hydrodynamics.get("omega_max", 3.0))
-    if "file" in hydrodynamics:
-        name = Path(str(hydrodynamics["file"])).name
+    from ..hydro.library import BemFile
+
+    b_lo, b_hi = float(bem.omega_min), float(bem.omega_max)
+    if isinstance(bem, BemFile):
+        name = Path(str(bem.file)).name
         return f"the frequency grid of the BEM file {name}, {b_lo:g}..{b_hi:g} rad/s,", "hydrodynamics.file", name
     return f"the BEM range hydrodynamics.omega_min..omega_max = {b_lo:g}..{b_hi:g} rad/s", key, value
 
@@ -652,12 +281,11 @@ def _energy_band_text(density: Callable, hs: float) -> str:
     return f"99 % of its energy between {lo:.3g} and {hi:.3g} rad/s"
 
 
-def _record_rules(waves: Mapping, settings: Any, hydrodynamics: Mapping, source: str | None,
-                  record: Any) -> list[Problem]:
+def _record_rules(waves: Any, settings: Any, bem: Any, source: str | None, record: Any) -> list[Problem]:
     import numpy as np
 
     out = []
-    path = record.source or str(waves.get("file"))
+    path = record.source or str(waves.file)
     if record.duration < float(settings.duration) - 1e-9 * max(1.0, record.duration):
         out.append(Problem(
             f"the measured record {path} covers {record.duration:.6g} s: the sea would be calm after it; allowed "
@@ -671,70 +299,99 @@ def _record_rules(waves: Mapping, settings: Any, hydrodynamics: Mapping, source:
     spec[0] = 0.0
     if len(spec) > 1 and spec.sum() > 0:
         omega = 2 * math.pi * np.fft.rfftfreq(len(eta), record.dt)
-        b_hi = float(hydrodynamics.get("omega_max", 3.0))
+        b_hi = float(bem.omega_max)
         inside = float(spec[omega <= b_hi].sum() / spec.sum())
         if math.sqrt(inside) < 1 - HM0_TOLERANCE:
-            text, key, value = _bem_range(hydrodynamics, "hydrodynamics.omega_max", b_hi)
+            text, key, value = _bem_range(bem, "hydrodynamics.omega_max", b_hi)
             out.append(Problem(
                 f"only {inside:.1%} of the variance of the measured record {path} lies below the upper end of "
                 f"{text} (above it the excitation is zero); raise it", key, value, "record-bem-band", source))
     return out
 
 
-def check_run(device: Any, settings: Any, waves: Mapping, hydrodynamics: Mapping, *, source: str | None = None,
-              hydro: Any = None, record: Any = None) -> list[Problem]:
-    """Cross-field problems of one record's inputs (see the rules in the module docstring).
+def _given(obj: Any) -> dict[str, Any]:
+    """A dataclass's fields that differ from their defaults (the defaults are valid by definition)."""
+    from dataclasses import MISSING, fields
+
+    out = {}
+    for f in fields(obj):
+        v = getattr(obj, f.name)
+        default = f.default if f.default is not MISSING else MISSING
+        if v is not None and (default is MISSING or v != default):
+            out[f.name] = v
+    return out
+
+
+def _spec_tables(spec: Any) -> dict[str, dict[str, Any]]:
+    """The typed record's values as the tables they came from (defaults left out), for the schema."""
+    floater = spec.device.floater
+    device = {k: v for k, v in _given(spec.device).items() if k != "floater"}
+    device.update({k: v for k, v in _given(floater).items() if k not in ("kind", "profile")})
+    env = spec.environment
+    tables = {"device": device, "environment": {"water_depth": env.water_depth, "rho": env.rho, "g": env.g},
+              "waves": spec.waves_section, "hydrodynamics": _given(spec.bem), "simulation": _given(spec.settings)}
+    schema = run_schema()
+    return {section: {k: v for k, v in table.items() if k in schema[section]} for section, table in tables.items()}
+
+
+def check_record(spec: Any, *, hydro: Any = None, record: Any = None, schema: bool = True) -> list[Problem]:
+    """Every problem of one record's inputs (the rules of the module docstring), building nothing.
 
     Parameters
     ----------
-    device : moorfat.model.devices.Device
-    settings : moorfat.sim.simulation.SimulationSettings
-    waves : mapping
-        The ``[waves]`` table.
-    hydrodynamics : mapping
-        The ``[hydrodynamics]`` table with its defaults.
-    source : str, optional
-        File, for messages.
+    spec : moorfat.sim.record.RecordSpec
+        The record (its ``seed`` applied).
     hydro : moorfat.hydro.radiation.HydroModel, optional
         The hydrodynamic model once known: adds its added mass to the mechanical poles
         and checks its radiation state-space poles.
     record : moorfat.waves.WaveRecord, optional
-        A measured record already read (``kind = "record"``); read here otherwise.
+        A measured record already read (waves of kind ``record``); read here otherwise.
+    schema : bool
+        Also hold the record's values against the schema (a spec varied in Python,
+        :meth:`~moorfat.sim.record.RecordSpec.with_device`); a configuration file's are
+        checked by :func:`moorfat.inputs.schema.check_config_data` when it is read.
 
     Returns
     -------
     list of Problem
         Empty when the record can be run as asked.
     """
-    schema = run_schema()
-    out = check_table(waves, schema["waves"], prefix="waves", source=source, required=False)
-    out += check_table(hydrodynamics, schema["hydrodynamics"], prefix="hydrodynamics", source=source, required=False)
-    if out:  # tables varied after loading (RecordSpec.with_waves) are checked here
+    from ..sim.simulation import model_problems
+
+    source = spec.source
+    settings, waves, bem = spec.settings, spec.run_waves, spec.bem
+    if schema:
+        tables = _spec_tables(spec)
+        fields = run_schema()
+        out = [p for section, table in tables.items()
+               for p in check_table(table, fields[section], prefix=section, source=source, required=False)]
+        if out:
+            return out
+    try:
+        point = spec.operating_point
+    except InputError as exc:
+        return [Problem(exc.reason, exc.key, exc.value, exc.rule or "statics", source)]
+    out = check_geometry(point, source=source)
+    if out:
         return out
-    out = _hydro_band(hydrodynamics, source) + check_waves(waves, source=source)
-    out += _tether(device, source)
+    out = _hydro_band(bem, source) + check_waves(waves, source=source)
     if out:
         return out
     dt = float(settings.dt)
     sample = float(settings.output_step or dt)
     sample_key = "simulation.output_step" if settings.output_step else "simulation.dt"
-    kind = waves["kind"]
+    kind = waves.kind
     if kind == "record" and record is None:
+        from ..waves.specs import record_path
         from ..waves.synthesis import read_wave_record
 
         try:
-            record = read_wave_record(record_path(waves, source))
+            record = read_wave_record(record_path(waves.file, source))
         except InputError as exc:
             return [Problem(exc.reason, f"waves.file{': ' + exc.key if exc.key else ''}",
-                            exc.value if exc.value is not None else waves.get("file"), exc.rule or "record-file",
+                            exc.value if exc.value is not None else waves.file, exc.rule or "record-file",
                             exc.source or source)]
-    # model combinations
-    if device.tether_stiffness is not None and device.pto_damping <= 0:
-        out.append(Problem("an elastic tether needs pto_damping > 0 (the translator is massless)",
-                           "device.pto_damping", device.pto_damping, "elastic-tether-damping", source))
-    if settings.radiation == "convolution" and (device.end_stop_law != "none" or device.control != "none"):
-        out.append(Problem("the convolution reference supports neither end stops nor latching: use state_space",
-                           "simulation.radiation", settings.radiation, "convolution-contact", source))
+    out += model_problems(point, settings, source=source)
     # the record window
     duration = float(settings.duration)
     if settings.ramp_duration is not None and settings.ramp_duration >= duration:
@@ -753,7 +410,7 @@ def check_run(device: Any, settings: Any, waves: Mapping, hydrodynamics: Mapping
             f"allowed duration >= {2 * MIN_WINDOW_SAMPLES * sample:g} s", "simulation.duration", duration,
             "record-window", source))
     # time step against the waves
-    w_force = _forcing_omega(waves, hydrodynamics)
+    w_force = _forcing_omega(waves, bem)
     if w_force is not None and w_force * dt > 2 * math.pi / STEPS_PER_WAVE_PERIOD:
         limit = 2 * math.pi / STEPS_PER_WAVE_PERIOD / w_force
         what = {"regular": "the wave period", "irregular": "the highest wave component (min of waves.omega_max "
@@ -761,41 +418,42 @@ def check_run(device: Any, settings: Any, waves: Mapping, hydrodynamics: Mapping
         out.append(Problem(
             f"too long for {what}, {w_force:.4g} rad/s: fewer than {STEPS_PER_WAVE_PERIOD} steps per period; "
             f"allowed dt <= {limit:.4g} s", "simulation.dt", dt, "dt-waves", source))
-    out += _stability(device, dt, source, hydro)
-    out += _contact_sampling(device, sample, sample_key, source, hydro)
+    out += _stability(point, dt, source, hydro)
+    out += _contact_sampling(point, sample, sample_key, source, hydro)
     if out:
         return out
     # the sea state asked for is the sea state simulated
-    b_lo, b_hi = float(hydrodynamics.get("omega_min", 0.1)), float(hydrodynamics.get("omega_max", 3.0))
+    b_lo, b_hi = float(bem.omega_min), float(bem.omega_max)
     if kind == "irregular":
-        out += _spectrum_band(waves, settings, hydrodynamics, source)
+        out += _spectrum_band(waves, settings, bem, source)
     elif kind == "regular":
-        w = 2 * math.pi / float(waves["period"])
+        w = 2 * math.pi / float(waves.period)
         if not (b_lo <= w <= b_hi):
-            text, key, value = _bem_range(hydrodynamics, "waves.period", waves["period"])
+            text, key, value = _bem_range(bem, "waves.period", waves.period)
             out.append(Problem(
                 f"its frequency {w:.4g} rad/s lies outside {text} (the excitation there is extrapolated or zero); "
                 f"allowed period {2 * math.pi / b_hi:.4g}..{2 * math.pi / b_lo:.4g} s", key, value,
                 "wave-bem-band", source))
     elif kind == "record":
-        out += _record_rules(waves, settings, hydrodynamics, source, record)
+        out += _record_rules(waves, settings, bem, source, record)
     return out
 
 
-def _heave_mass(device: Any, hydro: Any) -> float:
-    return float(device.rigid_mass) + (float(hydro.added_mass_inf[1]) if hydro is not None else 0.0)
+def _heave_mass(point: Any, hydro: Any) -> float:
+    return float(point.mass) + (float(hydro.added_mass_inf[1]) if hydro is not None else 0.0)
 
 
-def _stability(device: Any, dt: float, source: str | None, hydro: Any) -> list[Problem]:
+def _stability(point: Any, dt: float, source: str | None, hydro: Any) -> list[Problem]:
     """Linear poles of heave and surge (and of the radiation fit) inside RK4's stability region."""
     import numpy as np
 
-    m_z = _heave_mass(device, hydro)
-    m_x = float(device.rigid_mass) + (float(hydro.added_mass_inf[0]) if hydro is not None else 0.0)
+    device = point.device
+    m_z = _heave_mass(point, hydro)
+    m_x = float(point.mass) + (float(hydro.added_mass_inf[0]) if hydro is not None else 0.0)
     c = float(device.pto_damping) if device.pto_exponent == 1 else 0.0
-    k_z = float(device.hydrostatic_stiffness) + float(device.spring_stiffness)
+    k_z = float(point.hydrostatic_stiffness) + float(device.spring_stiffness)
     poles = {"heave": _oscillator_poles(m_z, c, k_z),
-             "surge": _oscillator_poles(m_x, 0.0, float(device.pretension) / float(device.tether_length))}
+             "surge": _oscillator_poles(m_x, 0.0, float(point.pretension) / float(point.tether_length))}
     if hydro is not None:
         for name, ss in zip(("surge radiation", "heave radiation"), hydro.state_space):
             poles[name] = [complex(p) for p in np.linalg.eigvals(np.asarray(ss.a, dtype=float))] if ss.order else []
@@ -813,18 +471,19 @@ def _stability(device: Any, dt: float, source: str | None, hydro: Any) -> list[P
     return out
 
 
-def _contact_sampling(device: Any, sample: float, key: str, source: str | None, hydro: Any) -> list[Problem]:
+def _contact_sampling(point: Any, sample: float, key: str, source: str | None, hydro: Any) -> list[Problem]:
     """The output samples resolve the stiffest contact (buffer stop, elastic tether)."""
+    device = point.device
     springs = []
     if device.end_stop_law == "spring_damper" and device.contact_stiffness > 0:
         springs.append(("end-stop buffer (device.contact_stiffness)", float(device.contact_stiffness)))
     if device.tether_stiffness is not None:
         springs.append(("elastic tether (device.tether_stiffness / tether_length)",
-                        float(device.tether_stiffness) / float(device.tether_length)))
+                        float(device.tether_stiffness) / float(point.tether_length)))
     if not springs:
         return []
     name, k = max(springs, key=lambda s: s[1])
-    period = 2 * math.pi * math.sqrt(_heave_mass(device, hydro) / k)
+    period = 2 * math.pi * math.sqrt(_heave_mass(point, hydro) / k)
     if sample > period / SAMPLES_PER_CONTACT_PERIOD:
         return [Problem(
             f"samples the {name} contact, period {period:.4g} s, fewer than {SAMPLES_PER_CONTACT_PERIOD} times: its "
@@ -833,29 +492,77 @@ def _contact_sampling(device: Any, sample: float, key: str, source: str | None, 
     return []
 
 
-def check_record(spec: Any, *, hydro: Any = None) -> list[Problem]:
-    """:func:`check_run` of a :class:`moorfat.studies.pool.RecordSpec` (``seed`` applied)."""
-    return check_run(spec.device, spec.settings, spec.waves_section, spec.hydro_section, source=spec.source,
-                     hydro=hydro)
+# ============================================================================ study rules
+def check_study_table(study: Any, *, source: str | None = None) -> list[Problem]:
+    """Every problem of a study file's ``[study]`` table: the schema, then the rules across its keys.
+
+    ``seeds`` or ``n_seeds``, not both (rule ``exclusive``); seeds distinct (``unique``);
+    each tide case a table whose fractions total 1 at distinct levels
+    (:func:`moorfat.model.tide.check_tide_cases`, rule ``tide``); ``dff`` a number >= 1 or
+    a key of the DFF data file (:func:`moorfat.fatigue.damage.resolve_dff`, rule ``dff``).
+    """
+    from .schema import study_fields
+
+    out = check_table(study, study_fields(), prefix="study", source=source)
+    if out:
+        return out
+    if "seeds" in study and "n_seeds" in study:
+        out.append(Problem("give seeds or n_seeds, not both", "study.seeds", study["seeds"], "exclusive", source))
+    seeds = study.get("seeds")
+    if seeds is not None and len(set(seeds)) != len(seeds):
+        out.append(Problem("must be a non-empty list of distinct integers", "study.seeds", seeds, "unique", source))
+    from .schema import MAX_SEEDS
+
+    if seeds is not None and len(seeds) > MAX_SEEDS:
+        out.append(Problem(f"at most {MAX_SEEDS} seeds", "study.seeds", len(seeds), "range", source))
+    tide = study.get("tide")
+    if isinstance(tide, list):
+        bad = [i for i, c in enumerate(tide) if not isinstance(c, dict)]
+        if bad:
+            out.append(Problem("each tide case is a table {level, fraction, pretension?}", f"study.tide[{bad[0]}]",
+                               tide[bad[0]], "tide", source))
+        else:
+            from ..model.tide import check_tide_cases
+
+            try:
+                check_tide_cases(tide, source=source)
+            except InputError as exc:
+                out.append(Problem(exc.reason, exc.key, exc.value, exc.rule or "tide", exc.source or source))
+    if "dff" in study:
+        from ..fatigue.damage import resolve_dff
+
+        try:
+            resolve_dff(study["dff"])
+        except InputError as exc:
+            out.append(Problem(exc.reason, "study.dff", study["dff"], exc.rule or "dff", source))
+    return out
 
 
 # ================================================================================ budget
-def estimate_run(device: Any, settings: Any, waves: Mapping, hydrodynamics: Mapping, *,
-                 record: Any = None) -> tuple[budget.RecordEstimate, budget.BemEstimate]:
-    """Estimates of one record and of its BEM problem (see :mod:`moorfat.inputs.budget`)."""
-    rec = budget.estimate_record(settings, waves, hydro_omega_max=float(hydrodynamics.get("omega_max", 3.0)),
+def estimate_run(spec: Any, *, record: Any = None) -> tuple[budget.RecordEstimate, budget.BemEstimate]:
+    """Estimates of one record and of its BEM problem (see :mod:`moorfat.inputs.budget`).
+
+    Parameters
+    ----------
+    spec : moorfat.sim.record.RecordSpec
+    record : moorfat.waves.WaveRecord, optional
+        A measured record already read (its samples enter the estimate).
+    """
+    from ..hydro.library import BemFile
+
+    bem = spec.bem
+    rec = budget.estimate_record(spec.settings, spec.run_waves, hydro_omega_max=float(bem.omega_max),
                                  record_samples=0 if record is None else len(record.eta))
-    if "file" in hydrodynamics:  # coefficients read from a BEM result, no solve: the memory of its files
+    if isinstance(bem, BemFile):  # coefficients read from a BEM result, no solve: the memory of its files
         from ..hydro.io import file_set
 
-        size = sum(f.stat().st_size for _, f in file_set(hydrodynamics["file"], hydrodynamics.get("format")))
-        return rec, budget.BemEstimate(n_panels=0, n_omega=int(hydrodynamics.get("n_omega", 0)), bytes=int(size))
-    bem = budget.estimate_bem(device.floater, panel_size=hydrodynamics.get("panel_size"),
-                              n_omega=int(hydrodynamics.get("n_omega", 59)), lid=bool(hydrodynamics.get("lid", True)),
-                              immersion=float(device.equilibrium_immersion),
-                              omega_max=float(hydrodynamics.get("omega_max", 3.0)),
-                              water_depth=float(device.water_depth), g=float(device.g))
-    return rec, bem
+        size = sum(f.stat().st_size for _, f in file_set(bem.file, bem.format))
+        return rec, budget.BemEstimate(n_panels=0, n_omega=int(bem.n_omega or 0), bytes=int(size))
+    point = spec.operating_point
+    est = budget.estimate_bem(point.device.floater, panel_size=bem.panel_size, n_omega=int(bem.n_omega),
+                              lid=bool(bem.lid), immersion=float(point.immersion), omega_max=float(bem.omega_max),
+                              water_depth=float(point.water_depth), g=float(point.g))
+    return rec, est
 
 
 def check_budget(record: budget.RecordEstimate | None, bem: budget.BemEstimate | None = None, *,

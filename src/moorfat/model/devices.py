@@ -1,20 +1,30 @@
-"""Device definition: floater, tether, power unit (spring + PTO damper), statics.
+"""Device definition: the hardware of one taut-moored point absorber.
 
-A :class:`Device` is a frozen, picklable description of one taut-moored point absorber
-(model.md sections 1 and 4). It knows its static equilibrium: the mass follows from the
-displaced volume and the pretension (``m = rho V - F_p / g``) unless given explicitly, in
-which case the floater's equilibrium immersion is solved from the force balance
-``rho g V_sub(immersion) = m g + F_p``.
+A :class:`Device` is a frozen, picklable description of the floater, the tether, the
+seabed power unit (spring + PTO damper) with its end stops, and the control (model.md
+sections 1 and 4). It holds nothing about the water: the depth, the level, the density
+and gravity are an :class:`moorfat.model.environment.Environment`, and the static state
+of the device in its water (mass when it is derived, equilibrium immersion, pretension
+and tether length at a tide level, the translator's position against the stops) is an
+:class:`moorfat.model.statics.OperatingPoint` computed by
+:func:`moorfat.model.statics.equilibrium`.
+
+The device is described at its *design point*, the mean level of the environment it is
+used in: ``immersion``, ``pretension`` and ``tether_length`` are their values there, and
+the stroke limits are the free travel from the translator's static position there.
+
+Constructors assume valid values (the schema of :mod:`moorfat.inputs.schema` checks every
+key's type and range); a device raises :class:`moorfat.errors.InputError` with its key
+only where its own description is incomplete (a mode that does not exist, end stops
+without a travel).
 """
 
 from __future__ import annotations
 
-import copy
 import math
 from dataclasses import asdict, dataclass, field, replace
-from functools import cached_property
 
-from ..constants import G, RHO
+from ..errors import InputError
 from .geometry import FileHull, Floater
 
 TETHER_MODELS = ("coupled", "decoupled")
@@ -33,15 +43,15 @@ class Device:
     floater : Floater or FileHull
         Hull shape (or, for coefficients from a BEM file, the statics of its waterline).
     immersion : float
-        Depth of the floater centre below the calm free surface [m], positive down
-        (0 = centre at the surface). With ``mass`` given, this is the nominal value and
-        :attr:`equilibrium_immersion` is the one used.
-    water_depth : float
-        Water depth [m].
+        Depth of the floater centre below the calm free surface at the design point [m],
+        positive down (0 = centre at the surface). With ``mass`` given, this is the
+        nominal value and the equilibrium immersion follows from the mass
+        (:func:`moorfat.model.statics.equilibrium`).
     tether_length : float
-        Length ``L`` of the line from the seabed unit to the fairlead at rest [m].
+        Length ``L`` of the line from the seabed unit to the fairlead at rest, at the
+        design point [m].
     pretension : float
-        Static tether tension ``F_p`` = buoyancy - weight [N].
+        Static tether tension ``F_p`` = buoyancy - weight at the design point [N].
     spring_stiffness : float
         Power-unit spring ``K`` [N/m].
     pto_damping : float
@@ -49,7 +59,8 @@ class Device:
     pto_exponent : float
         Exponent ``n`` of the PTO law ``C_pto |ell'|^n sign(ell')``; 1 = linear.
     mass : float or None
-        Floater mass [kg]; ``None`` derives it from the displacement and pretension.
+        Floater mass [kg]; ``None`` derives it at the design point from the displacement
+        and the pretension, ``m = rho V(immersion) - F_p / g``.
     power_unit_height : float
         Height of a seabed power unit the line starts from [m].
     fairlead_offset : float
@@ -67,9 +78,9 @@ class Device:
     stroke_up, stroke_down : float or None
         Free PTO travel above and below the static position before a stop engages [m]
         (their sum, the travel, must be positive; one of them <= 0 means the static
-        position rests on that stop). All stroke limits describe the mean water level;
-        a tide case keeps the stops where they are in the power unit
-        (:func:`moorfat.model.statics.equilibrium`).
+        position rests on that stop). All stroke limits describe the design point; the
+        stops are fixed in the power unit, so at a tide level the free travel follows
+        the translator's static position (:func:`moorfat.model.statics.equilibrium`).
     stroke_total : float or None
         Travel between the stops, symmetric about the mean-level static position [m]
         (``reference_devices.toml``: 2.5 m).
@@ -109,15 +120,14 @@ class Device:
     drift_coefficients : str
         Reflection-coefficient table: ``"hemisphere"`` (bundled) or a CSV path
         (columns ``omega_rad_s, c_refl``).
-    rho, g : float
-        Water density [kg/m^3] and gravity [m/s^2].
     name : str
         Label.
+    description : str
+        Free text (not compared).
     """
 
     floater: Floater | FileHull
     immersion: float
-    water_depth: float
     tether_length: float
     pretension: float
     spring_stiffness: float
@@ -146,190 +156,74 @@ class Device:
     lock_damping: float = 1.0e7
     slow_drift: bool = False
     drift_coefficients: str = "hemisphere"
-    rho: float = RHO
-    g: float = G
     name: str = "device"
     description: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
-        checks = {
-            "water_depth": (self.water_depth, "a positive finite depth [m]"),
-            "tether_length": (self.tether_length, "a positive length [m]"),
-            "rho": (self.rho, "a positive density [kg/m^3]"),
-            "g": (self.g, "a positive acceleration [m/s^2]"),
-        }
-        for key, (value, allowed) in checks.items():
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError(f"{key} = {value!r}: must be {allowed}")
-        for key in ("pretension", "spring_stiffness", "pto_damping", "power_unit_height", "fairlead_offset"):
-            value = getattr(self, key)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
-                raise ValueError(f"{key} = {value!r}: must be a finite number >= 0")
-        if not (self.pto_exponent > 0):
-            raise ValueError(f"pto_exponent = {self.pto_exponent!r}: must be > 0")
-        if self.mass is not None and not (math.isfinite(self.mass) and self.mass > 0):
-            raise ValueError(f"mass = {self.mass!r}: must be a positive mass [kg] or omitted")
-        if self.tether_model not in TETHER_MODELS:
-            raise ValueError(f"tether_model = {self.tether_model!r}: allowed {', '.join(TETHER_MODELS)}")
-        if self.hydrostatics not in HYDROSTATICS_MODELS:
-            raise ValueError(f"hydrostatics = {self.hydrostatics!r}: allowed {', '.join(HYDROSTATICS_MODELS)}")
-        if isinstance(self.floater, FileHull):
-            if self.hydrostatics != "linear":
-                raise ValueError(f"hydrostatics = {self.hydrostatics!r}: a file hull has no shape for the instantaneous "
-                                 "submerged volume; allowed: linear (or give the hull's profile as floater = "
-                                 "\"profile\")")
-            if self.slow_drift:
-                raise ValueError("slow_drift = True: the reflection-coefficient drift force needs an axisymmetric "
-                                 "hull's radius; not available for a file hull")
-        if not math.isfinite(self.immersion):
-            raise ValueError(f"immersion = {self.immersion!r}: must be finite [m]")
-        bottom = self.immersion - self.floater.z_bottom  # depth of the hull bottom [m]
-        seabed_clear = self.water_depth - self.power_unit_height
-        if bottom >= seabed_clear:
-            raise ValueError(
-                f"immersion = {self.immersion!r}: puts the floater bottom at {bottom:.3f} m depth, "
-                f"at or below the seabed unit at {seabed_clear:.3f} m; allowed immersion < "
-                f"{seabed_clear + self.floater.z_bottom:.3f} m"
-            )
-        if self.immersion + self.floater.z_top < 0 and self.immersion - self.floater.z_bottom < 0:
-            raise ValueError(f"immersion = {self.immersion!r}: the floater is entirely out of the water")
-        reach = self.immersion + self.fairlead_offset + self.tether_length + self.power_unit_height
-        if reach > self.water_depth * (1 + 1e-3) + 1e-6:
-            raise ValueError(
-                f"tether_length = {self.tether_length!r}: longer than the water depth allows "
-                f"(immersion + fairlead_offset + tether_length + power_unit_height = {reach:.3f} m > "
-                f"water_depth = {self.water_depth} m); allowed tether_length <= "
-                f"{self.water_depth - self.immersion - self.fairlead_offset - self.power_unit_height:.3f} m"
-            )
-        if self.mass is not None:
-            self.equilibrium_immersion  # raises if no equilibrium exists
-        elif not self.rigid_mass > 0:
-            buoyancy = self.rho * self.g * self.floater.submerged_volume(self.immersion)
-            raise ValueError(
-                f"pretension = {self.pretension!r}: at or above the buoyancy of the floater at this immersion "
-                f"(rho g V = {buoyancy:.6g} N), so its mass m = rho V - F_p / g would not be positive; allowed "
-                f"pretension < {buoyancy:.6g} N")
-        for key, allowed in (("end_stop_law", END_STOP_LAWS), ("control", CONTROLS), ("lock_model", LOCK_MODELS)):
+        for key, allowed in (("tether_model", TETHER_MODELS), ("hydrostatics", HYDROSTATICS_MODELS),
+                             ("end_stop_law", END_STOP_LAWS), ("control", CONTROLS), ("lock_model", LOCK_MODELS)):
             if getattr(self, key) not in allowed:
-                raise ValueError(f"{key} = {getattr(self, key)!r}: allowed {', '.join(allowed)}")
-        for key in ("end_stop_damping", "contact_stiffness", "contact_damping_ratio", "lock_damping",
-                    "end_stop_height", "latch_threshold"):
-            value = getattr(self, key)
-            if not (math.isfinite(value) and value >= 0):
-                raise ValueError(f"{key} = {value!r}: must be a finite number >= 0")
-        if not (0 < self.loss_factor <= 1):
-            raise ValueError(f"loss_factor = {self.loss_factor!r}: must be in (0, 1]")
-        if not (self.rated_power > 0):
-            raise ValueError(f"rated_power = {self.rated_power!r}: must be a positive power [W]")
-        if self.tether_stiffness is not None and not (math.isfinite(self.tether_stiffness) and self.tether_stiffness > 0):
-            raise ValueError(f"tether_stiffness = {self.tether_stiffness!r}: must be a positive EA [N] or omitted")
+                raise InputError(f"allowed: {', '.join(allowed)}", key=f"device.{key}", value=getattr(self, key),
+                                 rule="choice")
         if self.end_stop_law != "none":
             self.stroke_limits  # raises if the travel is not defined
 
-    # ----------------------------------------------------------------- statics
-    @property
-    def displaced_volume(self) -> float:
-        """Submerged volume at the equilibrium immersion [m^3]."""
-        return self.floater.submerged_volume(self.equilibrium_immersion)
-
-    @cached_property
-    def equilibrium_immersion(self) -> float:
-        """Immersion [m] at which buoyancy = weight + pretension.
-
-        Equal to :attr:`immersion` when ``mass`` is not given. Solved once per device
-        (a root search; a device is frozen, so the value is kept with it).
-        """
-        if self.mass is None:
-            return float(self.immersion)
-        target = (self.mass * self.g + self.pretension) / (self.rho * self.g)
-        fl = self.floater
-        lo, hi = fl.z_bottom + 1e-9, fl.z_top - 1e-9
-        if not (fl.submerged_volume(lo) < target < fl.submerged_volume(hi)):
-            if target >= fl.volume:
-                if abs(target / fl.volume - 1) < 1e-9:
-                    return float(self.immersion)
-                # fully submerged bodies: equilibrium does not fix the depth
-                if self.immersion >= fl.z_top:
-                    return float(self.immersion)
-            raise ValueError(
-                f"mass = {self.mass!r}: no static equilibrium (needs a displaced volume of "
-                f"{target:.3f} m^3, the floater holds {fl.volume:.3f} m^3)"
-            )
-        if self.immersion >= fl.z_top:  # fully submerged and mass consistent with volume
-            return float(self.immersion)
-        from scipy.optimize import brentq
-
-        return float(brentq(lambda h: fl.submerged_volume(h) - target, lo, hi, xtol=1e-10))
-
-    @property
-    def rigid_mass(self) -> float:
-        """Floater mass [kg] (``rho V - F_p / g`` unless given)."""
-        if self.mass is not None:
-            return float(self.mass)
-        return float(self.rho * self.floater.submerged_volume(self.immersion) - self.pretension / self.g)
-
-    @property
-    def hydrostatic_stiffness(self) -> float:
-        """Heave hydrostatic stiffness ``rho g S`` at equilibrium [N/m]."""
-        return self.rho * self.g * self.floater.waterplane_area_at(self.equilibrium_immersion)
-
     @property
     def stroke_limits(self) -> tuple[float, float]:
-        """PTO stroke at which the lower and upper stops engage, ``(lower, upper)`` [m].
+        """PTO stroke at which the lower and upper stops engage at the design point, ``(lower, upper)`` [m].
 
         From ``stroke_up`` / ``stroke_down``, else ``stroke_total`` (symmetric), else the
         stator height: ``(F_p / K - 2 end_stop_height - stator_height) / 2`` each way
         (model.md section 5). ``(-inf, inf)`` without end stops.
+
+        Raises
+        ------
+        InputError
+            End stops whose travel is not given or not positive (key ``device.stroke_*``
+            or ``device.stator_height``, rule ``stroke``).
         """
         if self.end_stop_law == "none":
             return (-math.inf, math.inf)
         if self.stroke_up is not None or self.stroke_down is not None:
             if self.stroke_up is None or self.stroke_down is None:
-                raise ValueError(f"stroke_up = {self.stroke_up!r}: give both stroke_up and stroke_down [m]")
+                missing = "stroke_down" if self.stroke_down is None else "stroke_up"
+                raise InputError("give both stroke_up and stroke_down [m]", key=f"device.{missing}", rule="stroke")
             if not (math.isfinite(self.stroke_up) and math.isfinite(self.stroke_down)
                     and self.stroke_up + self.stroke_down > 0):
-                raise ValueError(
-                    f"stroke_up = {self.stroke_up!r}, stroke_down = {self.stroke_down!r}: need finite values "
-                    "with a positive travel stroke_up + stroke_down [m]"
-                )
+                raise InputError(f"with stroke_down = {self.stroke_down!r}: need finite values with a positive "
+                                 "travel stroke_up + stroke_down [m]", key="device.stroke_up", value=self.stroke_up,
+                                 rule="stroke")
             # one of them <= 0: the static position is at or past that stop (a tide case of
             # a short stroke, see moorfat.model.statics); valid, and the run shows it
             return (-float(self.stroke_down), float(self.stroke_up))
         if self.stroke_total is not None:
             if not self.stroke_total > 0:
-                raise ValueError(f"stroke_total = {self.stroke_total!r}: must be a positive travel [m]")
+                raise InputError("must be a positive travel [m]", key="device.stroke_total", value=self.stroke_total,
+                                 rule="stroke")
             return (-0.5 * self.stroke_total, 0.5 * self.stroke_total)
         if self.stator_height is not None:
             if self.spring_stiffness <= 0:
-                raise ValueError("stator_height = ...: needs spring_stiffness > 0 to derive the travel")
+                raise InputError("needs spring_stiffness > 0 to derive the travel", key="device.stator_height",
+                                 value=self.stator_height, rule="stroke")
             total = self.pretension / self.spring_stiffness - 2 * self.end_stop_height - self.stator_height
             if total <= 0:
-                raise ValueError(
-                    f"stator_height = {self.stator_height!r}: leaves no travel (F_p/K - 2 h_stop - h_stator = {total:.3f} m)"
-                )
+                raise InputError(f"leaves no travel (F_p/K - 2 h_stop - h_stator = {total:.3f} m)",
+                                 key="device.stator_height", value=self.stator_height, rule="stroke")
             return (-0.5 * total, 0.5 * total)
-        raise ValueError(
-            f"end_stop_law = {self.end_stop_law!r}: give stroke_total, stroke_up and stroke_down, or stator_height"
-        )
-
-    @property
-    def surge_stiffness(self) -> float:
-        """Pendulum stiffness of the taut tether in surge ``F_p / L`` [N/m]."""
-        return self.pretension / self.tether_length
+        raise InputError("give stroke_total, stroke_up and stroke_down, or stator_height", key="device.end_stop_law",
+                         value=self.end_stop_law, rule="stroke")
 
     def with_(self, **changes) -> "Device":
-        """Copy with fields replaced (dataclasses.replace)."""
+        """Copy with hardware fields replaced (:func:`dataclasses.replace`)."""
         return replace(self, **changes)
 
     def to_dict(self) -> dict:
-        """Plain-data description (echoed into outputs)."""
-        return copy.deepcopy(self._plain)
+        """Plain-data description of the hardware (the floater by its key).
 
-    @cached_property
-    def _plain(self) -> dict:
-        # made once per (frozen) device: every record key of a study asks for it
+        The device as seen at an operating point (with its water depth, mass and
+        equilibrium immersion, as records echo it) is
+        :meth:`moorfat.model.statics.OperatingPoint.device_dict`.
+        """
         d = asdict(self)
         d["floater"] = self.floater.key()
-        d["rigid_mass"] = self.rigid_mass
-        d["equilibrium_immersion"] = self.equilibrium_immersion
         return d

@@ -1,18 +1,22 @@
 """The water a device stands in: depth, level, density, gravity.
 
 A :class:`moorfat.model.devices.Device` is hardware: hull, tether, seabed power unit and its
-end stops. The water is an :class:`Environment`. A tide case is an environment (the mean
-level raised or lowered), not a device variant: :func:`moorfat.model.statics.equilibrium`
-combines the two into the operating point the simulation runs at.
+end stops. The water is an :class:`Environment`, given by the site (its depth at the mean
+level, its density) and by the water level of the case run. A tide case is an environment
+(the mean level raised or lowered, :meth:`Environment.at_level`), not a device variant:
+:func:`moorfat.model.statics.equilibrium` combines the two into the operating point the
+simulation runs at.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ..constants import G, RHO
 from ..errors import InputError
+
+__all__ = ["Environment"]
 
 
 @dataclass(frozen=True)
@@ -29,6 +33,12 @@ class Environment:
         Water density [kg/m^3].
     g : float
         Gravitational acceleration [m/s^2].
+
+    Raises
+    ------
+    InputError
+        A level that leaves no water (key ``environment.level``). The values themselves
+        are the schema's to check (:mod:`moorfat.inputs.schema`).
     """
 
     water_depth: float
@@ -37,26 +47,23 @@ class Environment:
     g: float = G
 
     def __post_init__(self) -> None:
-        for key in ("water_depth", "rho", "g"):
-            value = getattr(self, key)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise InputError("must be a positive finite number", key=f"environment.{key}", value=value)
-        if not (isinstance(self.level, (int, float)) and math.isfinite(self.level)):
-            raise InputError("tide level must be finite [m]", key="environment.level", value=self.level)
-        if self.depth <= 0:
-            raise InputError(f"the level leaves no water (depth {self.depth:.3f} m)", key="environment.level",
-                             value=self.level)
+        if not (math.isfinite(self.depth) and self.depth > 0):
+            raise InputError(f"the level leaves no water (depth {self.depth:.6g} m at the mean level "
+                             f"{self.water_depth!r} m)", key="environment.level", value=self.level, rule="range")
 
     @property
     def depth(self) -> float:
         """Water depth at this level [m] (``water_depth + level``)."""
         return float(self.water_depth + self.level)
 
-    @classmethod
-    def of_device(cls, device, level: float = 0.0) -> "Environment":
-        """The environment a device was defined in (its mean-level depth, rho, g) at ``level`` [m]."""
-        return cls(water_depth=float(device.water_depth), level=float(level), rho=float(device.rho),
-                   g=float(device.g))
+    @property
+    def mean_level(self) -> "Environment":
+        """The same water at its mean level (``level = 0``): where a device's design point is."""
+        return self if self.level == 0.0 else replace(self, level=0.0)
+
+    def at_level(self, level: float) -> "Environment":
+        """The same water at another level [m] (a tide case)."""
+        return replace(self, level=float(level))
 
     def to_dict(self) -> dict:
         """Plain data [m, kg/m^3, m/s^2]."""

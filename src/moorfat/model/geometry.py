@@ -23,6 +23,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import InputError
+
 FLOATER_KINDS = ("sphere", "chamfered_cylinder", "cylinder", "profile")
 #: Every hull kind of a ``[device]`` table: the axisymmetric floaters and the file hull.
 HULL_KINDS = (*FLOATER_KINDS, "file")
@@ -54,28 +56,31 @@ class Floater:
     profile: tuple[tuple[float, float], ...] = field(default_factory=tuple)
 
     def __post_init__(self) -> None:
+        # the shape's own definition; the ranges of radius, height and chamfer are the schema's
         if self.kind not in FLOATER_KINDS:
-            raise ValueError(f"floater = {self.kind!r}: unknown floater kind; allowed: {', '.join(FLOATER_KINDS)}")
-        if self.kind != "profile" and not (self.radius > 0 and math.isfinite(self.radius)):
-            raise ValueError(f"radius = {self.radius!r}: must be a positive finite radius [m]")
+            raise InputError(f"unknown floater kind; allowed: {', '.join(FLOATER_KINDS)}", key="device.floater",
+                             value=self.kind, rule="choice")
         if self.kind in ("cylinder", "chamfered_cylinder") and not self.height > 0:
-            raise ValueError(f"height = {self.height!r}: must be a positive height [m]")
+            raise InputError(f"a {self.kind} needs a positive height [m]", key="device.height", value=self.height,
+                             rule="range")
         if self.kind == "chamfered_cylinder":
             c = self.chamfer_length
             if not (0 <= c < self.radius and 2 * c < self.height):
-                raise ValueError(
-                    f"chamfer_length = {c!r}: must be >= 0, < radius and < height/2 [m]"
-                )
+                raise InputError("must be >= 0, < radius and < height/2 [m]", key="device.chamfer_length", value=c,
+                                 rule="range")
         if self.kind == "profile":
             pts = np.asarray(self.profile, dtype=float)
+            text = None
             if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) < 3:
-                raise ValueError("profile = ...: must be a list of at least 3 (r, z) points [m]")
-            if not np.all(np.isfinite(pts)) or np.any(pts[:, 0] < 0):
-                raise ValueError("profile = ...: points must be finite with r >= 0 [m]")
-            if abs(pts[0, 0]) > 1e-9 or abs(pts[-1, 0]) > 1e-9:
-                raise ValueError("profile = ...: must start and end on the axis (r = 0)")
-            if np.any(np.diff(pts[:, 1]) < 0):
-                raise ValueError("profile = ...: z must be non-decreasing from bottom to top")
+                text = "must be a list of at least 3 (r, z) points [m]"
+            elif not np.all(np.isfinite(pts)) or np.any(pts[:, 0] < 0):
+                text = "points must be finite with r >= 0 [m]"
+            elif abs(pts[0, 0]) > 1e-9 or abs(pts[-1, 0]) > 1e-9:
+                text = "must start and end on the axis (r = 0)"
+            elif np.any(np.diff(pts[:, 1]) < 0):
+                text = "z must be non-decreasing from bottom to top"
+            if text:
+                raise InputError(text, key="device.profile", rule="profile")
 
     # ------------------------------------------------------------------ shape
     def meridian(self, n_arc: int = 64) -> np.ndarray:
@@ -253,7 +258,7 @@ class FileHull:
             value = getattr(self, key)
             if not (isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
                     and value > 0):
-                raise ValueError(f"{key} = {value!r}: must be a positive finite number")
+                raise InputError("must be a positive finite number", key=f"device.{key}", value=value, rule="range")
 
     @property
     def kind(self) -> str:

@@ -1,10 +1,11 @@
-"""Tide cases: water levels, the time the device spends at each, and the device there.
+"""Tide cases: water levels, the time the device spends at each, and its operating point there.
 
 A tide case is a water level and a fraction of time. It is an
-:class:`moorfat.model.environment.Environment` for the device (the mean level raised or
-lowered), whose operating point :func:`moorfat.model.statics.equilibrium` computes: new
-pretension, immersion and tether length, the translator's static position moved
-against the stops that stay fixed in the power unit.
+:class:`moorfat.model.environment.Environment` (the mean level raised or lowered,
+:meth:`TideCase.environment`), whose operating point with the device
+:func:`moorfat.model.statics.equilibrium` computes: new pretension, immersion and tether
+length, the translator's static position moved against the stops that stay fixed in the
+power unit. The device itself is never rewritten.
 
 A case with fraction 0 is a *reference case*: simulated and reported, not weighted
 (the study's mean level next to its low and high tide). The fractions of all cases
@@ -20,12 +21,11 @@ from dataclasses import dataclass
 
 from .environment import Environment
 from ..errors import InputError
-from .statics import OperatingPoint, equilibrium, operating_device
+from .statics import OperatingPoint, equilibrium
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["TideCase", "parse_tide_cases", "check_tide_cases", "with_mean_level_reference", "tide_operating_points",
-           "tide_devices", "tide_equilibrium"]
+__all__ = ["TideCase", "parse_tide_cases", "check_tide_cases", "with_mean_level_reference", "tide_operating_points"]
 
 
 @dataclass(frozen=True)
@@ -62,9 +62,9 @@ class TideCase:
         """Whether the case is a reference (fraction 0: reported, not weighted)."""
         return self.fraction == 0.0
 
-    def environment(self, device) -> Environment:
-        """The environment of this case for a device defined at the mean level."""
-        return Environment.of_device(device, level=self.level)
+    def environment(self, environment: Environment) -> Environment:
+        """The water of this case: ``environment`` (the site's, at any level) at this case's level."""
+        return environment.at_level(self.level)
 
 
 def parse_tide_cases(text: str, *, source: str | None = None) -> tuple[TideCase, ...]:
@@ -151,14 +151,16 @@ def with_mean_level_reference(cases: Sequence[TideCase]) -> tuple[TideCase, ...]
     return tuple(sorted((*cases, TideCase(0.0, 0.0)), key=lambda c: c.level))
 
 
-def tide_operating_points(device, cases, *, pretensions: Sequence[float] | None = None
+def tide_operating_points(device, environment: Environment, cases, *, pretensions: Sequence[float] | None = None
                           ) -> list[tuple[TideCase, OperatingPoint]]:
     """Operating point of a device at every tide case.
 
     Parameters
     ----------
     device : moorfat.model.devices.Device
-        The device at the mean level.
+        The hardware (described at the mean level).
+    environment : moorfat.model.environment.Environment
+        The site's water (its mean depth, density, gravity); each case sets the level.
     cases : sequence of TideCase or (level, fraction)
         Tide cases.
     pretensions : sequence of float, optional
@@ -181,7 +183,7 @@ def tide_operating_points(device, cases, *, pretensions: Sequence[float] | None 
     out = []
     for i, c in enumerate(cases):
         fp = pretensions[i] if pretensions is not None else c.pretension
-        op = equilibrium(device, c.environment(device), pretension=fp)
+        op = equilibrium(device, c.environment(environment), pretension=fp)
         if op.on_stop is not None:
             logger.warning("tide %+g m: the translator's static position is %s the %s stop (free travel up %.3f m, "
                            "down %.3f m): the PTO rests on it", c.level,
@@ -189,33 +191,3 @@ def tide_operating_points(device, cases, *, pretensions: Sequence[float] | None 
                            op.stroke_up, op.stroke_down)
         out.append((c, op))
     return out
-
-
-def tide_devices(device, cases, *, pretensions: Sequence[float] | None = None) -> list:
-    """Devices as simulated at every tide case (stops fixed in the power unit).
-
-    Returns
-    -------
-    list of (TideCase, Device)
-        :func:`moorfat.model.statics.operating_device` of each case's operating point.
-    """
-    return [(c, operating_device(device, op)) for c, op in tide_operating_points(device, cases,
-                                                                                  pretensions=pretensions)]
-
-
-def tide_equilibrium(device, level: float, *, pretension: float | None = None):
-    """The device as simulated after a water-level change of ``level`` [m].
-
-    Shorthand for ``operating_device(device, equilibrium(device, Environment.of_device(device, level)))``
-    (derivation in :mod:`moorfat.model.statics`): new water depth, immersion, pretension
-    ``F_p + K u``, tether length ``L + u``, the same mass, and the stops at
-    ``up - u`` / ``down + u`` from the new static position.
-
-    Returns
-    -------
-    moorfat.model.devices.Device
-    """
-    level = float(level)
-    if not math.isfinite(level):
-        raise InputError("tide level must be finite [m]", key="tide.level", value=level)
-    return operating_device(device, equilibrium(device, Environment.of_device(device, level), pretension=pretension))

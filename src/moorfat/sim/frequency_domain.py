@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.devices import Device
 from ..hydro.radiation import HydroModel
+from ..model.statics import OperatingPoint
 
 
 @dataclass(frozen=True)
@@ -51,14 +51,15 @@ class FrequencyResponse:
     tension: np.ndarray
 
 
-def response(device: Device, hydro: HydroModel, omega: np.ndarray) -> FrequencyResponse:
+def response(point: OperatingPoint, hydro: HydroModel, omega: np.ndarray) -> FrequencyResponse:
     """Heave and surge RAOs, mean power and power factor.
 
     Parameters
     ----------
-    device : Device
+    point : OperatingPoint
+        The device in its water (mass, hydrostatic and surge stiffness, rho, g).
     hydro : HydroModel
-        BEM coefficients for the device's geometry and depth.
+        BEM coefficients for the point's geometry and depth.
     omega : numpy.ndarray
         Frequencies, shape (n,) [rad/s], inside the BEM grid.
 
@@ -69,27 +70,30 @@ def response(device: Device, hydro: HydroModel, omega: np.ndarray) -> FrequencyR
     w = np.atleast_1d(np.asarray(omega, dtype=float))
     a, b = hydro.coefficients_at(w)
     f = hydro.excitation_at(w)
-    m = device.rigid_mass
+    device = point.device
+    m = point.mass
     c = device.pto_damping
-    k1 = device.surge_stiffness
+    k1 = point.surge_stiffness
     unit = device.spring_stiffness + 1j * w * c  # power-unit impedance (spring + damper)
     if device.tether_stiffness is not None:
-        kt = device.tether_stiffness / device.tether_length
+        kt = device.tether_stiffness / point.tether_length
         line = kt * unit / (kt + unit)  # in series with the elastic tether
         stroke_per_heave = kt / (kt + unit)
     else:
         line, stroke_per_heave = unit, np.ones_like(unit)
-    z = f[:, 1] / (-(w**2) * (m + a[:, 1]) + 1j * w * b[:, 1] + device.hydrostatic_stiffness + line)
+    z = f[:, 1] / (-(w**2) * (m + a[:, 1]) + 1j * w * b[:, 1] + point.hydrostatic_stiffness + line)
     x = f[:, 0] / (-(w**2) * (m + a[:, 0]) + 1j * w * b[:, 0] + k1)
     power = 0.5 * c * w**2 * np.abs(z * stroke_per_heave) ** 2
-    p_wave = device.rho * device.g**2 / (4.0 * w)
+    p_wave = point.rho * point.g**2 / (4.0 * w)
     width = 2.0 * device.floater.max_radius
     return FrequencyResponse(omega=w, surge=x, heave=z, power=power, power_factor=power / (p_wave * width),
                              tension=line * z)
 
 
-def natural_frequencies(device: Device, hydro: HydroModel, *, iterations: int = 50) -> dict[str, float]:
+def natural_frequencies(point: OperatingPoint, hydro: HydroModel, *, iterations: int = 50) -> dict[str, float]:
     """Undamped natural frequencies ``w = sqrt(k / (m + A(w)))`` of surge and heave.
+
+    ``point``: the device in its water (:func:`moorfat.model.statics.equilibrium`).
 
     Solved by fixed-point iteration on the frequency-dependent added mass (held constant
     outside the BEM grid).
@@ -99,8 +103,8 @@ def natural_frequencies(device: Device, hydro: HydroModel, *, iterations: int = 
     dict
         ``{"surge": w1, "heave": w3}`` [rad/s].
     """
-    m = device.rigid_mass
-    stiff = {"surge": device.surge_stiffness, "heave": device.hydrostatic_stiffness + device.spring_stiffness}
+    m = point.mass
+    stiff = {"surge": point.surge_stiffness, "heave": point.hydrostatic_stiffness + point.device.spring_stiffness}
     out = {}
     for j, dof in enumerate(("surge", "heave")):
         w = np.sqrt(stiff[dof] / (m + hydro.added_mass_inf[j]))
@@ -114,13 +118,15 @@ def natural_frequencies(device: Device, hydro: HydroModel, *, iterations: int = 
     return out
 
 
-def optimal_damping(device: Device, hydro: HydroModel, omega: float) -> float:
+def optimal_damping(point: OperatingPoint, hydro: HydroModel, omega: float) -> float:
     """PTO damping that maximises the mean power at one frequency [N s/m].
+
+    ``point``: the device in its water; ``omega`` [rad/s].
 
     ``C_opt = sqrt(B33^2 + (w (m + A33) - (rho g S + K) / w)^2)`` (the resistive optimum;
     equals ``B33`` at resonance, model.md section 2).
     """
     a, b = hydro.coefficients_at([omega])
-    m = device.rigid_mass
-    k3 = device.hydrostatic_stiffness + device.spring_stiffness
+    m = point.mass
+    k3 = point.hydrostatic_stiffness + point.device.spring_stiffness
     return float(np.hypot(b[0, 1], omega * (m + a[0, 1]) - k3 / omega))

@@ -325,7 +325,7 @@ def _auto_coupling_step(p: np.ndarray, line: MoorDynLine, *, length: float, mass
     return min(0.2 / math.sqrt(k / mass), 0.5 * mass / c if c > 0 else math.inf, dt)
 
 
-def simulate_moordyn(device, hydro, waves, line: MoorDynLine, *, translator_mass: float, settings=None,
+def simulate_moordyn(point, hydro, waves, line: MoorDynLine, *, translator_mass: float, settings=None,
                      coupling_step: float | None = None, internal_step: float | None = None,
                      initial_stroke: float = 0.0):
     """One record of ``device`` with its tether as a MoorDyn line coupled at both ends.
@@ -342,16 +342,16 @@ def simulate_moordyn(device, hydro, waves, line: MoorDynLine, *, translator_mass
 
     Parameters
     ----------
-    device : moorfat.model.devices.Device
-        Floater, power unit (spring, PTO damper, end stops ``"none"`` or
-        ``"spring_damper"``), pretension ``F_p`` (the line's static tension at the
-        fairlead) and ``tether_length`` (the chord from the unit's pivot to the fairlead
-        at rest; the unstretched length follows from :func:`line_statics`).
+    point : moorfat.model.statics.OperatingPoint
+        The device in its water: floater, power unit (spring, PTO damper, end stops
+        ``"none"`` or ``"spring_damper"``), pretension ``F_p`` (the line's static tension
+        at the fairlead) and ``tether_length`` (the chord from the unit's pivot to the
+        fairlead at rest; the unstretched length follows from :func:`line_statics`).
     hydro : moorfat.hydro.radiation.HydroModel
     waves : WaveComponents, WaveRecord or None
         As :func:`moorfat.sim.simulation.simulate` (the same excitation, drift and ramp).
     line : MoorDynLine
-        ``water_depth``, ``rho`` and ``g`` default to the device's and must equal them.
+        ``water_depth``, ``rho`` and ``g`` default to the point's water and must equal it.
     translator_mass : float
         Moving mass of the power unit's translator [kg] (> 0).
     settings : moorfat.sim.simulation.SimulationSettings, optional
@@ -390,17 +390,19 @@ def simulate_moordyn(device, hydro, waves, line: MoorDynLine, *, translator_mass
     from .simulation import SimulationSettings, _parameters, _state_space_arrays, record_dataset, record_forcing
 
     settings = SimulationSettings() if settings is None else settings
-    _check_supported(device, line, settings, translator_mass)
-    rho, g = device.rho, device.g
-    length = device.tether_length
-    fp = device.pretension
+    _check_supported(point, line, settings, translator_mass)
+    device = point.device
+    rho, g = point.rho, point.g
+    length = point.tether_length
+    fp = point.pretension
     statics = line_statics(line, span=length, top_tension=fp, rho=rho, g=g)
     l0 = statics["unstretched_length"]
     dt = settings.dt
     n_steps = settings.n_steps
-    fex, eta_half, ramp, summary_from, _ = record_forcing(device, hydro, waves, settings)
+    fex, eta_half, ramp, summary_from, _ = record_forcing(point, hydro, waves, settings)
     ss_a, ss_b, ss_c, nsx = _state_space_arrays(hydro)
-    p, vol = _parameters(device.with_(tether_stiffness=None, tether_model="coupled"), hydro, settings, summary_from)
+    spring_free = replace(point, device=device.with_(tether_stiffness=None, tether_model="coupled"))
+    p, vol = _parameters(spring_free, hydro, settings, summary_from)
     for key, value in (("coupling_step", coupling_step), ("internal_step", internal_step)):
         if value is not None and not (value > 0 and math.isfinite(value)):
             raise InputError("must be a positive time step [s]", key=key, value=value, rule="range")
@@ -418,8 +420,8 @@ def simulate_moordyn(device, hydro, waves, line: MoorDynLine, *, translator_mass
     geo[G_L] = length
     geo[G_TB0] = statics["bottom_tension"]
     geo[G_L0] = l0
-    geo[G_ZF0] = -(device.equilibrium_immersion + device.fairlead_offset)
-    geo[G_ZMAX] = device.water_depth
+    geo[G_ZF0] = -(point.immersion + device.fairlead_offset)
+    geo[G_ZMAX] = point.water_depth
     ends = np.zeros(12)
     _ends(y, geo, ends, 0)
     chord = math.hypot(y[0], y[1] + length) - y[4]
@@ -438,7 +440,7 @@ def simulate_moordyn(device, hydro, waves, line: MoorDynLine, *, translator_mass
     k_from = summary_from * n_sub
     LOG.info("MoorDyn tether: %d segments, coupling step %.3g s (%d per dt), internal step %.3g s, travel time "
              "%.4g s", line.n_segments, h, n_sub, dtm, travel_time(line, l0, rho=rho))
-    resolved = replace(line, water_depth=device.water_depth, rho=device.rho, g=device.g)
+    resolved = replace(line, water_depth=point.water_depth, rho=point.rho, g=point.g)
     with LineModel(resolved, bottom=ends[0:3], top=ends[3:6], unstretched_length=l0,
                    internal_step=dtm, static=chord >= l0) as model:
         p_free = p.copy()
@@ -482,7 +484,7 @@ def simulate_moordyn(device, hydro, waves, line: MoorDynLine, *, translator_mass
         "pto_power": out[:, 4], "effective_power": out[:, 5], "end_stop_force": out[:, 6], "line_state": out[:, 7],
     }
     n_ev = min(int(stats[S_N_EVENTS]), settings.max_events)
-    ds = record_dataset(device, settings, time=time, data=data, events=events[:n_ev], turning=tp[:n_tp], stats=stats,
+    ds = record_dataset(point, settings, time=time, data=data, events=events[:n_ev], turning=tp[:n_tp], stats=stats,
                         ramp=ramp, summary_start=summary_from * dt)
     ds.attrs["tension_note"] = (
         "MoorDyn lumped-mass tether: tension_fairlead is the line's force at the floater, tension_pto its force at "
@@ -504,7 +506,8 @@ def _moordyn_version() -> str | None:
         return None
 
 
-def _check_supported(device, line: MoorDynLine, settings, translator_mass: float) -> None:
+def _check_supported(point, line: MoorDynLine, settings, translator_mass: float) -> None:
+    device = point.device
     if not (isinstance(translator_mass, (int, float)) and math.isfinite(translator_mass) and translator_mass > 0):
         raise InputError("must be a positive mass [kg]", key="translator_mass", value=translator_mass, rule="range")
     if device.end_stop_law not in ("none", "spring_damper"):
@@ -522,21 +525,22 @@ def _check_supported(device, line: MoorDynLine, settings, translator_mass: float
                          value=settings.radiation, rule="moordyn-radiation")
     for key in ("water_depth", "rho", "g"):
         value = getattr(line, key)
-        if value is not None and value != getattr(device, key):
-            raise InputError(f"differs from the device's {key} = {getattr(device, key)!r}; leave it out or give the "
+        mine = point.water_depth if key == "water_depth" else getattr(point, key)
+        if value is not None and value != mine:
+            raise InputError(f"differs from the device's {key} = {mine!r}; leave it out or give the "
                              "same value", key=f"line.{key}", value=value, rule="line-environment")
 
 
-def compare_with_spring_line(device, hydro, waves, line: MoorDynLine, *, translator_mass: float, settings,
+def compare_with_spring_line(point, hydro, waves, line: MoorDynLine, *, translator_mass: float, settings,
                              components=(), coupling_step: float | None = None) -> dict:
     """Run one record both ways, moorfat's spring line and the MoorDyn line, and compare them.
 
-    The spring line is ``device`` with ``tether_stiffness = line.ea`` (massless translator,
+    The spring line is the point's device with ``tether_stiffness = line.ea`` (massless translator,
     no line mass, weight or drag); the MoorDyn record is :func:`simulate_moordyn`.
 
     Parameters
     ----------
-    device, hydro, waves, line, translator_mass, settings, coupling_step
+    point, hydro, waves, line, translator_mass, settings, coupling_step
         As :func:`simulate_moordyn`.
     components : sequence of moorfat.fatigue.curves.Component
         Each assessed on both tensions (rainflow damage of the record, its tension history).
@@ -558,11 +562,14 @@ def compare_with_spring_line(device, hydro, waves, line: MoorDynLine, *, transla
     from ..fatigue.damage import assess_run
     from .simulation import simulate, summarize
 
-    spring_device = device.with_(tether_stiffness=line.ea, tether_model="coupled")
+    from dataclasses import replace
+
+    device = point.device
+    spring_device = replace(point, device=device.with_(tether_stiffness=line.ea, tether_model="coupled"))
     simulate(spring_device, hydro, waves, settings)  # compiled before it is timed
     records = {}
     for name, run in (("spring", lambda: simulate(spring_device, hydro, waves, settings)),
-                      ("moordyn", lambda: simulate_moordyn(device, hydro, waves, line, translator_mass=translator_mass,
+                      ("moordyn", lambda: simulate_moordyn(point, hydro, waves, line, translator_mass=translator_mass,
                                                            settings=settings, coupling_step=coupling_step))):
         t0 = time.perf_counter()
         ds = run()
@@ -586,10 +593,10 @@ def compare_with_spring_line(device, hydro, waves, line: MoorDynLine, *, transla
               for k in ("max_tension_N", "max_tension_pto_N", "max_stop_peak_N", "max_slack_peak_N", "mean_power_W")}
     ratios["damage"] = {c: {sig: a["damage"][c][sig] / b["damage"][c]["tension_fairlead"] for sig in a["damage"][c]}
                         for c in a["damage"]}
-    k_line = line.ea / device.tether_length
-    m_eff = device.rigid_mass + hydro.added_mass_inf[1]
+    k_line = line.ea / point.tether_length
+    m_eff = point.mass + hydro.added_mass_inf[1]
     k_s = k_line if device.end_stop_law == "none" else 1.0 / (1.0 / k_line + 1.0 / device.contact_stiffness)
-    times = {"travel_time": travel_time(line, device.tether_length, rho=device.rho),
+    times = {"travel_time": travel_time(line, point.tether_length, rho=point.rho),
              "stop_rise_time": 0.5 * math.pi * math.sqrt(m_eff / k_s),
              "slack_maxwell_time": device.pto_damping / k_line,
              "slack_translator_time": 0.5 * math.pi * math.sqrt(translator_mass / k_line)}

@@ -15,7 +15,7 @@ import json
 from typing import TYPE_CHECKING, Any
 
 from ..hydro.radiation import HydroModel
-from .record import RecordSpec, _thaw
+from .record import RecordSpec
 
 if TYPE_CHECKING:
     from ..extremes.short_term import PeakSample
@@ -30,18 +30,20 @@ def run_record(spec: RecordSpec, hydro: HydroModel) -> Any:
     ----------
     spec : RecordSpec
     hydro : moorfat.hydro.radiation.HydroModel
-        The model of ``spec``'s geometry (:func:`moorfat.studies.pool.hydro_for_spec`).
+        The model of ``spec``'s operating point and BEM table
+        (:func:`moorfat.hydro.library.hydro_model`).
 
     Returns
     -------
     xarray.Dataset
         The record of :func:`moorfat.sim.simulation.simulate` (summary in ``attrs["summary"]``).
     """
-    from ..inputs.config import build_waves
+    from ..waves.specs import wave_components
     from .simulation import simulate
 
-    waves = build_waves(spec.waves_section, duration=spec.settings.n_steps * spec.settings.dt, source=spec.source)
-    return simulate(spec.device, hydro, waves, spec.settings)
+    settings = spec.settings
+    waves = wave_components(spec.run_waves, duration=settings.n_steps * settings.dt, source=spec.source)
+    return simulate(spec.operating_point, hydro, waves, settings)
 
 
 def evaluate_record(spec: RecordSpec, hydro: HydroModel) -> tuple[dict[str, Any], Any]:
@@ -94,10 +96,9 @@ def fatigue_columns(ds: Any, spec: RecordSpec, *, history: Any = None) -> dict[s
     """
     from ..fatigue.damage import run_fatigue_rows
 
-    opts = _thaw(spec.fatigue_options)
+    a = spec.assessment
     given = None if history is None else {"tension_fairlead": history.value}
-    rows = run_fatigue_rows(ds, spec.fatigue, n_ref=opts.get("n_ref"), m=opts.get("del_m"), spectral=False,
-                            histories=given)
+    rows = run_fatigue_rows(ds, a.fatigue, n_ref=a.n_ref, m=a.del_m, spectral=False, histories=given)
     out: dict[str, float] = {"fatigue_duration_s": float(rows[0]["duration_s"])}
     for r in rows:
         name = r["component"]

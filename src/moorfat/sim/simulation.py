@@ -22,8 +22,11 @@ Surge ``x`` and heave ``z`` of the floater (model.md sections 3-4)::
   stops (buffer contact or the study's damper) and latching locks act on it.
 
 Classic fixed-step RK4, compiled with numba (the loop is scalar code over a handful of
-states; see README "Performance"). Every run is a pure function of its inputs: the same
-device, hydrodynamics, waves, settings and seed give bit-identical results.
+states; see README "Performance"). The simulator takes the device at its operating point
+(:class:`moorfat.model.statics.OperatingPoint`: mass, equilibrium immersion, pretension,
+tether length and the stops placed against the translator's static position, in the
+water of its level). Every run is a pure function of its inputs: the same operating
+point, hydrodynamics, waves, settings and seed give bit-identical results.
 """
 
 from __future__ import annotations
@@ -35,8 +38,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..model.devices import Device
 from ..hydro.radiation import HydroModel
+from ..model.statics import OperatingPoint
 from ..waves.synthesis import WaveComponents, WaveRecord, excitation_impulse_response, half_cosine_ramp, synthesize
 
 LOG = logging.getLogger(__name__)
@@ -67,7 +70,7 @@ OUTPUT_VARIABLES = {
 }
 
 
-from ..errors import InputError, SimulationError  # noqa: E402  (re-exported: moorfat.sim.simulation.SimulationError)
+from ..errors import InputError, Problem, SimulationError, raise_problems  # noqa: E402  (SimulationError re-exported)
 
 
 @dataclass(frozen=True)
@@ -105,23 +108,46 @@ class SimulationSettings:
     max_events: int = 20000
 
     def __post_init__(self) -> None:
+        # what the record's time grid needs to exist; the ranges are the schema's
         if not (self.duration > 0 and math.isfinite(self.duration)):
-            raise InputError("must be a positive finite time [s]", key="duration", value=self.duration, rule="range")
-        if not (self.dt > 0 and self.dt <= self.duration):
-            raise InputError("must be a positive time step [s] no longer than the duration", key="dt", value=self.dt,
+            raise InputError("must be a positive finite time [s]", key="simulation.duration", value=self.duration,
                              rule="range")
+        if not (self.dt > 0 and self.dt <= self.duration):
+            raise InputError("must be a positive time step [s] no longer than the duration", key="simulation.dt",
+                             value=self.dt, rule="range")
         if self.radiation not in RADIATION_METHODS:
-            raise InputError(f"allowed {', '.join(RADIATION_METHODS)}", key="radiation", value=self.radiation, rule="choice")
+            raise InputError(f"allowed: {', '.join(RADIATION_METHODS)}", key="simulation.radiation",
+                             value=self.radiation, rule="choice")
         if self.output_step is not None:
             ratio = self.output_step / self.dt
             if self.output_step <= 0 or abs(ratio - round(ratio)) > 1e-9 * max(ratio, 1):
-                raise InputError(f"must be a positive multiple of dt = {self.dt}", key="output_step", value=self.output_step,
-                                 rule="range")
+                raise InputError(f"must be a positive multiple of dt = {self.dt}", key="simulation.output_step",
+                                 value=self.output_step, rule="range")
 
     @property
     def n_steps(self) -> int:
         """Number of time steps."""
         return int(round(self.duration / self.dt))
+
+
+def model_problems(point: OperatingPoint, settings: SimulationSettings, *, source: str | None = None
+                   ) -> list[Problem]:
+    """Model combinations the integrators do not support (the rules, written once).
+
+    ``elastic-tether-damping``: an elastic tether needs ``pto_damping > 0`` (the
+    translator is massless); ``convolution-contact``: the convolution reference has
+    neither end stops nor latching. :func:`simulate` refuses them;
+    :func:`moorfat.inputs.validation.check_record` reports them before a run.
+    """
+    device = point.device
+    out = []
+    if device.tether_stiffness is not None and device.pto_damping <= 0:
+        out.append(Problem("an elastic tether needs pto_damping > 0 (the translator is massless)",
+                           "device.pto_damping", device.pto_damping, "elastic-tether-damping", source))
+    if settings.radiation == "convolution" and (device.end_stop_law != "none" or device.control != "none"):
+        out.append(Problem("the convolution reference supports neither end stops nor latching: use state_space",
+                           "simulation.radiation", settings.radiation, "convolution-contact", source))
+    return out
 
 
 # ----------------------------------------------------------------------- assembly
@@ -150,46 +176,67 @@ def _hydrostatic_table(floater, h_lo: float, h_hi: float) -> tuple[np.ndarray, n
     return h.copy(), vol.copy()
 
 
-def _parameters(device: Device, hydro: HydroModel, settings: SimulationSettings, summary_from: int):
+def _parameters(point: OperatingPoint, hydro: HydroModel, settings: SimulationSettings, summary_from: int):
+    """The integrator's parameter vector of an operating point and the hull's hydrostatic table.
+
+    Parameters
+    ----------
+    point : OperatingPoint
+        The device in its water: mass, equilibrium immersion ``h0``, pretension, tether
+        length, depth, ``rho g`` and the stops placed against the static position.
+    hydro : HydroModel
+    settings : SimulationSettings
+    summary_from : int
+        First step of the summary window.
+
+    Returns
+    -------
+    p : numpy.ndarray
+        Shape (``integrator.N_PARAMS``,).
+    vol : numpy.ndarray
+        Submerged volume on the table's uniform immersion grid [m^3], shape (4001,).
+    """
     from . import integrator  # numba: imported when a record is simulated, not with the settings
+    device = point.device
     fl = device.floater
-    h0 = device.equilibrium_immersion
+    h0 = point.immersion
     span = max(fl.z_top - fl.z_bottom, 1.0)
     h_lo, h_hi = fl.z_bottom - 0.05 * span, fl.z_top + 0.05 * span
     h, vol = _hydrostatic_table(fl, h_lo, h_hi)
     p = np.zeros(integrator.N_PARAMS)
-    m = device.rigid_mass
+    m = point.mass
     p[integrator.P_MX] = m + hydro.added_mass_inf[0]
     p[integrator.P_MZ] = m + hydro.added_mass_inf[1]
     p[integrator.P_K] = device.spring_stiffness
     p[integrator.P_C] = device.pto_damping
     p[integrator.P_N] = device.pto_exponent
-    p[integrator.P_FP] = device.pretension
-    p[integrator.P_L] = device.tether_length
+    p[integrator.P_FP] = point.pretension
+    p[integrator.P_L] = point.tether_length
     p[integrator.P_TETHER] = 0.0 if device.tether_model == "coupled" else 1.0
     p[integrator.P_HYD] = 0.0 if device.hydrostatics == "nonlinear" else 1.0
-    p[integrator.P_RHOG] = device.rho * device.g
+    p[integrator.P_RHOG] = point.rho * point.g
     p[integrator.P_V0] = fl.submerged_volume(h0)
-    p[integrator.P_SLIN] = device.hydrostatic_stiffness
+    p[integrator.P_SLIN] = point.hydrostatic_stiffness
     p[integrator.P_H0] = h0
     p[integrator.P_HLO] = h[0]
     p[integrator.P_DH] = h[1] - h[0]
-    p[integrator.P_ZMAX] = device.water_depth
+    p[integrator.P_ZMAX] = point.water_depth
     p[integrator.P_SUM_FROM] = summary_from
     p[integrator.P_DX] = hydro.state_space[0].d
     p[integrator.P_DZ] = hydro.state_space[1].d
-    _contact_parameters(p, device, settings)
+    _contact_parameters(p, point, settings)
     return p, vol
 
 
-def _contact_parameters(p: np.ndarray, device: Device, settings: SimulationSettings) -> None:
-    """End stops, locks, losses and the sub-step that resolves them."""
+def _contact_parameters(p: np.ndarray, point: OperatingPoint, settings: SimulationSettings) -> None:
+    """End stops (placed against the point's static position), locks, losses and the sub-step that resolves them."""
     from . import integrator
+    device = point.device
     law = {"none": 0.0, "damper": 1.0, "spring_damper": 2.0}[device.end_stop_law]
-    lo, up = device.stroke_limits
+    lo, up = point.stroke_limits
     m_eff = p[integrator.P_MZ]
     k_c = device.contact_stiffness
-    k_t = device.tether_stiffness / device.tether_length if device.tether_stiffness is not None else 0.0
+    k_t = device.tether_stiffness / point.tether_length if device.tether_stiffness is not None else 0.0
     c_c = 2.0 * device.contact_damping_ratio * math.sqrt(k_c * m_eff)
     p[integrator.P_STOP_LAW] = law
     p[integrator.P_Q_UP] = up if math.isfinite(up) else 1e300
@@ -209,9 +256,7 @@ def _contact_parameters(p: np.ndarray, device: Device, settings: SimulationSetti
         rates.append(4.0 * (c_c + device.pto_damping) / m_eff)
     if k_t > 0.0:
         # elastic tether: the massless translator relaxes with rate (EA/L + K [+ k_c]) / C
-        if device.pto_damping <= 0:
-            raise InputError("an elastic tether needs pto_damping > 0 (massless translator)", key="tether_stiffness",
-                             value=device.tether_stiffness, rule="elastic-tether-damping")
+        # (C > 0: model_problems)
         rates.append(4.0 * (k_t + device.spring_stiffness) / device.pto_damping)
         if law == 2.0:
             rates.append(4.0 * (k_t + device.spring_stiffness + k_c) / (device.pto_damping + c_c))
@@ -309,12 +354,12 @@ def excitation_series(
     return series[:, :2] * ramp[:, None], series[:, 2]
 
 
-def record_forcing(device: Device, hydro: HydroModel, waves, settings: SimulationSettings):
+def record_forcing(point: OperatingPoint, hydro: HydroModel, waves, settings: SimulationSettings):
     """The forcing of one record on the RK4 half-step grid, as :func:`simulate` uses it.
 
     Parameters
     ----------
-    device, hydro, waves, settings : as :func:`simulate`
+    point, hydro, waves, settings : as :func:`simulate`
 
     Returns
     -------
@@ -336,10 +381,11 @@ def record_forcing(device: Device, hydro: HydroModel, waves, settings: Simulatio
     start_time = ramp if settings.summary_start is None else float(settings.summary_start)
     summary_from = min(int(round(start_time / dt)), n_steps)
     fex, eta_half = excitation_series(hydro, waves, dt=0.5 * dt, n_samples=2 * n_steps + 1, ramp_duration=ramp)
+    device = point.device
     if device.slow_drift:
         from .drift import slow_drift_force
 
-        drift = slow_drift_force(eta_half, 0.5 * dt, radius=device.floater.max_radius, rho=device.rho, g=device.g,
+        drift = slow_drift_force(eta_half, 0.5 * dt, radius=device.floater.max_radius, rho=point.rho, g=point.g,
                                  coefficients=device.drift_coefficients)
         fex = fex.copy()
         fex[:, 0] += drift * half_cosine_ramp(np.arange(len(drift)) * 0.5 * dt, ramp)
@@ -352,13 +398,14 @@ def record_forcing(device: Device, hydro: HydroModel, waves, settings: Simulatio
     return fex, eta_half, ramp, summary_from, lock
 
 
-def record_dataset(device: Device, settings: SimulationSettings, *, time: np.ndarray, data: dict, events: np.ndarray,
-                   turning: np.ndarray, stats: np.ndarray, ramp: float, summary_start: float):
+def record_dataset(point: OperatingPoint, settings: SimulationSettings, *, time: np.ndarray, data: dict,
+                   events: np.ndarray, turning: np.ndarray, stats: np.ndarray, ramp: float, summary_start: float):
     """Assemble a record's dataset and summary (the one layout every record has).
 
     Parameters
     ----------
-    device : Device
+    point : OperatingPoint
+        The operating point simulated (its pretension and the device's laws go into the summary).
     settings : SimulationSettings
     time : numpy.ndarray
         Output times, shape (n_out,) [s].
@@ -405,7 +452,7 @@ def record_dataset(device: Device, settings: SimulationSettings, *, time: np.nda
             **tp_vars,
         }
     )
-    summary = _summary_from_stats(stats, device=device, events=ev)
+    summary = _summary_from_stats(stats, point=point, events=ev)
     summary.update(_extremes({"time": time, "tension_fairlead": data["tension_fairlead"],
                               **{k: v[1] for k, v in tp_vars.items()}}, start=summary_start))
     summary["ramp_duration_s"] = ramp
@@ -417,7 +464,7 @@ def record_dataset(device: Device, settings: SimulationSettings, *, time: np.nda
 
 
 def simulate(
-    device: Device,
+    point: OperatingPoint,
     hydro: HydroModel,
     waves: WaveComponents | None,
     settings: SimulationSettings = SimulationSettings(),
@@ -426,10 +473,11 @@ def simulate(
 
     Parameters
     ----------
-    device : Device
-        The device (statics resolved from it).
+    point : OperatingPoint
+        The device in its water (:func:`moorfat.model.statics.equilibrium`): the stops are
+        placed against its static position.
     hydro : HydroModel
-        Time-domain hydrodynamics for the device's geometry and depth.
+        Time-domain hydrodynamics for the point's geometry, immersion and depth.
     waves : WaveComponents, WaveRecord or None
         Wave components at the floater axis ("direct" excitation), a measured free-surface
         record (excitation impulse response), or ``None`` = calm water (or free decay with
@@ -444,17 +492,23 @@ def simulate(
 
     Raises
     ------
+    InputError
+        A model combination the integrators do not support (:func:`model_problems`).
     SimulationError
         If the state becomes non-finite or runs away (names time and state).
     """
     from . import integrator  # numba: imported when a record is simulated
 
+    if not isinstance(point, OperatingPoint):
+        raise TypeError(f"simulate takes an OperatingPoint (moorfat.model.statics.equilibrium(device, environment)), "
+                        f"not {type(point).__name__}")
+    raise_problems(model_problems(point, settings))
     n_steps = settings.n_steps
     dt = settings.dt
     out_every = int(round((settings.output_step or dt) / dt))
-    fex, eta_half, ramp, summary_from, lock = record_forcing(device, hydro, waves, settings)
+    fex, eta_half, ramp, summary_from, lock = record_forcing(point, hydro, waves, settings)
     ss_a, ss_b, ss_c, nsx = _state_space_arrays(hydro)
-    p, vol = _parameters(device, hydro, settings, summary_from)
+    p, vol = _parameters(point, hydro, settings, summary_from)
     y0 = np.zeros(5 + len(ss_b))
     y0[0] = settings.initial_surge
     y0[1] = settings.initial_heave
@@ -467,9 +521,6 @@ def simulate(
         status, tp, n_tp = integrator.integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_every,
                                                 stats, lock, events, tp)
     else:
-        if device.end_stop_law != "none" or device.control != "none":
-            raise InputError("the convolution reference supports neither end stops nor latching", key="radiation",
-                             value=settings.radiation, rule="convolution-contact")
         from .reference_integrator import integrate_convolution, kernel_on_grid
 
         kernel = kernel_on_grid(hydro, 0.5 * dt, n_steps)
@@ -497,7 +548,7 @@ def simulate(
         "line_state": out[:, 7],
     }
     n_ev = min(int(stats[integrator.S_N_EVENTS]), settings.max_events)
-    ds = record_dataset(device, settings, time=time, data=data, events=events[:n_ev], turning=tp[:n_tp], stats=stats,
+    ds = record_dataset(point, settings, time=time, data=data, events=events[:n_ev], turning=tp[:n_tp], stats=stats,
                         ramp=ramp, summary_start=summary_from * dt)
     ds.attrs["tension_note"] = (
         "massless power unit and inextensible tether: tension after the PTO equals the fairlead tension"
@@ -540,7 +591,7 @@ def _extremes(record, *, start: float) -> dict:
             "time_of_max_tension_s": float(h.time[i_max])}
 
 
-def _summary_from_stats(stats, *, device, events) -> dict:
+def _summary_from_stats(stats, *, point, events) -> dict:
     from . import integrator as S
     span = stats[S.S_SPAN]
     weight = stats[S.S_N] if stats[S.S_N] > 0 else 1.0
@@ -566,9 +617,9 @@ def _summary_from_stats(stats, *, device, events) -> dict:
         "pto_energy_J": float(stats[S.S_ENERGY]),
         "radiated_energy_J": float(stats[S.S_E_RAD]),
         "stop_and_lock_dissipation_J": float(stats[S.S_E_STOP]),
-        "pretension_N": float(device.pretension),
-        "end_stop_law": device.end_stop_law,
-        "control": device.control,
+        "pretension_N": float(point.pretension),
+        "end_stop_law": point.device.end_stop_law,
+        "control": point.device.control,
     }
 
 

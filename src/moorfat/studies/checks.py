@@ -47,7 +47,7 @@ def estimate_study(records) -> StudyEstimate:
     for r in records:
         key = (r.settings, r.waves.kind)
         if key not in cache:
-            cache[key] = estimate_run(r.device, r.settings, r.waves_section, r.hydro_section)[0]
+            cache[key] = estimate_run(r)[0]
         est = cache[key]
         steps += est.n_steps
         seconds += est.seconds
@@ -56,7 +56,7 @@ def estimate_study(records) -> StudyEstimate:
 
 
 def check_study(study, records, *, max_memory: int | None = None, workers: int = 1) -> list:
-    """Every problem of a study's records (a list of :class:`moorfat.inputs.validation.Problem`).
+    """Every problem of a study's records (a list of :class:`moorfat.errors.Problem`).
 
     Parameters
     ----------
@@ -85,7 +85,7 @@ def check_study(study, records, *, max_memory: int | None = None, workers: int =
                                     p.source or study.spec.source))
     if records:
         largest = max(records, key=lambda r: r.settings.duration / r.settings.dt)
-        rec, bem = estimate_run(largest.device, largest.settings, largest.waves_section, largest.hydro_section)
+        rec, bem = estimate_run(largest)
         problems += check_budget(rec, bem, max_memory=max_memory, workers=workers, source=study.spec.source,
                                  n_records=len(records))
     return problems

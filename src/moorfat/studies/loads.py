@@ -40,59 +40,16 @@ if TYPE_CHECKING:
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["EXTREMES_DEFAULTS", "check_extremes", "fit_cell", "cell_extremes", "return_tensions", "contour_records",
+__all__ = ["EXTREMES_DEFAULTS", "fit_cell", "cell_extremes", "return_tensions", "contour_records",
            "contour_tensions", "uls_table"]
 
+#: Defaults of a study's ``[extremes]`` table (the options dict this stage reads; the keys'
+#: types and ranges are :func:`moorfat.inputs.schema.extremes_fields`).
 EXTREMES_DEFAULTS: dict[str, Any] = {
     "storm_duration": 10800.0, "n_parameters": 3, "method": "mle", "tail_quantile": None, "n_bootstrap": 0,
     "return_periods": [1.0, 50.0, 100.0], "design_return_period": 50.0, "low_tension_threshold_N": None,
     "contour": False, "contour_points": 5,
 }
-
-
-def check_extremes(section: dict, *, source: str) -> dict:
-    """The ``[extremes]`` table with its defaults, validated (InputError naming key and rule)."""
-    import difflib
-
-    out = dict(EXTREMES_DEFAULTS)
-    for key, value in section.items():
-        if key not in EXTREMES_DEFAULTS:
-            close = difflib.get_close_matches(key, list(EXTREMES_DEFAULTS), n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
-            raise InputError(f"unknown key{hint}; allowed: {', '.join(EXTREMES_DEFAULTS)}", source=source,
-                             key=f"extremes.{key}", value=value)
-        out[key] = value
-
-    def number(key: str, rule, text: str) -> None:
-        v = out[key]
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not rule(v):
-            raise InputError(f"must be {text}", source=source, key=f"extremes.{key}", value=v)
-
-    number("storm_duration", lambda v: v > 0, "a positive duration [s]")
-    number("design_return_period", lambda v: v > 0, "a positive return period [years]")
-    if out["n_parameters"] not in (2, 3):
-        raise InputError("must be 2 or 3", source=source, key="extremes.n_parameters", value=out["n_parameters"])
-    if out["method"] not in ("mle", "pwm"):
-        raise InputError("allowed: mle, pwm", source=source, key="extremes.method", value=out["method"])
-    if out["tail_quantile"] is not None:
-        number("tail_quantile", lambda v: 0 < v < 1, "a quantile in (0, 1)")
-    if not isinstance(out["n_bootstrap"], int) or isinstance(out["n_bootstrap"], bool) or out["n_bootstrap"] < 0:
-        raise InputError("must be an integer >= 0", source=source, key="extremes.n_bootstrap",
-                         value=out["n_bootstrap"])
-    rp = out["return_periods"]
-    if not isinstance(rp, list) or not rp or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                                                     and v > 0 for v in rp):
-        raise InputError("must be a non-empty list of positive return periods [years]", source=source,
-                         key="extremes.return_periods", value=rp)
-    if out["low_tension_threshold_N"] is not None:
-        number("low_tension_threshold_N", lambda v: v >= 0, "a tension >= 0 [N]")
-    if not isinstance(out["contour"], bool):
-        raise InputError("must be true or false", source=source, key="extremes.contour", value=out["contour"])
-    if not isinstance(out["contour_points"], int) or out["contour_points"] < 1:
-        raise InputError("must be an integer >= 1", source=source, key="extremes.contour_points",
-                         value=out["contour_points"])
-    out["return_periods"] = sorted({float(v) for v in rp} | {float(out["design_return_period"])})
-    return out
 
 
 def fit_cell(sample: PeakSample, opts: dict) -> ShortTermExtremes:
@@ -103,7 +60,7 @@ def fit_cell(sample: PeakSample, opts: dict) -> ShortTermExtremes:
     sample : moorfat.extremes.PeakSample
         The seeds' peaks pooled (:func:`moorfat.extremes.pool_peaks`).
     opts : dict
-        The ``[extremes]`` options (:func:`check_extremes`): ``storm_duration`` [s],
+        The ``[extremes]`` options (:attr:`moorfat.studies.spec.StudySpec.extremes`): ``storm_duration`` [s],
         ``n_parameters``, ``method``, ``tail_quantile`` (an upper-tail fit, 2-parameter
         MLE, above this quantile of the cell's peaks) and ``n_bootstrap``.
 
@@ -175,7 +132,7 @@ def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple =
     rows : list of dict
         The records' result rows (with ``peaks``).
     opts : dict
-        :func:`check_extremes` output.
+        the study's ``[extremes]`` options (:attr:`moorfat.studies.spec.StudySpec.extremes`).
     unfitted_note : str
         What becomes of the cells no Weibull fits, for the one log line that counts them.
 
@@ -267,7 +224,7 @@ def contour_points(table, opts: dict, *, tp_method: str, spectrum: str, gamma) -
     tps = []
     for _, p in pts.iterrows():
         if table.period_type == "te":
-            tps.append(SeaState.from_te(hm0=p["hs"], te=p["period"], kind=spectrum, tp_method=tp_method,
+            tps.append(SeaState.from_te(hs=p["hs"], te=p["period"], spectrum=spectrum, tp_method=tp_method,
                                         gamma=gamma).tp)
         elif table.period_type == "tp":
             tps.append(float(p["period"]))
@@ -286,21 +243,31 @@ def contour_records(configs: list, points: pd.DataFrame, tides: list, seeds) -> 
 
     Parameters
     ----------
-    configs : list of (int, list of (TideCase, Device), RecordSpec)
-        Each configuration's index, tide devices and base spec.
+    configs : list of (int, RecordSpec)
+        Each configuration's index and base spec (at the mean level).
+    points : pandas.DataFrame
+        :func:`contour_points`.
+    tides : list of TideCase or (level [m], fraction [-])
+        The tide cases; the records are each configuration's spec at each weighted case's
+        level (:meth:`moorfat.sim.record.RecordSpec.at_level`).
+    seeds : sequence of int
     """
     from dataclasses import replace
 
+    from ..model.tide import check_tide_cases
+
+    cases = check_tide_cases(tides)
     records, rows = [], []
-    for c, tide_devices, rs in configs:
+    for c, rs in configs:
         for _, p in points.iterrows():
-            base = rs.with_waves(hs=float(p["hs"]), tp=float(p["tp"]))
-            for k, (case, device) in enumerate(tide_devices):
+            base = rs.with_waves(hs=float(p["hs"]), tp=float(p["tp"])).with_assessment(extremes=True)
+            for k, case in enumerate(cases):
                 if case.fraction == 0:
                     continue
+                at_level = base.at_level(case.level, pretension=case.pretension)
                 for seed in seeds:
                     label = f"c{c:03d}-contour{int(p['point'])}-tide{k}-seed{seed}"
-                    records.append(replace(base, device=device, seed=int(seed), label=label, extremes=True))
+                    records.append(replace(at_level, seed=int(seed), label=label))
                     rows.append({"configuration": c, "point": int(p["point"]), "tide": k, "seed": int(seed),
                                  "hm0": float(p["hs"]), "period": float(p["period"]), "tp": float(p["tp"]),
                                  "probability": 0.0, "tide_fraction": float(case.fraction)})

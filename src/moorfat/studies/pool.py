@@ -15,8 +15,8 @@ picklable). :func:`simulate_batch` runs them and returns one summary row per rec
 How it runs
 -----------
 * The hydrodynamic model (BEM, disk-cached, plus the radiation state-space fit) is built
-  **once per distinct geometry** in the calling process (:func:`hydro_for_spec`, memoised
-  in memory as well) and handed to every worker once, by the pool initializer; records
+  **once per distinct geometry** in the calling process by the hydro library
+  (:func:`moorfat.hydro.library.hydro_model`, memoised in memory as well) and handed to every worker once, by the pool initializer; records
   only carry the key of their geometry.
 * Workers are processes of a :class:`concurrent.futures.ProcessPoolExecutor` (``fork``
   start where available: no re-import, workers start in milliseconds). Each worker warms
@@ -25,8 +25,8 @@ How it runs
   reduced to its summary row at once (its time series is dropped unless
   ``keep_timeseries``), so the memory held does not grow with the batch beyond one small
   row per record.
-* A record runs exactly the code of ``moorfat simulate`` (:func:`moorfat.inputs.config.run` on
-  the same validated inputs), and a record is a pure function of its inputs, so its
+* A record runs exactly the code of ``moorfat simulate`` (:func:`moorfat.sim.reducers.run_record`
+  on the same validated inputs), and a record is a pure function of its inputs, so its
   summary and time series are bit-identical to the command's whatever the worker, the
   number of workers or the order of the records. An exception inside a record (bad input,
   :class:`moorfat.sim.simulation.SimulationError`, a failed BEM solve) is caught and reported
@@ -49,6 +49,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from ..hydro import library as _library
 from ..hydro.radiation import HydroModel
 from ..sim.record import RecordSpec
 from ..sim.reducers import evaluate_record, fatigue_columns, run_record, threshold_columns  # noqa: F401 - interface
@@ -64,33 +65,17 @@ ROW_META = ("index", "label", "seed", "error", "wall_seconds", "worker_pid")
 
 
 # ===================================================================== hydrodynamics
-_HYDRO_MEMO: dict[str, HydroModel] = {}
-_HYDRO_MEMO_MAX = 32
-
-
 def hydro_for_spec(spec: RecordSpec) -> HydroModel:
-    """Hydrodynamic model of a record's geometry, memoised in this process.
+    """Hydrodynamic model of a record: :func:`moorfat.hydro.library.hydro_model` of its operating point and BEM table.
 
-    Computes (or loads from the BEM disk cache) with :func:`moorfat.inputs.config.hydro_for`, the
-    same call as ``moorfat simulate``, and keeps up to 32 models in memory by
-    :meth:`RecordSpec.hydro_key`.
+    Memoised in this process by :meth:`RecordSpec.hydro_key`; the same call as
+    ``moorfat simulate`` makes.
 
     Returns
     -------
     moorfat.hydro.radiation.HydroModel
     """
-    from ..inputs import config
-
-    key = spec.hydro_key()
-    model = _HYDRO_MEMO.get(key)
-    if model is None:
-        t0 = time.perf_counter()
-        model = config.hydro_for(spec.device, spec.hydro_section)
-        LOG.info("hydrodynamic model for %s in %.2f s", spec.device.floater.kind, time.perf_counter() - t0)
-        if len(_HYDRO_MEMO) >= _HYDRO_MEMO_MAX:
-            _HYDRO_MEMO.pop(next(iter(_HYDRO_MEMO)))
-        _HYDRO_MEMO[key] = model
-    return model
+    return _library.hydro_model(spec.operating_point, spec.bem, key=spec.hydro_key())
 
 
 def record_row(index: int, spec: RecordSpec, hydro: HydroModel | None, error: str | None = None) -> dict:
@@ -129,15 +114,17 @@ _WORKER: dict[str, Any] = {}
 
 def _warm_up(hydro: HydroModel) -> None:
     """Compile (or load from numba's cache) the integrator with a one-second record."""
-    from ..inputs.config import build_device
+    from ..model.devices import Device
+    from ..model.environment import Environment
+    from ..model.geometry import Floater
+    from ..model.statics import equilibrium
     from ..sim.simulation import simulate
     from ..waves.synthesis import regular_wave
 
-    device = build_device(
-        {"floater": "sphere", "radius": 7.5, "immersion": 0.0, "water_depth": 60.0, "tether_length": 60.0,
-         "pretension": 1e6, "spring_stiffness": 1.5e5, "pto_damping": 2.5e5}
-    )
-    simulate(device, hydro, regular_wave(amplitude=0.5, period=8.0), SimulationSettings(duration=1.0, dt=0.1))
+    device = Device(floater=Floater("sphere", radius=7.5), immersion=0.0, tether_length=60.0, pretension=1e6,
+                    spring_stiffness=1.5e5, pto_damping=2.5e5)
+    point = equilibrium(device, Environment(water_depth=60.0))
+    simulate(point, hydro, regular_wave(amplitude=0.5, period=8.0), SimulationSettings(duration=1.0, dt=0.1))
 
 
 def _init_worker(models: dict[str, HydroModel], errors: dict[str, str], warm: bool) -> None:
@@ -379,8 +366,8 @@ def prepare_hydro(specs: Sequence[RecordSpec], *, n_workers: int = 1, mp_context
     """
     keys, first, errors = distinct_geometries(specs)
     if defer:
-        return keys, {k: _HYDRO_MEMO[k] if k in _HYDRO_MEMO else Deferred(s) for k, s in first.items()}, errors
-    models: dict[str, HydroModel] = {k: _HYDRO_MEMO[k] for k in first if k in _HYDRO_MEMO}
+        return keys, {k: _library.memoised(k) or Deferred(s) for k, s in first.items()}, errors
+    models: dict[str, HydroModel] = {k: m for k in first if (m := _library.memoised(k)) is not None}
     for k in (k for k in first if k not in models):
         try:
             models[k] = hydro_for_spec(first[k])

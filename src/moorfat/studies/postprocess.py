@@ -84,7 +84,7 @@ def _spectral_damage(spec: RecordSpec, records: Sequence[RecordSpec], cases: pd.
     first_seed = cases["seed"] == cases["seed"].iloc[0]
     records = [r for r, keep in zip(records, first_seed) if keep]
     cases = cases[first_seed]
-    waves = spec.waves  # an IrregularSea (site_cases checked it)
+    waves = spec.waves  # a SeaState (site_cases checked it)
     kind, gamma = waves.spectrum, waves.gamma
     names = [comp.name for comp, _ in spec.fatigue]
     n_ss, n_tide = int(cases["sea_state"].max()) + 1, int(cases["tide"].max()) + 1
@@ -98,7 +98,7 @@ def _spectral_damage(spec: RecordSpec, records: Sequence[RecordSpec], cases: pd.
             lo = max(float(waves.omega_min), float(hydro.omega[0]))
             hi = min(float(waves.omega_max), float(hydro.omega[-1]))
             w = np.linspace(lo, hi, int(n_omega))
-            response_by_tide[k] = (w, response(rec.device, hydro, w).tension)
+            response_by_tide[k] = (w, response(rec.operating_point, hydro, w).tension)
         w, rao = response_by_tide[k]
         kw = {} if gamma is None else {"gamma": float(gamma)}
         s_eta = spectral_density(w, kind=kind, hm0=float(case["hm0"]), tp=float(case["tp"]), **kw)

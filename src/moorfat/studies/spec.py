@@ -30,49 +30,30 @@ the value and the rule (unknown keys with a "did you mean").
 from __future__ import annotations
 
 import copy
-import difflib
-import math
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..errors import InputError
+from ..errors import InputError, raise_problems, suggest
+from ..inputs.schema import MAX_SEEDS, TP_METHODS, study_fields  # noqa: F401 (re-exported)
 
-__all__ = ["StudySpec", "load_study", "parse_study", "STUDY_KEYS"]
+__all__ = ["StudySpec", "load_study", "parse_study", "apply_config"]
 
 _NUMBER = (int, float)
-#: ``[study]`` keys -> (types, allowed description).
-STUDY_KEYS: dict[str, tuple[Any, str]] = {
-    "name": (str, "a name"),
-    "description": (str, "free text"),
-    "base": (str, "a run configuration file, relative to the study file"),
-    "site": (str, "a bundled scatter table (douro, humboldt_bay, pacwave_south) or a CSV path"),
-    "min_probability": (_NUMBER, "a cell occurrence threshold >= 0 [%]"),
-    "tp_method": (str, "moments-clipped, moments or ratio"),
-    "seeds": (list, "a list of distinct integer seeds"),
-    "n_seeds": (int, "a number of seeds >= 1 (seeds 1..n)"),
-    "tide": ((str, list), '"table", "none" or a list of {level, fraction, pretension?}'),
-    "mean_level_reference": (bool, "true or false"),
-    "design_life_years": (_NUMBER, "a positive design life [years]"),
-    "dff": ((int, float, str), "a design fatigue factor >= 1 or a key of the DFF data file"),
-    "peak_threshold_N": (_NUMBER, "a threshold of T - F_p >= 0 [N]"),
-}
-RUN_SECTIONS = ("device", "hydrodynamics", "waves", "simulation", "fatigue")
+RUN_SECTIONS = ("device", "environment", "hydrodynamics", "waves", "simulation", "fatigue")
 OTHER_SECTIONS = ("study", "sweep", "configurations", "uls", "extremes")
-TP_METHODS = ("moments-clipped", "moments", "ratio")
 #: Bounds that keep a study file from asking for more records than any machine holds.
-MAX_SEEDS = 1000
 MAX_CONFIGURATIONS = 100_000
 MAX_RECORDS = 10_000_000
 
 
-def _unknown(key: str, allowed, *, source: str, where: str, value: Any = None) -> InputError:
-    close = difflib.get_close_matches(key, list(allowed), n=1)
-    hint = f" (did you mean {close[0]!r}?)" if close else ""
-    return InputError(f"unknown key{hint}; allowed: {', '.join(allowed)}", source=source, key=f"{where}{key}",
-                      value=value)
+def __getattr__(name: str) -> Any:
+    # the [study] keys under their old name (one release): the schema's fields
+    if name == "STUDY_KEYS":
+        return study_fields()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 @dataclass(frozen=True)
@@ -108,9 +89,12 @@ class StudySpec:
     uls : dict or None
         The ``[uls]`` table (partial factors and their source), validated.
     extremes : dict or None
-        The ``[extremes]`` table with its defaults (:func:`moorfat.studies.loads.check_extremes`).
+        The ``[extremes]`` table with its defaults.
     uls_factors : moorfat.extremes.uls.UlsFactors or None
         The partial factors of ``[uls]`` (resolved once, with their source).
+    records : tuple of moorfat.sim.record.RecordSpec
+        Each configuration's validated record at the mean level (the study's thresholds
+        in its assessment): validated once, here, and expanded over the site by the study.
     """
 
     source: str
@@ -132,6 +116,7 @@ class StudySpec:
     uls: dict | None = None
     extremes: dict | None = None
     uls_factors: Any = None
+    records: tuple = ()
 
 
 def load_study(path: str | Path, overrides: list[str] | None = None) -> StudySpec:
@@ -154,16 +139,26 @@ def load_study(path: str | Path, overrides: list[str] | None = None) -> StudySpe
 
 
 def parse_study(data: Mapping[str, Any], *, source: str = "<study>", overrides: list[str] | None = None) -> StudySpec:
-    """Validate study data (the parsed TOML); see the module docstring for the keys."""
-    from ..inputs.config import SCHEMA, apply_overrides, parse_override, validate
+    """Validate study data (the parsed TOML); see the module docstring for the keys.
+
+    The tables are held against :mod:`moorfat.inputs.schema` (``[study]``, ``[extremes]``,
+    ``[uls]``, the swept keys), the ``[study]`` rules are
+    :func:`moorfat.inputs.validation.check_study_table`'s, and every configuration is
+    validated once as a run configuration (its record kept in :attr:`StudySpec.records`).
+    """
+    from ..inputs.config import apply_overrides, parse_override, validate
+    from ..inputs.schema import check_table, with_defaults
+    from ..inputs.validation import check_study_table
 
     data = copy.deepcopy(dict(data))
+    sections = RUN_SECTIONS + OTHER_SECTIONS
     for section in data:
-        if section not in RUN_SECTIONS + OTHER_SECTIONS:
-            raise _unknown(section, RUN_SECTIONS + OTHER_SECTIONS, source=source, where="")
+        if section not in sections:
+            raise InputError(f"unknown key{suggest(section, sections)}; allowed: {', '.join(sections)}", source=source,
+                             key=section, rule="unknown-key")
     study = data.get("study")
     if not isinstance(study, dict):
-        raise InputError("missing [study] table", source=source, key="study")
+        raise InputError("missing [study] table", source=source, key="study", rule="missing")
     run_overrides, sweep_overrides = [], set()
     for text in overrides or []:
         key, value = parse_override(text)
@@ -174,109 +169,57 @@ def parse_study(data: Mapping[str, Any], *, source: str = "<study>", overrides: 
             sweep_overrides.add(key[len("sweep."):])
         else:
             run_overrides.append(text)
-    for key, value in study.items():
-        if key not in STUDY_KEYS:
-            raise _unknown(key, STUDY_KEYS, source=source, where="study.", value=value)
-        types, allowed = STUDY_KEYS[key]
-        ok = isinstance(value, types) and not (isinstance(value, bool) and bool not in (types if isinstance(types, tuple) else (types,)))
-        if ok and isinstance(value, float) and not math.isfinite(value):
-            ok = False
-        if not ok:
-            raise InputError(f"must be {allowed}", source=source, key=f"study.{key}", value=value)
+    raise_problems(check_study_table(study, source=source))
+    study = with_defaults(study, study_fields())
     here = Path(source).parent if source not in ("<study>", "") else Path(".")
     # ---- base configuration
     base: dict[str, Any] = {}
     base_source = source
-    if "base" in study:
+    if study.get("base") is not None:
         base_path = Path(study["base"])
         if not base_path.is_absolute():
             base_path = here / base_path
         if not base_path.is_file():
             raise InputError("base configuration file not found", source=source, key="study.base",
-                             value=study["base"])
+                             value=study["base"], rule="file")
         try:
             base = tomllib.loads(base_path.read_text())
         except tomllib.TOMLDecodeError as exc:
-            raise InputError(f"not valid TOML ({exc})", source=str(base_path)) from exc
+            raise InputError(f"not valid TOML ({exc})", source=str(base_path), rule="syntax") from exc
         base_source = str(base_path)
     for section in RUN_SECTIONS:
         if section in data:
             if not isinstance(data[section], dict):
-                raise InputError("must be a table", source=source, key=section)
+                raise InputError("must be a table", source=source, key=section, rule="type")
             base.setdefault(section, {}).update(data[section])
     if not base:
         raise InputError("give a base configuration: study.base or inline [device], [waves], [simulation] tables",
-                         source=source, key="study.base")
+                         source=source, key="study.base", rule="missing")
     base = apply_overrides(base, run_overrides, source=source)
     base_cfg = validate(base, source=base_source)  # the base itself must be a valid configuration
     if not base_cfg.fatigue:
         raise InputError("a study needs fatigue components: add [[fatigue.components]] to the base configuration",
-                         source=source, key="fatigue")
-    if base_cfg.waves.get("kind") != "irregular":
+                         source=source, key="fatigue", rule="missing")
+    if base_cfg.waves.kind != "irregular":
         raise InputError("a study needs irregular waves in the base configuration (their spectrum is used)",
-                         source=source, key="waves.kind", value=base_cfg.waves.get("kind"))
+                         source=source, key="waves.kind", value=base_cfg.waves.kind, rule="choice")
     # ---- site, seeds, tide
-    site = study.get("site")
-    if site is None:
-        raise InputError("missing required key (a scatter table)", source=source, key="study.site")
+    site = study["site"]
     if not site.lower().endswith(".csv") and "/" not in site:
         site_ref = site
     else:
         p = Path(site)
         site_ref = str(p if p.is_absolute() else here / p)
-    min_p = study.get("min_probability")
-    if min_p is not None and min_p < 0:
-        raise InputError("must be >= 0 [%]", source=source, key="study.min_probability", value=min_p)
-    tp_method = study.get("tp_method", "moments-clipped")
-    if tp_method not in TP_METHODS:
-        raise InputError(f"allowed: {', '.join(TP_METHODS)}", source=source, key="study.tp_method", value=tp_method)
-    if "seeds" in study and "n_seeds" in study:
-        raise InputError("give seeds or n_seeds, not both", source=source, key="study.seeds")
-    if "seeds" in study:
-        seeds = study["seeds"]
-        if not seeds or not all(isinstance(x, int) and not isinstance(x, bool) for x in seeds) \
-                or len(set(seeds)) != len(seeds):
-            raise InputError("must be a non-empty list of distinct integers", source=source, key="study.seeds",
-                             value=seeds)
-        if len(seeds) > MAX_SEEDS:
-            raise InputError(f"at most {MAX_SEEDS} seeds", source=source, key="study.seeds", value=len(seeds))
-        seeds = tuple(int(x) for x in seeds)
+    if study.get("seeds") is not None:
+        seeds = tuple(int(x) for x in study["seeds"])
     else:
-        n = study.get("n_seeds", 1)
-        if not 1 <= n <= MAX_SEEDS:
-            raise InputError(f"must be between 1 and {MAX_SEEDS}", source=source, key="study.n_seeds", value=n)
-        seeds = tuple(range(1, n + 1))
-    tide = study.get("tide", "table")
-    if isinstance(tide, str):
-        if tide not in ("table", "none"):
-            raise InputError('allowed: "table", "none" or a list of {level, fraction, pretension?}', source=source,
-                             key="study.tide", value=tide)
-    else:
-        from ..model.tide import check_tide_cases
-
-        for i, c in enumerate(tide):
-            if not isinstance(c, dict):
-                raise InputError("each tide case is a table {level, fraction, pretension?}", source=source,
-                                 key=f"study.tide[{i}]", value=c)
-        check_tide_cases(tide, source=source)
+        seeds = tuple(range(1, study["n_seeds"] + 1))
+    tide = study["tide"]
+    if not isinstance(tide, str):
         tide = tuple(dict(c) for c in tide)
-    life = study.get("design_life_years")
-    if life is not None and not life > 0:
-        raise InputError("must be a positive design life [years]", source=source, key="study.design_life_years",
-                         value=life)
-    dff = study.get("dff", 1.0)
-    from ..fatigue.damage import resolve_dff
-
-    try:
-        resolve_dff(dff)
-    except InputError as exc:
-        raise InputError(exc.reason, source=source, key="study.dff", value=dff) from None
-    thr = study.get("peak_threshold_N")
-    if thr is not None and thr < 0:
-        raise InputError("must be >= 0 [N]", source=source, key="study.peak_threshold_N", value=thr)
     # ---- configurations
     if "sweep" in data and "configurations" in data:
-        raise InputError("give [sweep] or [[configurations]], not both", source=source, key="sweep")
+        raise InputError("give [sweep] or [[configurations]], not both", source=source, key="sweep", rule="exclusive")
     configurations: list[dict] = [{}]
     swept: list[str] = []
     if "sweep" in data:
@@ -284,60 +227,73 @@ def parse_study(data: Mapping[str, Any], *, source: str = "<study>", overrides: 
 
         sweep = {}
         if not isinstance(data["sweep"], dict):
-            raise InputError("must be a table of dotted keys to lists of values", source=source, key="sweep")
+            raise InputError("must be a table of dotted keys to lists of values", source=source, key="sweep",
+                             rule="type")
         n_conf = 1
         for key, value in data["sweep"].items():
-            _check_dotted(key, SCHEMA, source=source, where="sweep.")
+            _check_dotted(key, source=source, where="sweep.")
             sweep[key] = _sweep_values(key, value, source="--set" if key in sweep_overrides else source)
             swept.append(key)
             n_conf *= len(sweep[key])
         if n_conf > MAX_CONFIGURATIONS:
             raise InputError(f"the sweep has {n_conf} configurations, more than {MAX_CONFIGURATIONS}", source=source,
-                             key="sweep", value=n_conf)
+                             key="sweep", value=n_conf, rule="range")
         configurations = expand_sweep(sweep)
     elif "configurations" in data:
         items = data["configurations"]
         if not isinstance(items, list) or not items or not all(isinstance(c, dict) for c in items):
-            raise InputError("must be a list of [[configurations]] tables", source=source, key="configurations")
+            raise InputError("must be a list of [[configurations]] tables", source=source, key="configurations",
+                             rule="type")
         configurations = []
         for i, c in enumerate(items):
             flat = _flatten(c)
             for key in flat:
-                _check_dotted(key, SCHEMA, source=source, where=f"configurations[{i}].")
+                _check_dotted(key, source=source, where=f"configurations[{i}].")
                 if key not in swept:
                     swept.append(key)
             configurations.append(flat)
-    # every configuration must be a valid run configuration (checked now, before any run)
-    for i, conf in enumerate(configurations):
-        try:
-            validate(apply_config(base, conf), source=base_source)
-        except InputError as exc:
-            where = ", ".join(f"{k} = {v!r}" for k, v in conf.items()) or "base"
-            raise InputError(f"configuration {i} ({where}): {exc}", source=source, key=exc.key,
-                             value=exc.value) from None
+    # ---- extremes and ULS
     extremes = None
     if "extremes" in data:
-        from .loads import check_extremes
+        from ..inputs.schema import extremes_fields
 
-        if not isinstance(data["extremes"], dict):
-            raise InputError("must be a table", source=source, key="extremes")
-        extremes = check_extremes(data["extremes"], source=source)
+        raise_problems(check_table(data["extremes"], extremes_fields(), prefix="extremes", source=source))
+        extremes = with_defaults(data["extremes"], extremes_fields())
+        extremes["return_periods"] = sorted({float(v) for v in extremes["return_periods"]}
+                                            | {float(extremes["design_return_period"])})
     uls = uls_factors = None
     if "uls" in data:
         from ..extremes.uls import uls_factors_from_config
+        from ..inputs.schema import uls_fields
 
         if extremes is None:
             raise InputError("a ULS check needs the extreme loads: add an [extremes] table", source=source,
-                             key="uls")
+                             key="uls", rule="missing")
+        raise_problems(check_table(data["uls"], uls_fields(), prefix="uls", source=source))
         uls = dict(data["uls"])
         uls_factors = uls_factors_from_config(uls, source=source)  # validated now, used by the run
+    # every configuration is a valid run configuration: validated once, now, before any run
+    thr = study.get("peak_threshold_N")
+    low = None if extremes is None else extremes["low_tension_threshold_N"]
+    records = []
+    for i, conf in enumerate(configurations):
+        try:
+            cfg = validate(apply_config(base, conf), source=base_source) if conf else base_cfg
+        except InputError as exc:
+            where = ", ".join(f"{k} = {v!r}" for k, v in conf.items()) or "base"
+            raise InputError(f"configuration {i} ({where}): {exc}", source=source, key=exc.key,
+                             value=exc.value, rule=exc.rule) from None
+        records.append(cfg.spec.with_assessment(peak_threshold=None if thr is None else float(thr),
+                                                extremes=extremes is not None, low_tension_threshold=low))
+    min_p, life = study.get("min_probability"), study.get("design_life_years")
     return StudySpec(
-        source=source, name=str(study.get("name", Path(source).stem)), description=str(study.get("description", "")),
-        base=base, base_source=base_source, site=site_ref, min_probability=None if min_p is None else float(min_p),
-        tp_method=tp_method, seeds=seeds, tide=tide, mean_level_reference=bool(study.get("mean_level_reference", False)),
-        design_life_years=None if life is None else float(life), dff=dff,
+        source=source, name=str(study.get("name") or Path(source).stem),
+        description=str(study.get("description") or ""), base=base, base_source=base_source, site=site_ref,
+        min_probability=None if min_p is None else float(min_p), tp_method=study["tp_method"], seeds=seeds, tide=tide,
+        mean_level_reference=bool(study["mean_level_reference"]),
+        design_life_years=None if life is None else float(life), dff=study["dff"],
         peak_threshold=None if thr is None else float(thr), configurations=tuple(configurations),
-        swept_keys=tuple(swept), uls=uls, extremes=extremes, uls_factors=uls_factors,
+        swept_keys=tuple(swept), uls=uls, extremes=extremes, uls_factors=uls_factors, records=tuple(records),
     )
 
 
@@ -354,8 +310,6 @@ def _override_sweep(data: dict, key: str, value: Any, *, source: str) -> None:
                          "sweeps, or the base configuration with section.key=value", source="--set",
                          key=f"sweep.{key}", value=value, rule="unknown-key")
     if key not in sweep:
-        from ..inputs.validation import suggest
-
         allowed = [f"sweep.{k}" for k in sweep]
         raise InputError(f"not a swept key of the study{suggest(f'sweep.{key}', allowed)}; allowed: "
                          f"{', '.join(allowed)}", source="--set", key=f"sweep.{key}", value=value,
@@ -375,13 +329,12 @@ def _flatten(table: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     return out
 
 
-def _check_dotted(key: str, schema: Mapping[str, Mapping], *, source: str, where: str) -> None:
-    parts = key.split(".")
-    if len(parts) != 2 or parts[0] not in schema:
-        raise InputError(f"a swept key is section.key with section one of {', '.join(schema)}", source=source,
-                         key=f"{where}{key}")
-    if parts[1] not in schema[parts[0]]:
-        raise _unknown(parts[1], schema[parts[0]], source=source, where=f"{where}{parts[0]}.")
+def _check_dotted(key: str, *, source: str, where: str) -> None:
+    from ..inputs.schema import check_dotted_key
+
+    problem = check_dotted_key(key, source=source, where=where)
+    if problem is not None:
+        raise problem.to_error()
 
 
 def _sweep_values(key: str, value: Any, *, source: str) -> list:
@@ -404,9 +357,14 @@ def _sweep_values(key: str, value: Any, *, source: str) -> list:
 
 
 def apply_config(base: Mapping[str, Any], configuration: Mapping[str, Any]) -> dict:
-    """The base configuration data with one configuration's dotted keys set (a copy)."""
+    """The base configuration data with one configuration's dotted keys set (a copy).
+
+    An old key name sets the value where the base holds it
+    (:func:`moorfat.inputs.config.set_value`).
+    """
+    from ..inputs.config import set_value
+
     out = copy.deepcopy(dict(base))
     for key, value in configuration.items():
-        section, name = key.split(".", 1)
-        out.setdefault(section, {})[name] = value
+        set_value(out, key, value)
     return out

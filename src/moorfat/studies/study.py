@@ -35,7 +35,7 @@ import pandas as pd
 
 from ..constants import SECONDS_PER_YEAR
 from ..errors import InputError
-from .spec import StudySpec, apply_config, load_study
+from .spec import StudySpec, load_study
 
 logger = logging.getLogger(__name__)
 
@@ -100,8 +100,6 @@ class Study:
     """
 
     def __init__(self, spec: StudySpec) -> None:
-        from ..sim.record import RecordSpec
-        from ..inputs.config import validate
         from ..waves.scatter import load_scatter_table
 
         self.spec = spec
@@ -118,14 +116,8 @@ class Study:
         if n_records > MAX_RECORDS:
             raise InputError(f"the study has about {n_records:.3g} records, more than {MAX_RECORDS:.3g}; reduce the sweep, "
                              "the seeds or the sea states", source=spec.source, key="study", value=n_records)
-        self.records_by_configuration = []
-        for conf in spec.configurations:
-            cfg = validate(apply_config(spec.base, conf), source=spec.base_source)
-            rs = RecordSpec.from_config(cfg)
-            low = None if spec.extremes is None else spec.extremes["low_tension_threshold_N"]
-            rs = replace(rs, peak_threshold=spec.peak_threshold, extremes=spec.extremes is not None,
-                         low_tension_threshold=low)
-            self.records_by_configuration.append(rs)
+        # each configuration was validated once, when the study file was read
+        self.records_by_configuration = list(spec.records)
 
     @classmethod
     def from_toml(cls, path: str | Path, overrides: list[str] | None = None) -> "Study":
@@ -302,14 +294,13 @@ class Study:
         table, fits = cell_extremes(frame, run.rows, opts)
         returns = return_tensions(table, fits, opts)
         if opts["contour"]:
-            from ..model.tide import tide_devices
             from .runner import run_records
 
             rs0 = self.records_by_configuration[0]
             points, contour = contour_points(self.table, opts, tp_method=spec.tp_method,
                                              spectrum=rs0.waves.spectrum, gamma=rs0.waves.gamma)
             tides = self.tides if self.tides is not None else (self.table.tide or [(0.0, 1.0)])
-            configs = [(c, tide_devices(rs.device, tides), rs) for c, rs in enumerate(self.records_by_configuration)]
+            configs = list(enumerate(self.records_by_configuration))
             records, ccases = contour_records(configs, points, tides, spec.seeds)
             crun = run_records(records, out=out, executor=ex, progress=progress)
             res["n_failed_contour"] = sum(1 for r in crun.rows if r.get("error"))
@@ -371,7 +362,7 @@ class Study:
             # model.md section 8) x the floater diameter: the capture-width basis
             first = sub.drop_duplicates("sea_state")
             te = first["period"] if self.table.period_type == "te" else first["te_achieved"]
-            flux = wave_power_deep(hm0=first["hm0"].to_numpy(), te=te.to_numpy(), rho=rs.device.rho, g=rs.device.g)
+            flux = wave_power_deep(hm0=first["hm0"].to_numpy(), te=te.to_numpy(), rho=rs.environment.rho, g=rs.environment.g)
             available = float(np.sum(flux * first["probability"].to_numpy()) * SECONDS_PER_YEAR / 3.6e9)  # MWh/m
             row["available_MWh_per_m"] = available
             row["efficiency"] = row["aep_absorbed_MWh"] / (available * 2.0 * rs.device.floater.max_radius)
@@ -455,7 +446,7 @@ class Study:
             "design_life_years": spec.design_life_years, "dff": float(first.annual["dff"].iloc[0]),
             "dff_source": spec.dff if isinstance(spec.dff, str) else "given in the study file",
             "peak_threshold_N": spec.peak_threshold,
-            "base_device": base_rs.device.to_dict(),
+            "base_device": base_rs.operating_point.device_dict(),
             "components": components, "swept_keys": list(spec.swept_keys),
             "n_configurations": len(spec.configurations), "n_records": len(run.rows),
             "n_computed": run.n_computed, "n_reused": run.n_reused,

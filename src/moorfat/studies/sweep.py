@@ -15,10 +15,9 @@ from typing import Any
 import pandas as pd
 
 from ..errors import InputError
+from ..model.tide import TideCase, check_tide_cases, tide_operating_points, with_mean_level_reference
 from ..sim.record import RecordSpec
 from ..waves.scatter import ScatterTable, SeaStateCell, sea_states
-from ..model.statics import operating_device
-from ..model.tide import TideCase, check_tide_cases, tide_operating_points, with_mean_level_reference
 
 logger = logging.getLogger(__name__)
 
@@ -33,9 +32,10 @@ def site_cases(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[SeaStat
 
     Parameters
     ----------
-    spec : moorfat.studies.pool.RecordSpec
+    spec : moorfat.sim.record.RecordSpec
         The configuration; its ``[waves]`` must be irregular (its ``spectrum`` and
-        ``gamma`` are used), its device is the device at the mean water level.
+        ``gamma`` are used), its environment the site's water (each tide case sets the
+        level: the records are the spec at that level, the device never rewritten).
     table : moorfat.waves.scatter.ScatterTable
         The site's sea states.
     cells : sequence of SeaStateCell, optional
@@ -67,9 +67,9 @@ def site_cases(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[SeaStat
         ``immersion_m`` [m], ``static_stroke_m`` [m] (translator rise against the fixed
         stops), ``label``.
     """
-    from ..sim.record import IrregularSea
+    from ..waves.spectra import SeaState
 
-    if not isinstance(spec.waves, IrregularSea):
+    if not isinstance(spec.waves, SeaState):
         raise InputError("a site run needs irregular waves (its spectrum shape and gamma are used)",
                          source=spec.source, key="waves.kind", value=spec.waves.kind)
     kind, gamma = spec.waves.spectrum, spec.waves.gamma
@@ -87,24 +87,25 @@ def site_cases(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[SeaStat
                         gamma=gamma)
     if not states:
         raise InputError("no sea state selected", source=table.path or None, key="cells")
-    points = tide_operating_points(spec.device, tides, pretensions=pretensions)
-    devices = [(case, op, operating_device(spec.device, op)) for case, op in points]
-    _warn_file_coefficients_at_tide(spec, devices)
+    points = tide_operating_points(spec.device, spec.environment, tides, pretensions=pretensions)
+    levels = [(case, op, spec.at_level(case.level, pretension=_pretension(case, k, pretensions)))
+              for k, (case, op) in enumerate(points)]
+    _warn_file_coefficients_at_tide(spec, points)
     records, rows = [], []
     for i, (ss, cell) in enumerate(states):
-        base = spec.with_waves(hs=float(ss.hm0), tp=float(ss.tp))
         te_achieved = float(ss.periods()["te"])
-        clipped = ss.tp_method == "moments-clipped" and abs(te_achieved - float(ss.te)) > 1e-6
-        for k, (case, op, device) in enumerate(devices):
+        clipped = ss.tp_method == "moments-clipped" and abs(te_achieved - float(ss.te_target)) > 1e-6
+        for k, (case, op, at_level) in enumerate(levels):
+            base = at_level.with_waves(hs=float(ss.hs), tp=float(ss.tp))
             for seed in seeds:
                 label = f"ss{i:03d}-tide{k}-seed{seed}"
-                records.append(replace(base, device=device, seed=seed, label=label))
+                records.append(replace(base, seed=seed, label=label))
                 rows.append({
                     "sea_state": i, "tide": k, "seed": seed, "hm0": float(cell.hm0), "period": float(cell.period),
                     "tp": float(ss.tp), "te_achieved": te_achieved, "clipped": bool(clipped),
                     "probability": float(cell.probability), "tide_level": float(case.level),
-                    "tide_fraction": float(case.fraction), "pretension_N": float(device.pretension),
-                    "immersion_m": float(device.equilibrium_immersion), "static_stroke_m": float(op.static_stroke),
+                    "tide_fraction": float(case.fraction), "pretension_N": float(op.pretension),
+                    "immersion_m": float(op.immersion), "static_stroke_m": float(op.static_stroke),
                     "label": label,
                 })
     cases = pd.DataFrame(rows)
@@ -114,7 +115,12 @@ def site_cases(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[SeaStat
 
 
 
-def _warn_file_coefficients_at_tide(spec: RecordSpec, devices: Sequence[tuple]) -> None:
+def _pretension(case: TideCase, k: int, pretensions: Sequence[float] | None) -> float | None:
+    """A tide case's explicit pretension [N] (the call's list first, else the case's own)."""
+    return pretensions[k] if pretensions is not None else case.pretension
+
+
+def _warn_file_coefficients_at_tide(spec: RecordSpec, points: Sequence[tuple]) -> None:
     """The rule of a BEM file at tide: its coefficients are used unchanged, said once.
 
     moorfat's own BEM is solved again at every tide case's immersion and depth (the hydro
@@ -123,18 +129,19 @@ def _warn_file_coefficients_at_tide(spec: RecordSpec, devices: Sequence[tuple]) 
     (:meth:`RecordSpec.hydro_key` is the file's content hash) while the statics follow the
     level. One warning names the largest change of the waterline and of the depth.
     """
-    hydro = spec.hydro_section
-    if "file" not in hydro:
+    from ..hydro.library import BemFile
+
+    if not isinstance(spec.bem, BemFile):
         return
-    base = spec.device
-    moved = max((abs(d.equilibrium_immersion - base.equilibrium_immersion) for _, _, d in devices), default=0.0)
-    depth = max((abs(d.water_depth - base.water_depth) for _, _, d in devices), default=0.0)
+    base = spec.operating_point
+    moved = max((abs(op.immersion - base.immersion) for _, op in points), default=0.0)
+    depth = max((abs(op.water_depth - base.water_depth) for _, op in points), default=0.0)
     if moved > 0 or depth > 0:
         from pathlib import Path
 
         logger.warning("tide cases with the BEM file %s: its coefficients are used unchanged at every level (no "
                        "geometry to solve again); the waterline moves by up to %.3g m on the hull and the depth by "
-                       "up to %.3g m", Path(str(hydro["file"])).name, moved, depth)
+                       "up to %.3g m", Path(str(spec.bem.file)).name, moved, depth)
 
 
 def expand_sweep(sweep: Mapping[str, Sequence[Any]]) -> list[dict[str, Any]]:

@@ -195,20 +195,21 @@ def _harmonic(t: np.ndarray, y: np.ndarray, omega: float, t_from: float) -> comp
     return complex(2.0 * np.mean(yy * np.exp(-1j * omega * tt)))
 
 
-def check_time_vs_frequency(device, hydro, *, omega: float | None = None, amplitude: float = 0.05,
+def check_time_vs_frequency(point, hydro, *, omega: float | None = None, amplitude: float = 0.05,
                             dt: float = 0.05, duration: float = 900.0, tolerance: float = 0.03) -> list[dict[str, Any]]:
     """The time-domain simulator against the linear frequency domain in a small regular wave.
 
-    The device (latching control switched off; end stops stay, a small wave does not reach
-    them) is run in a regular wave of ``amplitude``; the steady heave and fairlead tension
+    The device at its operating point (latching control switched off; end stops stay, a
+    small wave does not reach them) is run in a regular wave of ``amplitude``; the steady heave and fairlead tension
     amplitudes (harmonic projection over whole periods of the second half) and the mean
     PTO power are compared with :func:`moorfat.sim.frequency_domain.response`.
 
     Parameters
     ----------
-    device : moorfat.model.devices.Device
+    point : moorfat.model.statics.OperatingPoint
+        The device in its water.
     hydro : moorfat.hydro.radiation.HydroModel
-        The device's hydrodynamic model.
+        Its hydrodynamic model.
     omega : float, optional
         Wave frequency [rad/s]; default the undamped heave natural frequency, clipped to
         0.3-1.5 rad/s and to the BEM grid.
@@ -230,7 +231,7 @@ def check_time_vs_frequency(device, hydro, *, omega: float | None = None, amplit
     from ..sim.simulation import SimulationSettings, simulate
     from ..waves.synthesis import regular_wave
 
-    dev = device.with_(control="none") if device.control != "none" else device
+    dev = point.with_device(control="none") if point.device.control != "none" else point
     if omega is None:
         omega = float(np.clip(natural_frequencies(dev, hydro)["heave"], 0.3, 1.5))
     omega = float(np.clip(omega, hydro.omega[0], hydro.omega[-1]))
@@ -245,7 +246,7 @@ def check_time_vs_frequency(device, hydro, *, omega: float | None = None, amplit
     power = float(ds["pto_power"].values[t >= t_from].mean())
     cond = (f"regular wave a = {amplitude:g} m, omega = {omega:.3f} rad/s (T = {period:.2f} s), dt = {dt:g} s, "
             f"{duration:g} s record, steady state after {t_from:g} s"
-            + ("; latching off" if dev is not device else ""))
+            + ("; latching off" if dev is not point else ""))
     reference = "linear frequency domain (moorfat.sim.frequency_domain.response, same BEM)"
     return [
         make_check("td_vs_fd.heave", what=f"heave amplitude; {cond}", reference=reference, value=heave,
@@ -439,7 +440,7 @@ def verify(spec, *, annual=None, sea_state: tuple[float, float] | None = None, h
                                                  "not solved by moorfat's BEM"})
     else:
         run("bem", lambda: check_bem_hulme(radius=float(spec.device.floater.max_radius), panel_size=bem.get("panel_size"),
-                                           omega_max=float(bem["omega_max"]), rho=spec.device.rho, g=spec.device.g,
+                                           omega_max=float(bem["omega_max"]), rho=spec.environment.rho, g=spec.environment.g,
                                            cache_dir=cache, tolerance=tol["bem"]))
     model = None
 
@@ -449,7 +450,7 @@ def verify(spec, *, annual=None, sea_state: tuple[float, float] | None = None, h
             model = hydro if hydro is not None else hydro_for_spec(spec)
         return model
 
-    run("td_vs_fd", lambda: check_time_vs_frequency(spec.device, hydro_model(), dt=float(spec.settings.dt),
+    run("td_vs_fd", lambda: check_time_vs_frequency(spec.operating_point, hydro_model(), dt=float(spec.settings.dt),
                                                     tolerance=tol["td_vs_fd"]))
     if sea_state is None:
         waves = spec.waves_section

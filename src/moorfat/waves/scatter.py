@@ -65,7 +65,7 @@ import numpy as np
 from ..constants import G, RHO, SECONDS_PER_YEAR
 from ..datafiles import data_folder
 from ..errors import InputError
-from ..model.tide import TideCase, check_tide_cases, parse_tide_cases, tide_devices, tide_equilibrium  # noqa: F401 (re-exported)
+from ..model.tide import TideCase, check_tide_cases, parse_tide_cases, tide_operating_points  # noqa: F401 (re-exported)
 from .spectra import (
     TE_OVER_TP_RATIO,
     SeaState,
@@ -877,14 +877,14 @@ def sea_states(
     for c in cells:
         try:
             if table.period_type == "tp":
-                ss = SeaState(hm0=c.hm0, tp=c.period, kind=kind, gamma=gamma)
+                ss = SeaState(hs=c.hm0, tp=c.period, spectrum=kind, gamma=gamma)
             elif table.period_type == "te":
-                ss = SeaState.from_te(hm0=c.hm0, te=c.period, kind=kind, tp_method=tp_method, ratio=ratio,
+                ss = SeaState.from_te(hs=c.hm0, te=c.period, spectrum=kind, tp_method=tp_method, ratio=ratio,
                                       gamma=gamma, tp_bounds=tp_bounds)
             else:
                 name = "t02" if table.period_type == "tz" else "t01"
                 tp = peak_period(kind=kind, hm0=c.hm0, gamma=gamma, tp_bounds=tp_bounds, **{name: c.period})
-                ss = SeaState(hm0=c.hm0, tp=tp, kind=kind, gamma=gamma, tp_method="moments")
+                ss = SeaState(hs=c.hm0, tp=tp, spectrum=kind, gamma=gamma, tp_method="moments")
         except InputError as exc:
             raise InputError(exc.reason, source=table.path or None,
                              key=table.cell_name(c.hm0, c.period)) from None
@@ -912,12 +912,12 @@ def sea_state_dataset(pairs, *, table: ScatterTable | None = None):
     """
     import xarray as xr
 
-    hm0 = np.array([s.hm0 for s, _ in pairs], dtype=float)
+    hm0 = np.array([s.hs for s, _ in pairs], dtype=float)
     tp = np.array([s.tp for s, _ in pairs], dtype=float)
-    te = np.array([np.nan if s.te is None else s.te for s, _ in pairs], dtype=float)
+    te = np.array([np.nan if s.te_target is None else s.te_target for s, _ in pairs], dtype=float)
     period = np.array([c.period for _, c in pairs], dtype=float)
     prob = np.array([c.probability for _, c in pairs], dtype=float)
-    kinds = sorted({s.kind for s, _ in pairs})
+    kinds = sorted({s.spectrum for s, _ in pairs})
     methods = sorted({s.tp_method for s, _ in pairs})
     power = np.where(np.isfinite(te), wave_power_deep(hm0=hm0, te=np.nan_to_num(te)), np.nan)
     ds = xr.Dataset(

@@ -58,8 +58,9 @@ from __future__ import annotations
 
 import logging
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field, fields
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 
@@ -847,91 +848,144 @@ def spectral_density(
 
 
 # ------------------------------------------------------------------- sea state
+_PERIOD_FIELDS = ("tp", "te", "t02", "t01")
+
+
 @dataclass(frozen=True)
 class SeaState:
-    """One irregular sea state: a spectrum shape and its parameters.
+    """One irregular sea state: the waves of a record, or a cell of a site.
+
+    The one sea-state type of moorfat: the ``[waves]`` table of an irregular sea
+    (``kind = "irregular"``) and the sea states of a scatter table
+    (:func:`moorfat.waves.scatter.sea_states`) are both this. The dataclass defaults are
+    the defaults of that table (``spectrum = "jonswap"``, ``seed = 1``, the 0.1-3.0 rad/s
+    synthesis band), read nowhere else. The significant wave height is ``hs`` here as in
+    the configuration files (``waves.hs``); the case and scatter tables keep their
+    ``hm0`` columns.
 
     Parameters
     ----------
-    hm0 : float
-        Spectral significant wave height [m].
-    tp : float
-        Peak period of the spectrum [s].
-    kind : str
-        Spectrum shape (see :func:`spectral_density`).
+    hs : float
+        Spectral significant wave height Hm0 = 4 sqrt(m0) [m].
+    tp, te, t02, t01 : float or None
+        Exactly one: peak, energy (T_-1,0), zero-crossing or mean period [s].
+    spectrum : str
+        Shape: ``jonswap`` (default), ``pierson-moskowitz`` or ``torsethaugen`` (see
+        :func:`spectral_density`).
     gamma : float or None
-        JONSWAP peak enhancement [-] (None: DNV-RP-C205 default).
-    te : float or None
-        The energy period the sea state was defined by [s], when converted from Te
-        (the scatter-table value, kept for the resource and for the record).
+        JONSWAP peak enhancement [-] (None: DNV-RP-C205 default from Tp/sqrt(Hs)).
+    seed : int
+        Random seed of the phases of a record.
+    random_amplitudes : bool
+        Rayleigh-distributed amplitudes instead of deterministic ones.
+    omega_min, omega_max : float
+        Synthesis band of a record [rad/s].
+    normalisation : str
+        ``"exact"`` (default) or ``"dnv"`` (see the module docstring).
     tp_method : str
         How ``tp`` was obtained: ``"given"``, ``"moments"``, ``"moments-clipped"`` or
-        ``"ratio"``; recorded in every result.
-    normalisation : str
-        ``"exact"`` or ``"dnv"``.
+        ``"ratio"`` (a scatter cell's Te -> Tp choice, recorded in every result; not an
+        input of a record).
+    te_target : float or None
+        The energy period ``tp`` was converted from [s] (a Te table's bin value; not an
+        input of a record).
     """
 
-    hm0: float
-    tp: float
-    kind: str = "torsethaugen"
-    gamma: float | None = None
+    hs: float
+    tp: float | None = None
     te: float | None = None
-    tp_method: str = "given"
+    t02: float | None = None
+    t01: float | None = None
+    spectrum: str = "jonswap"
+    gamma: float | None = None
+    seed: int = 1
+    random_amplitudes: bool = False
+    omega_min: float = 0.1
+    omega_max: float = 3.0
     normalisation: str = "exact"
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "kind", normalise_kind(self.kind))
-        if self.kind == "tabulated":
-            raise InputError("a SeaState needs an analytic shape", key="kind", value=self.kind)
-        _check_common(self.kind, self.hm0, self.gamma, self.normalisation)
-        _check_positive("tp", self.tp)
-        if self.te is not None:
-            _check_positive("te", self.te)
-        if self.tp_method not in ("given",) + TP_FROM_TE_METHODS:
-            raise InputError(f"allowed: given, {', '.join(TP_FROM_TE_METHODS)}", key="tp_method",
-                             value=self.tp_method)
+    tp_method: str = field(default="given", compare=False)
+    te_target: float | None = field(default=None, compare=False)
+    kind: str = field(default="irregular", init=False)
 
     @classmethod
-    def from_te(
-        cls,
-        *,
-        hm0: float,
-        te: float,
-        kind: str = "torsethaugen",
-        tp_method: str = "moments",
-        ratio: float = TE_OVER_TP_RATIO,
-        gamma: float | None = None,
-        normalisation: str = "exact",
-        tp_bounds: tuple[float, float] = (1.0, 30.0),
-    ) -> "SeaState":
-        """Sea state from Hm0 [m] and Te [s], Tp by :func:`tp_from_te` (method recorded)."""
-        tp = tp_from_te(te=te, hm0=hm0, kind=kind, method=tp_method, ratio=ratio, gamma=gamma,
+    def from_te(cls, *, hs: float, te: float, spectrum: str = "jonswap", tp_method: str = "moments",
+                ratio: float = TE_OVER_TP_RATIO, gamma: float | None = None, normalisation: str = "exact",
+                tp_bounds: tuple[float, float] = (1.0, 30.0)) -> "SeaState":
+        """Sea state of Hm0 ``hs`` [m] and energy period ``te`` [s], Tp by :func:`tp_from_te` (method recorded).
+
+        ``te`` is kept as :attr:`te_target` (the asked value); :meth:`periods` gives the
+        one the shape reaches at that Tp.
+        """
+        tp = tp_from_te(te=te, hm0=hs, kind=spectrum, method=tp_method, ratio=ratio, gamma=gamma,
                         normalisation=normalisation, tp_bounds=tp_bounds)
-        # ``te`` stays the asked value (the table's); :meth:`periods` gives the one reached
-        return cls(hm0=float(hm0), tp=float(tp), kind=kind, gamma=gamma, te=float(te), tp_method=tp_method,
-                   normalisation=normalisation)
+        return cls(hs=float(hs), tp=float(tp), spectrum=spectrum, gamma=gamma, normalisation=normalisation,
+                   tp_method=tp_method, te_target=float(te))
+
+    @property
+    def period_name(self) -> str | None:
+        """Which period defines the state (``tp``, ``te``, ``t02`` or ``t01``); ``None`` unless exactly one."""
+        given = [p for p in _PERIOD_FIELDS if getattr(self, p) is not None]
+        return given[0] if len(given) == 1 else None
+
+    def _period(self) -> dict[str, float]:
+        name = self.period_name
+        if name is None:
+            raise InputError("give exactly one of tp, te, t02, t01", key="waves",
+                             value=[p for p in _PERIOD_FIELDS if getattr(self, p) is not None] or None,
+                             rule="exclusive")
+        return {name: float(getattr(self, name))}
 
     def density(self, omega) -> np.ndarray:
-        """``S(omega)`` [m^2 s/rad] on ``omega`` [rad/s] (same shape)."""
-        return spectral_density(omega, kind=self.kind, hm0=self.hm0, tp=self.tp, gamma=self.gamma,
-                                normalisation=self.normalisation)
+        """``S(omega)`` [m^2 s/rad] on ``omega`` [rad/s] (same shape).
+
+        Raises
+        ------
+        InputError
+            A value the shape does not take, named by its ``[waves]`` key (``waves.hs``,
+            ``waves.tp``, ``waves.gamma``, ``waves.spectrum``).
+        """
+        try:
+            return spectral_density(omega, kind=self.spectrum, hm0=float(self.hs), gamma=self.gamma,
+                                    normalisation=self.normalisation, **self._period())
+        except InputError as exc:
+            key = {"hm0": "hs", "gamma": "gamma", "normalisation": "normalisation",
+                   **{p: p for p in _PERIOD_FIELDS}}.get(exc.key or "", "spectrum")
+            raise InputError(exc.reason, key=f"waves.{key}", value=getattr(self, key, exc.value),
+                             rule=exc.rule or "spectrum") from None
+
+    @property
+    def peak_period(self) -> float:
+        """Tp [s]: ``tp`` when given, else from the defining period by the shape's moments."""
+        if self.tp is not None:
+            return float(self.tp)
+        return peak_period(kind=self.spectrum, hm0=float(self.hs), gamma=self.gamma, normalisation=self.normalisation,
+                           **self._period())
 
     def periods(self) -> dict[str, float]:
         """The shape's own ``te``, ``t01``, ``t02`` (and ``tp``) [s]."""
-        return spectrum_periods(kind=self.kind, hm0=self.hm0, tp=self.tp, gamma=self.gamma,
+        return spectrum_periods(kind=self.spectrum, hm0=float(self.hs), tp=self.peak_period, gamma=self.gamma,
                                 normalisation=self.normalisation)
 
-    def to_dict(self) -> dict:
-        """Plain-data description (for result attributes)."""
-        return {
-            "hm0": float(self.hm0),
-            "tp": float(self.tp),
-            "kind": self.kind,
-            "gamma": self.gamma,
-            "te": self.te,
-            "tp_method": self.tp_method,
-            "normalisation": self.normalisation,
-        }
+    def to_section(self) -> dict[str, Any]:
+        """The ``[waves]`` table of a record: ``kind``, every input written out, ``None`` fields left out.
+
+        ``tp_method`` and ``te_target`` describe where the state came from, not the
+        record, and ``normalisation`` is written only when it is not the default.
+        """
+        out: dict[str, Any] = {"kind": "irregular"}
+        for f in fields(self):
+            if f.name in ("kind", "tp_method", "te_target", "normalisation"):
+                continue
+            v = getattr(self, f.name)
+            if v is not None:
+                out[f.name] = v
+        if self.normalisation != "exact":
+            out["normalisation"] = self.normalisation
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data: the ``[waves]`` table and where the state came from (``tp_method``, ``te_target``)."""
+        return {**self.to_section(), "tp_method": self.tp_method, "te_target": self.te_target}
 
 
 def plot_spectrum(omega, s, *, ax=None, label: str | None = None, **kwargs):
