@@ -5,7 +5,8 @@ simulate`` does (:func:`run_record`) and reduces it to plain row values where it
 a pool worker, a dask worker or the calling process): the summary, the rainflow fatigue of
 each component (:func:`fatigue_columns`) and the peaks and threshold statistics
 (:func:`threshold_columns`, with :func:`record_peak_sample`, which ``moorfat extremes``
-also takes on stored records), so only small rows travel back. :mod:`moorfat.studies.pool`
+also takes on stored records, and :func:`label_record_peaks`, the peaks' populations from
+the record's event table), so only small rows travel back. :mod:`moorfat.studies.pool`
 re-exports these functions.
 """
 
@@ -19,8 +20,10 @@ from .record import RecordSpec
 
 if TYPE_CHECKING:
     from ..extremes.short_term import PeakSample
+    from ..extremes.snatch import PopulationSample
 
-__all__ = ["run_record", "evaluate_record", "fatigue_columns", "threshold_columns", "record_peak_sample"]
+__all__ = ["run_record", "evaluate_record", "fatigue_columns", "threshold_columns", "record_peak_sample",
+           "label_record_peaks"]
 
 
 def run_record(spec: RecordSpec, hydro: HydroModel) -> Any:
@@ -127,8 +130,11 @@ def threshold_columns(ds: Any, spec: RecordSpec, *, history: Any = None) -> dict
     dict
         With ``spec.peak_threshold``: ``peaks_over_threshold`` (peaks of ``T - F_p`` above
         it) and ``n_peaks`` [-]; with ``spec.low_tension_threshold``: ``low_tension_fraction``
-        [-]; with ``spec.extremes``: ``peaks`` (the :class:`moorfat.extremes.PeakSample`
-        as plain data).
+        [-]; with ``spec.extremes``: ``peaks``, the record's
+        :class:`moorfat.extremes.snatch.PopulationSample` as plain data (the
+        :class:`moorfat.extremes.PeakSample` keys, which
+        :meth:`moorfat.extremes.PeakSample.from_dict` reads as before, and each peak's
+        population and each event's peak, :func:`label_record_peaks`).
     """
     import numpy as np
 
@@ -150,8 +156,55 @@ def threshold_columns(ds: Any, spec: RecordSpec, *, history: Any = None) -> dict
     if spec.low_tension_threshold is not None:
         out["low_tension_fraction"] = float(np.count_nonzero(tension < spec.low_tension_threshold) / tension.size)
     if spec.extremes:
-        out["peaks"] = sample.to_dict()
+        if history is None:
+            from ..fatigue.counting import tension_history
+
+            history = tension_history(ds, "tension_fairlead", start=start - float(t[0]))
+        out["peaks"] = label_record_peaks(ds, sample, history, start=start).to_dict()
     return out
+
+
+def label_record_peaks(ds: Any, sample: PeakSample, history: Any, *, start: float) -> PopulationSample:
+    """One record's peaks labelled ordinary, stop contact or slack re-tension from its event table.
+
+    The peaks of ``sample`` (:func:`record_peak_sample`, maxima between mean up-crossings of
+    ``history``) are timed by :func:`moorfat.extremes.upcrossing_peak_indices` on the same
+    history and labelled by :func:`moorfat.extremes.snatch.label_peaks` (a peak within
+    ``[event_start, event_end + 2 s]`` belongs to its event; events that start in the
+    transient are left out). The sample's own numbers (excesses, level, spread, duration,
+    record maximum) are kept exactly; the labels and one peak per event are added.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset or mapping
+        The record, with the event table ``event_kind``, ``event_start`` [s], ``event_end``
+        [s], ``event_peak_tension`` [N] (a record without one has no events).
+    sample : moorfat.extremes.PeakSample
+        Its peaks after the transient, one record.
+    history : moorfat.fatigue.counting.History
+        The tension history the peaks were taken on (times absolute, as ``ds["time"]``).
+    start : float
+        Start of the kept record (``summary_start_s``) [s], absolute.
+
+    Returns
+    -------
+    moorfat.extremes.snatch.PopulationSample
+    """
+    import numpy as np
+
+    from ..extremes.peaks import upcrossing_peak_indices
+    from ..extremes.snatch import PopulationSample, label_peaks
+
+    idx = upcrossing_peak_indices(history.value, level=sample.level)
+    if idx.size != sample.n_peaks:  # one history, one level: the same cycles
+        raise RuntimeError(f"{idx.size} timed peaks for {sample.n_peaks} peaks of the record")
+    names = ("event_kind", "event_start", "event_end", "event_peak_tension")
+    ev = {k: (np.asarray(ds[k].values) if k in ds else np.zeros(0)) for k in names}
+    lab = label_peaks(np.asarray(history.time)[idx], sample.peaks, level=sample.level, duration=sample.duration,
+                      start=start, record_maximum=float(sample.record_maxima[0]), std=sample.std, **ev)
+    return PopulationSample(sample.excess, lab.population, sample.level, sample.std, sample.duration,
+                            lab.event_excess, lab.event_population, sample.record_maxima, sample.record_durations,
+                            lab.window)
 
 
 def record_peak_sample(ds: Any, signal: str = "tension_fairlead", *, start: float = 0.0,
