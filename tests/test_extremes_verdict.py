@@ -72,3 +72,96 @@ def test_a_record_without_an_event_table_is_all_ordinary():
     sample = record_peak_sample(ds, "tension_fairlead", start=20.0)
     pop = label_record_peaks(ds, sample, history, start=20.0)
     assert pop.counts == {"ordinary": sample.n_peaks, "stop": 0, "slack": 0} and pop.event_excess.size == 0
+
+
+# ----------------------------------------------------------------------------- the cell verdict in the study
+def _opts(**kw):
+    from moorfat.studies.loads import EXTREMES_DEFAULTS
+
+    return {**EXTREMES_DEFAULTS, **kw}
+
+
+def _record(rng, shape, *, n=300, duration=3000.0, scale=1e5):
+    ex = scale * rng.weibull(shape, n)
+    return PopulationSample(ex, np.zeros(n, np.int8), LEVEL, scale, duration, record_maxima=[LEVEL + ex.max()],
+                            record_durations=[duration]).to_dict()
+
+
+def _frame(cells):
+    import pandas as pd
+
+    return pd.DataFrame([{"configuration": 0, "sea_state": s, "tide": 0, "seed": 1, "hm0": 1.0 + s, "tp": 8.0,
+                          "probability": 0.1, "tide_fraction": 1.0} for s in range(cells)])
+
+
+def test_a_cell_whose_weibull_runs_away_is_not_assessable_with_its_reason():
+    """Ordinary peaks of a heavy Weibull (shape 0.4): the storm maximum of their fit is 2.7 x
+    the largest simulated peak; the verdict refuses the cell (reason, remedy, no number),
+    the Weibull route's columns keep their value, and the verdict's long-term tension is
+    that of the other cell alone, with the refused cell counted."""
+    from moorfat.constants import SECONDS_PER_YEAR
+    from moorfat.extremes.long_term import long_term_return_tension
+    from moorfat.studies.loads import cell_extremes, verdict_return_tensions
+
+    rows = [{"peaks": _record(np.random.default_rng(1), 2.0)}, {"peaks": _record(np.random.default_rng(3), 0.4)}]
+    opts = _opts()
+    table, fits, assessments = cell_extremes(_frame(2), rows, opts)
+    ok, bad = table.iloc[0], table.iloc[1]
+    assert ok["assessable"] and ok["verdict_method"] == "competing_risk"
+    assert ok["verdict_mpm_N"] == pytest.approx(ok["mpm_N"], rel=1e-9)  # no events: the Weibull's own storm
+    assert not bad["assessable"] and math.isnan(bad["verdict_mpm_N"]) and math.isnan(bad["verdict_q90_N"])
+    ratio = bad["competing_risk_mpm_N"] / bad["largest_peak_N"]
+    assert ratio > 2.0 and f"{ratio:.3g} x the largest simulated peak" in bad["not_assessable_reason"]
+    assert "seeds of 10800 s" in bad["remedy"]
+    assert bad["mpm_N"] > 2.0 * bad["largest_peak_N"]  # the Weibull route's number, kept beside the verdict
+    assert assessments[(0, 1, 0)].storm is None and assessments[(0, 0, 0)].storm is not None
+    vr = verdict_return_tensions(table, assessments, opts)
+    row = vr[np.isclose(vr["return_period_years"], 50.0)].iloc[0]
+    assert row["cells_not_assessable"] == 1
+    assert row["exposure_not_assessed"] == pytest.approx(0.1)
+    alone = long_term_return_tension([fits[(0, 0, 0)].storm], exposure=[0.1 * SECONDS_PER_YEAR],
+                                     return_periods=(50.0,))
+    assert row["tension_N"] == pytest.approx(float(alone["tension_N"].iloc[0]), rel=1e-9)
+
+
+def test_records_without_labels_are_not_assessable():
+    from moorfat.extremes.cells import UNLABELLED_REASON, assess_samples
+
+    d = _record(np.random.default_rng(1), 2.0)
+    old = {k: v for k, v in d.items() if k not in ("population", "event_excess_N", "event_population", "window_s")}
+    a = assess_samples([d, old])
+    assert not a.assessable and a.verdict.reason == UNLABELLED_REASON and "fresh output directory" in a.verdict.remedy
+
+
+def test_governing_cell_gets_storm_length_seeds_until_the_interval_holds():
+    """``governing_seeds`` = 10 and ``mpm_interval`` = 1 %: the governing cell's records are
+    ordinary records of its sea state with new seeds and storm length after the transient;
+    seeds are added as :func:`seeds_needed` asks until the MPM's bootstrap interval is within
+    1 %, and then the seed maxima govern the cell."""
+    from moorfat.datafiles import examples_folder
+    from moorfat.sim.record import RecordSpec
+    from moorfat.studies.loads import cell_extremes, refine_governing_cells, verdict_return_tensions
+
+    storm = 600.0
+    opts = _opts(storm_duration=storm, governing_seeds=10, mpm_interval=0.01)
+    rng = np.random.default_rng(7)
+    frame = _frame(1)
+    rows = [{"peaks": _record(rng, 2.0, n=40, duration=300.0), "summary_start_s": 50.0}]
+    table, _, assessments = cell_extremes(frame, rows, opts)
+    assert table.iloc[0]["verdict_method"] == "competing_risk"
+    spec = RecordSpec.from_file(examples_folder() / "sphere-irregular.toml")
+    asked = []
+
+    def run(recs):
+        asked.extend(recs)
+        return [{"peaks": _record(rng, 2.0, n=60, duration=storm)} for _ in recs]
+
+    vr = verdict_return_tensions(table, assessments, opts)
+    table2, assessments2, failed = refine_governing_cells(table, assessments, vr, frame, [spec], rows, opts, run)
+    row = table2.iloc[0]
+    assert failed == 0 and row["assessable"] and row["verdict_method"] == "seed_maxima"
+    assert row["verdict_seeds"] == len(asked) > 10  # 1 % needs more than ten seeds
+    assert (row["seed_mpm_ci_high_N"] - row["seed_mpm_ci_low_N"]) / row["verdict_mpm_N"] <= 0.01
+    assert {r.settings.duration for r in asked} == {storm + 50.0}
+    assert sorted(r.seed for r in asked) == list(range(2, 2 + len(asked)))  # seeds the study has not used
+    assert assessments2[(0, 0, 0)].storm is not None and table.iloc[0]["verdict_method"] == "competing_risk"

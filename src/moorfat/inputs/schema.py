@@ -458,6 +458,7 @@ def extremes_fields() -> dict[str, Field]:
     """Schema of a study's ``[extremes]`` table (all keys optional; its defaults are the options of
     :data:`moorfat.studies.loads.EXTREMES_DEFAULTS`, which the study's extreme-load stage reads)."""
     from ..studies.loads import EXTREMES_DEFAULTS as d
+    from ..studies.loads import MAX_GOVERNING_SEEDS
 
     f = Field
     return {
@@ -475,6 +476,11 @@ def extremes_fields() -> dict[str, Field]:
         "low_tension_threshold_N": f("number", allowed="a tension >= 0 [N]", low=0.0),
         "contour": f("bool", allowed="true or false", default=d["contour"]),
         "contour_points": f("integer", allowed="an integer >= 1", low=1, high=10000, default=d["contour_points"]),
+        "governing_seeds": f("integer", allowed=f"a number of seeds of storm length for each configuration's "
+                             f"governing cell, 10 to {MAX_GOVERNING_SEEDS} (the seed maxima govern from 10)", low=10,
+                             high=MAX_GOVERNING_SEEDS),
+        "mpm_interval": f("number", allowed="the widest accepted 90 % bootstrap interval of a governing cell's MPM, "
+                          "relative to it, in (0, 1]", low=0.0, high=1.0, low_open=True),
     }
 
 

@@ -428,7 +428,9 @@ def _extremes(raw: dict, config: str) -> dict[str, Any] | None:
     if ext is None and uls is None and ret is None and excerpt is None:
         return None
     out: dict[str, Any] = {"configuration": config, "mpm": None, "mpm_points": None, "return": None, "uls": None,
-                           "excerpt": None}
+                           "excerpt": None, "assessment": None}
+    if ext is not None and "assessable" in ext:
+        out["assessment"] = _assessment(ext, config)
     if ext is not None and (ext["configuration"].astype(str) == config).any():  # else: no row of it
         e = ext[ext["configuration"].astype(str) == config].sort_values("mpm_N", ascending=False)
         cols = [column("sea_state", "sea state", kind="int"), column("tide", "tide", kind="int"),
@@ -455,7 +457,9 @@ def _extremes(raw: dict, config: str) -> dict[str, Any] | None:
                 sel = r[(r["return_period_years"].astype(float) == p) & (r["method"].astype(str) == m)]
                 row[m] = as_number(sel.iloc[0]["tension_N"]) if len(sel) else None
             rows.append(row)
-        names = {"long_term": "long-term distribution", "contour": "environmental contour (IFORM)"}
+        names = {"long_term": "long-term distribution", "contour": "environmental contour (IFORM)",
+                 "verdict_long_term": "verdict: long-term, assessable cells",
+                 "verdict_contour": "verdict: contour, assessable cells"}
         cols = [column("return_period_years", "return period", "years")] + \
                [column(m, names.get(m, m), "kN", scale=1e-3) for m in methods]
         out["return"] = {"columns": cols, "rows": rows}
@@ -466,6 +470,8 @@ def _extremes(raw: dict, config: str) -> dict[str, Any] | None:
                 column("gamma_dyn", "γ dynamic", "-"), column("T_design_N", "design tension", "kN", scale=1e-3),
                 column("S_C_N", "characteristic strength", "kN", scale=1e-3),
                 column("utilisation", "utilisation", "-"), column("pass", "ULS", kind="pass")]
+        if "basis" in u:  # the Weibull route's row and the verdict's
+            cols.insert(1, column("basis", "basis", kind="text"))
         out["uls"] = table_of(cols, u)
         out["uls_sources"] = sorted({str(s) for s in u["source"].dropna()}) if "source" in u else []
     if excerpt is not None:
@@ -478,6 +484,26 @@ def _extremes(raw: dict, config: str) -> dict[str, Any] | None:
             "attrs": {k: plain(ds.attrs.get(k)) for k in ("configuration", "sea_state", "tide", "seed")},
         }
     return out
+
+
+def _assessment(ext, config: str) -> dict[str, Any]:
+    """The verdict's cells: how many are assessable, by which method, and why the others are not."""
+    import pandas as pd
+
+    from ..extremes.cells import reason_counts
+
+    ok = ext["assessable"].astype(str).str.lower() == "true"
+    mine = ext["configuration"].astype(str) == config
+    methods = ext.loc[ok, "verdict_method"].astype(str).value_counts()
+    rows = [{"reason": text, "cells": n} for text, n in reason_counts(
+        [str(r) for r in ext.loc[~ok & ext["not_assessable_reason"].notna(), "not_assessable_reason"]])[:8]]
+    remedies = [str(r) for r in ext.loc[~ok & mine, "remedy"].dropna().unique()[:3]]
+    return {"n_cells": int(len(ext)), "n_assessable": int(ok.sum()), "n_config": int(mine.sum()),
+            "n_config_assessable": int((ok & mine).sum()), "methods": {str(k): int(v) for k, v in methods.items()},
+            "reasons": table_of([column("reason", "why not assessable (numbers as #)", kind="text"),
+                                 column("cells", "cells", kind="int")], pd.DataFrame(rows))
+            if rows else None,
+            "remedies": remedies}
 
 
 def _pivot(conf, row_key: str, col_key: str, metric: str) -> dict[str, Any]:

@@ -15,11 +15,24 @@ Weibull of the peaks, Gumbel of the storm maximum, MPM = its 37 % quantile). Fro
   long-term return tension of the design return period and ``T_mean`` the mean tension of
   the cell that governs it (the largest MPM).
 
+Beside these (the Weibull of all peaks, kept as they were), every cell gets the **verdict**
+of :mod:`moorfat.extremes.cells` from the records' peaks labelled by population (ordinary,
+stop contact, slack re-tension): the competing-risk storm maximum, the Gumbel of per-seed
+maxima and a POT/GPD estimate, the governing one by the documented rule
+(:func:`moorfat.extremes.verdict.assess_cell`), or "not assessable" with the reason and the
+remedy (the ``verdict_*`` and reason columns of ``extremes.csv``). The verdict's long-term
+and contour return tensions (``method`` ``verdict_long_term``, ``verdict_contour``) and its
+ULS check (``basis`` ``verdict``) use the assessable cells only and count the others.
+
 ``[extremes]`` keys (all optional): ``storm_duration`` [s] (10800), ``n_parameters`` (3),
 ``method`` (``mle``), ``tail_quantile`` (fit only the peaks above this quantile of each
 cell's peaks, for stop and slack snatch mixtures), ``n_bootstrap`` (0),
 ``return_periods`` [years] ([1, 50, 100]), ``design_return_period`` [years] (50),
-``low_tension_threshold_N`` [N], ``contour`` (false), ``contour_points`` (5).
+``low_tension_threshold_N`` [N], ``contour`` (false), ``contour_points`` (5),
+``governing_seeds`` (none: run each configuration's governing cell again with this many,
+at least 10, seeds of storm length, so that their maxima govern it) and ``mpm_interval``
+(none: add seeds to those cells until the MPM's 90 % bootstrap interval is at most this
+fraction of it wide; implies ``governing_seeds`` = 10 when that is not given).
 """
 
 from __future__ import annotations
@@ -40,16 +53,19 @@ if TYPE_CHECKING:
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["EXTREMES_DEFAULTS", "fit_cell", "cell_extremes", "return_tensions", "contour_records",
-           "contour_tensions", "uls_table"]
+__all__ = ["EXTREMES_DEFAULTS", "MAX_GOVERNING_SEEDS", "fit_cell", "cell_extremes", "return_tensions",
+           "verdict_return_tensions", "contour_records", "contour_tensions", "uls_table", "verdict_uls_table",
+           "governing_cells", "governing_records", "refine_governing_cells"]
 
 #: Defaults of a study's ``[extremes]`` table (the options dict this stage reads; the keys'
 #: types and ranges are :func:`moorfat.inputs.schema.extremes_fields`).
 EXTREMES_DEFAULTS: dict[str, Any] = {
     "storm_duration": 10800.0, "n_parameters": 3, "method": "mle", "tail_quantile": None, "n_bootstrap": 0,
     "return_periods": [1.0, 50.0, 100.0], "design_return_period": 50.0, "low_tension_threshold_N": None,
-    "contour": False, "contour_points": 5,
+    "contour": False, "contour_points": 5, "governing_seeds": None, "mpm_interval": None,
 }
+#: Most seeds the ``mpm_interval`` search runs per governing cell.
+MAX_GOVERNING_SEEDS: int = 200
 
 
 def fit_cell(sample: PeakSample, opts: dict) -> ShortTermExtremes:
@@ -85,20 +101,36 @@ def _fit(samples: list, opts: dict):
     return fit_cell(pool_peaks([PeakSample.from_dict(s) for s in samples]), opts)
 
 
+def _assess(samples: list, opts: dict, *, max_relative_width: float | None = None):
+    """The verdict of one cell (:func:`moorfat.extremes.cells.assess_samples`) with the ``[extremes]`` choices.
+
+    The ordinary peaks get the Weibull of ``n_parameters`` and ``method`` over all of them:
+    ``tail_quantile``, the Weibull route's remedy for a sample that mixes wave peaks with
+    snatch spikes, is not applied, since the verdict takes the spikes out by their labels
+    (an upper-tail fit of the ordinary peaks alone would throw away nine tenths of them).
+    """
+    from ..extremes.cells import assess_samples
+
+    return assess_samples(samples, storm_duration=float(opts["storm_duration"]), n_parameters=int(opts["n_parameters"]),
+                          method=opts["method"], tail_quantile=None, max_relative_width=max_relative_width)
+
+
 def _fit_job(job):
+    """(Weibull extremes or None, why not, the cell's verdict) of one cell."""
     import warnings
 
     samples, opts = job
+    assessment = _assess(samples, opts)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)  # overflow of a runaway fit: judged below
             ext = _fit(samples, opts)
     except (InputError, ValueError, ArithmeticError) as exc:  # a cell whose peaks no Weibull fits
-        return None, f"{type(exc).__name__}: {exc}"
+        return None, f"{type(exc).__name__}: {exc}", assessment
     if not (math.isfinite(ext.mpm) and math.isfinite(ext.q90)):
         return None, (f"the fitted Weibull (shape {ext.weibull.shape:.3g}) extrapolates to an unbounded storm "
-                      "maximum (a snatch mixture: fit the upper tail, extremes.tail_quantile)")
-    return ext, None
+                      "maximum (a snatch mixture: fit the upper tail, extremes.tail_quantile)"), assessment
+    return ext, None, assessment
 
 
 def _fit_all(jobs: list) -> list:
@@ -110,7 +142,8 @@ def _fit_all(jobs: list) -> list:
     # bootstrap resamples or the general 3-parameter search
     opts = jobs[0][1] if jobs else None  # every cell of a study shares the options
     heavy = opts is not None and (opts["n_bootstrap"] > 0 or opts["tail_quantile"] is None)
-    if len(jobs) < 200 or n < 2 or not heavy:
+    # the verdict's estimates (a Weibull, a GPD band, a seed bootstrap) make every cell heavy enough
+    if len(jobs) < 50 or n < 2:
         return [_fit_job(j) for j in jobs]
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
@@ -122,8 +155,8 @@ def _fit_all(jobs: list) -> list:
 
 def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple = ("configuration", "sea_state", "tide"),
                   unfitted_note: str = "each listed with its reason in the extremes table"
-                  ) -> tuple[pd.DataFrame, dict]:
-    """Short-term extremes of every cell from the records' peaks.
+                  ) -> tuple[pd.DataFrame, dict, dict]:
+    """Short-term extremes of every cell from the records' peaks, and each cell's verdict.
 
     Parameters
     ----------
@@ -141,18 +174,25 @@ def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple =
     table : pandas.DataFrame
         One row per cell: the group keys, ``hm0``, ``tp``, ``probability``,
         ``tide_fraction``, ``exposure_s`` [s/year] and the
-        :meth:`moorfat.extremes.ShortTermExtremes.summary` columns.
+        :meth:`moorfat.extremes.ShortTermExtremes.summary` columns, then the verdict's
+        (:data:`moorfat.extremes.cells.VERDICT_COLUMNS`).
     fits : dict
-        Cell key -> :class:`moorfat.extremes.ShortTermExtremes`.
+        Cell key -> :class:`moorfat.extremes.ShortTermExtremes` (the cells a Weibull fits).
+    assessments : dict
+        Cell key -> :class:`moorfat.extremes.cells.CellAssessment` (every cell).
     """
-    out, fits = [], {}
+    from ..extremes.cells import VERDICT_COLUMNS
+
+    out, fits, assessments, verdicts = [], {}, {}, []
     unfitted: dict[str, int] = {}
     idx = frame.groupby(list(group), sort=True).indices
     jobs = [(key, where, [rows[i]["peaks"] for i in where if rows[i].get("peaks")]) for key, where in idx.items()]
     jobs = [j for j in jobs if j[2]]
     results = _fit_all([(samples, opts) for _, _, samples in jobs])
-    for (key, where, _), (ext, error) in zip(jobs, results):
+    for (key, where, _), (ext, error, assessment) in zip(jobs, results):
         first = frame.iloc[where[0]]
+        assessments[key] = assessment
+        verdicts.append(assessment.columns())
         if ext is None:  # listed with the reason, never dropped silently
             logger.debug("extremes of cell %s not fitted: %s", key, error)
             reason = re.sub(r" = [^:]*:", ":", str(error), count=1)  # the rule, without the cell's value
@@ -179,7 +219,18 @@ def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple =
         more = f"; {len(unfitted) - 3} other reason(s)" if len(unfitted) > 3 else ""
         logger.warning("extremes of %d of %d cells not fitted (%s): %s%s", sum(unfitted.values()), len(jobs),
                        unfitted_note, reasons, more)
-    return pd.DataFrame(out), fits
+    n_out = sum(1 for a in assessments.values() if not a.assessable)
+    if n_out:
+        from ..extremes.cells import reason_counts
+
+        top = "; ".join(f"{n} x {text}" for text, n in reason_counts(
+            [a.verdict.reason for a in assessments.values() if not a.assessable])[:2])
+        logger.warning("%d of %d cells not assessable (reasons and remedies in the extremes table): %s", n_out,
+                       len(assessments), top)
+    table = pd.DataFrame(out)
+    if len(table):  # the old columns as they were, the verdict's after them
+        table = pd.concat([table, pd.DataFrame(verdicts, columns=list(VERDICT_COLUMNS))], axis=1)
+    return table, fits, assessments
 
 
 def return_tensions(table: pd.DataFrame, fits: dict, opts: dict) -> pd.DataFrame:
@@ -285,8 +336,9 @@ def contour_tensions(cases: pd.DataFrame, rows: list, opts: dict, contour) -> pd
     """
     from ..extremes.long_term import contour_return_tension
 
-    table, fits = cell_extremes(cases, rows, opts, group=("configuration", "point", "tide"),
-                                unfitted_note="cells of the contour's design points; left out of its largest MPM")
+    table, fits, assessments = cell_extremes(cases, rows, opts, group=("configuration", "point", "tide"),
+                                             unfitted_note="cells of the contour's design points; left out of its "
+                                                           "largest MPM")
     out = []
     for c, g in table.groupby("configuration"):
         per_point = []
@@ -301,7 +353,206 @@ def contour_tensions(cases: pd.DataFrame, rows: list, opts: dict, contour) -> pd
         out.append({"configuration": c, "return_period_years": float(opts["design_return_period"]),
                     "method": "contour", "tension_N": float(res["tension_N"]),
                     "point": int(row["point"]), "hs": float(row["hm0"]), "tp": float(row["tp"])})
+    # the verdict's: the largest assessable MPM over the design points, the others counted
+    for c, g in table.groupby("configuration") if len(table) else ():
+        ok = g[g["assessable"]]
+        row = {"configuration": c, "return_period_years": float(opts["design_return_period"]),
+               "method": "verdict_contour", "tension_N": np.nan, "point": np.nan, "hs": np.nan, "tp": np.nan,
+               "cells_not_assessable": int((~g["assessable"]).sum())}
+        if len(ok):
+            best = ok.loc[ok["verdict_mpm_N"].idxmax()]
+            row.update(tension_N=float(best["verdict_mpm_N"]), point=int(best["point"]), hs=float(best["hm0"]),
+                       tp=float(best["tp"]))
+        out.append(row)
     return pd.DataFrame(out)
+
+
+def verdict_return_tensions(table: pd.DataFrame, assessments: dict, opts: dict) -> pd.DataFrame:
+    """The verdict's long-term return tension per configuration over its assessable weighted cells.
+
+    Each assessable cell enters with its governing storm distribution
+    (:attr:`moorfat.extremes.cells.CellAssessment.storm`); a not-assessable cell is left out
+    and counted (``cells_not_assessable``, ``exposure_not_assessed`` [-], the fraction of
+    the year those cells stand for).
+
+    Returns
+    -------
+    pandas.DataFrame
+        As :func:`return_tensions`, ``method`` ``verdict_long_term``, plus those two columns.
+    """
+    from ..extremes.long_term import long_term_return_tension
+
+    out = []
+    if not len(table):
+        return pd.DataFrame()
+    for c, g in table.groupby("configuration"):
+        g = g[g["exposure_s"] > 0]
+        ok = g[g["assessable"]]
+        counts = {"cells_not_assessable": int((~g["assessable"]).sum()),
+                  "exposure_not_assessed": float(g.loc[~g["assessable"], "exposure_s"].sum() / SECONDS_PER_YEAR)}
+        if ok.empty:
+            out.append(pd.DataFrame([{"configuration": c, "return_period_years": float(p), "tension_N": np.nan,
+                                      "method": "verdict_long_term", **counts} for p in opts["return_periods"]]))
+            continue
+        storms = [assessments[(c, int(r["sea_state"]), int(r["tide"]))].storm for _, r in ok.iterrows()]
+        rt = long_term_return_tension(storms, exposure=ok["exposure_s"].to_numpy(),
+                                      return_periods=tuple(opts["return_periods"]))
+        rt["method"] = "verdict_long_term"
+        rt.insert(0, "configuration", c)
+        for k, v in counts.items():
+            rt[k] = v
+        out.append(rt)
+    return pd.concat(out, ignore_index=True) if out else pd.DataFrame()
+
+
+def verdict_uls_table(configurations: pd.DataFrame, extremes: pd.DataFrame, returns: pd.DataFrame, factors,
+                      components, opts: dict) -> pd.DataFrame:
+    """The ULS check of :func:`uls_table` on the verdict's numbers (``basis`` ``verdict``).
+
+    ``T_c`` the ``verdict_long_term`` tension of the design return period, ``T_mean`` the
+    mean tension of the assessable cell of largest verdict MPM; a configuration with no
+    assessable cell gets no row, one with some weighted cells not assessable a utilisation
+    over the others (``complete`` false, a lower bound): ``pass`` False when it exceeds 1,
+    else None (not assessed).
+    """
+    cells = extremes[extremes["assessable"]].assign(mpm_N=lambda d: d["verdict_mpm_N"])
+    lt = returns[returns["method"] == "verdict_long_term"] if len(returns) else returns
+    uls = uls_table(configurations, cells, lt, factors, components, opts)
+    if len(uls):
+        uls["basis"] = "verdict"
+        # a configuration with weighted cells the verdict cannot assess has a utilisation over
+        # the others only, a lower bound: it fails when that exceeds 1, else it has no pass
+        out = extremes[(extremes["exposure_s"] > 0) & ~extremes["assessable"].astype(bool)]["configuration"]
+        incomplete = uls["configuration"].isin(set(out))
+        uls["pass"] = uls["pass"].astype(object).where(~incomplete | ~uls["pass"].astype(bool), None)
+        uls["complete"] = ~incomplete
+    return uls
+
+
+# ============================================================================ governing cells, more seeds
+def governing_cells(table: pd.DataFrame, returns: pd.DataFrame, opts: dict) -> dict:
+    """Each configuration's governing cell: the cell that governs its verdict's design-period
+    long-term tension, else (none assessable) its weighted cell of the largest simulated peak.
+
+    Returns
+    -------
+    dict
+        configuration -> (sea_state, tide).
+    """
+    rp = float(opts["design_return_period"])
+    out = {}
+    for c, g in table[table["exposure_s"] > 0].groupby("configuration"):
+        ok = g[g["assessable"]]
+        sel = returns[(returns["configuration"] == c) & (returns["method"] == "verdict_long_term")
+                      & np.isclose(returns["return_period_years"], rp)] if len(returns) else returns
+        if len(ok) and len(sel) and "governing_cell" in sel and pd.notna(sel["governing_cell"].iloc[0]):
+            r = ok.iloc[int(sel["governing_cell"].iloc[0])]
+        else:
+            r = g.loc[g["largest_peak_N"].fillna(-np.inf).idxmax()] if "largest_peak_N" in g else g.iloc[0]
+        out[c] = (int(r["sea_state"]), int(r["tide"]))
+    return out
+
+
+def governing_records(frame: pd.DataFrame, records: list, rows: list, cell: tuple, *, n_seeds: int,
+                      storm_duration: float, first_seed: int) -> list:
+    """Records of one cell with ``n_seeds`` new seeds, each of storm length after its transient.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The case table, aligned with ``records`` and ``rows``.
+    records : list of RecordSpec
+        The study's records.
+    rows : list of dict
+        Their result rows (``summary_start_s``, the transient [s]).
+    cell : tuple
+        (configuration, sea_state, tide).
+    n_seeds, first_seed : int
+        Seeds ``first_seed .. first_seed + n_seeds - 1``.
+    storm_duration : float
+        Length each record keeps after its transient [s].
+
+    Returns
+    -------
+    list of RecordSpec
+        Ordinary records of the cell's sea state and tide case; only seed, duration and label differ.
+    """
+    from dataclasses import replace
+
+    c, ss, tide = cell
+    where = np.flatnonzero((frame["configuration"] == c) & (frame["sea_state"] == ss) & (frame["tide"] == tide))
+    i = int(where[0])
+    base = records[i]
+    transient = float(rows[i].get("summary_start_s", 0.0) or 0.0)
+    base = base.with_settings(duration=float(storm_duration) + transient)
+    return [replace(base, seed=int(s), label=f"c{c:03d}-ss{ss:04d}-tide{tide}-storm-seed{s}")
+            for s in range(first_seed, first_seed + n_seeds)]
+
+
+def refine_governing_cells(table: pd.DataFrame, assessments: dict, returns: pd.DataFrame, frame: pd.DataFrame,
+                           records: list, rows: list, opts: dict, run) -> tuple[pd.DataFrame, dict, int]:
+    """Run each configuration's governing cell with seeds of storm length until its maxima govern.
+
+    ``governing_seeds`` (at least 10) records of ``storm_duration`` after the transient are
+    run for each configuration's :func:`governing_cells` cell through ``run`` (the study's
+    runner: ordinary records with other seeds, stored and resumed like the rest); with
+    ``mpm_interval`` more are added, as :func:`moorfat.extremes.snatch.seeds_needed` asks,
+    until the MPM's bootstrap interval is within it or :data:`MAX_GOVERNING_SEEDS` are run.
+    The cell's verdict is then that of the storm-length seeds alone (the seed maxima's
+    rule needs records of one length); the table's verdict columns are replaced.
+
+    Parameters
+    ----------
+    run : callable
+        ``run(list of RecordSpec) -> list of row dicts`` in the same order.
+
+    Returns
+    -------
+    (table, assessments, n_failed)
+        Copies with the governing cells' new verdicts; the records that failed.
+    """
+    from ..extremes.cells import VERDICT_COLUMNS
+    from ..extremes.snatch import MIN_SEEDS, seeds_needed
+
+    n0 = int(opts["governing_seeds"] or MIN_SEEDS)
+    width = opts["mpm_interval"]
+    storm = float(opts["storm_duration"])
+    table, assessments, failed = table.copy(), dict(assessments), 0
+    first = int(frame["seed"].max()) + 1 if "seed" in frame and len(frame) else 1  # seeds the study has not used
+    for c, (ss, tide) in governing_cells(table, returns, opts).items():
+        samples: list = []
+        want, assessment, used = n0, None, 0
+        while True:
+            recs = governing_records(frame, records, rows, (c, ss, tide), n_seeds=want - len(samples),
+                                     storm_duration=storm, first_seed=first + used)
+            used += len(recs)
+            new = run(recs)
+            bad = sum(1 for r in new if r.get("error") or not r.get("peaks"))
+            failed += bad
+            samples += [r["peaks"] for r in new if not r.get("error") and r.get("peaks")]
+            if bad == len(new):  # nothing ran: more of the same would not either
+                assessment = _assess(samples, opts, max_relative_width=width) if samples else assessment
+                break
+            assessment = _assess(samples, opts, max_relative_width=width)
+            est = assessment.estimates
+            if width is None or est is None or est.seed_interval is None or len(samples) >= MAX_GOVERNING_SEEDS:
+                break
+            ok = seeds_needed(est.seed_interval, mpm=est.values().get("seed_maxima", (np.nan,))[0],
+                              n_seeds=len(samples), max_relative_width=float(width), min_seeds=n0)
+            if ok.sufficient:
+                break
+            want = min(MAX_GOVERNING_SEEDS, max(ok.seeds_needed, len(samples) + 1))
+        if assessment is None:
+            logger.warning("configuration %s: no storm-length record of the governing cell ran", c)
+            continue
+        logger.info("configuration %s: governing cell (sea state %d, tide %d) from %d seeds of %g s: %s", c, ss,
+                    tide, len(samples), storm, f"{assessment.verdict.method} MPM {assessment.verdict.mpm:.4g} N"
+                    if assessment.assessable else f"not assessable: {assessment.verdict.reason}")
+        assessments[(c, ss, tide)] = assessment
+        at = table.index[(table["configuration"] == c) & (table["sea_state"] == ss) & (table["tide"] == tide)]
+        for k, v in assessment.columns().items():
+            table.loc[at, k] = v
+    return table, assessments, failed
 
 
 def uls_table(configurations: pd.DataFrame, extremes: pd.DataFrame, returns: pd.DataFrame, factors, components,

@@ -252,7 +252,7 @@ class Study:
         configurations, optimal = add_tradeoffs(configurations, frame, by_ss, self.spec, sites)
         configurations["pareto"] = pareto_front(configurations["annual_damage"].to_numpy(dtype=float),
                                                 configurations["aep_MWh"].to_numpy(dtype=float))
-        loads = self._loads(frame, run, configurations, ex, out, progress)
+        loads = self._loads(frame, run, configurations, ex, out, progress, records)
         configurations = loads.pop("configurations")
         frame = loads.pop("cases")
         dataset = _dataset(frame, self.spec)
@@ -280,22 +280,34 @@ class Study:
         return result
 
     # ------------------------------------------------------------------ loads
-    def _loads(self, frame, run, configurations, ex, out, progress) -> dict:
-        """Extremes per cell, return tension (long term, contour), ULS; columns into ``configurations``."""
+    def _loads(self, frame, run, configurations, ex, out, progress, records=()) -> dict:
+        """Extremes per cell, return tension (long term, contour), ULS; columns into ``configurations``.
+
+        Beside the Weibull route's columns (as they were), the verdict's
+        (:mod:`moorfat.extremes.cells`): ``verdict_*`` columns, not-assessable cells counted
+        and left out of every verdict number."""
         spec = self.spec
         res = {"extremes": None, "return_tension": None, "uls": None, "uls_meta": None,
                "configurations": configurations, "cases": frame, "n_failed_contour": 0}
         if spec.extremes is None:
             return res
-        from .loads import cell_extremes, contour_points, contour_records, contour_tensions, return_tensions, \
-            uls_table
+        from .loads import cell_extremes, contour_points, contour_records, contour_tensions, refine_governing_cells, \
+            return_tensions, uls_table, verdict_return_tensions, verdict_uls_table
+        from .runner import run_records
 
         opts = spec.extremes
-        table, fits = cell_extremes(frame, run.rows, opts)
+        table, fits, assessments = cell_extremes(frame, run.rows, opts)
         returns = return_tensions(table, fits, opts)
-        if opts["contour"]:
-            from .runner import run_records
+        verdict_returns = verdict_return_tensions(table, assessments, opts)
+        if (opts["governing_seeds"] or opts["mpm_interval"]) and len(table):
+            def run_more(recs):
+                return run_records(recs, out=out, executor=ex, progress=progress).rows
 
+            table, assessments, n_failed = refine_governing_cells(table, assessments, verdict_returns, frame,
+                                                                  list(records), run.rows, opts, run_more)
+            res["n_failed_contour"] += n_failed
+            verdict_returns = verdict_return_tensions(table, assessments, opts)
+        if opts["contour"]:
             rs0 = self.records_by_configuration[0]
             points, contour = contour_points(self.table, opts, tp_method=spec.tp_method,
                                              spectrum=rs0.waves.spectrum, gamma=rs0.waves.gamma)
@@ -303,7 +315,7 @@ class Study:
             configs = list(enumerate(self.records_by_configuration))
             records, ccases = contour_records(configs, points, tides, spec.seeds)
             crun = run_records(records, out=out, executor=ex, progress=progress)
-            res["n_failed_contour"] = sum(1 for r in crun.rows if r.get("error"))
+            res["n_failed_contour"] += sum(1 for r in crun.rows if r.get("error"))
             returns = pd.concat([returns, contour_tensions(ccases, crun.rows, opts, contour)], ignore_index=True)
         conf = configurations.copy()
         mpm = table.groupby("configuration")["mpm_N"].max() if len(table) else pd.Series(dtype=float)
@@ -311,12 +323,19 @@ class Study:
         conf["mpm_tension_N"] = conf["configuration"].map(lambda c: mpm.get(c, np.nan)
                                                          if isinstance(c, (int, np.integer)) else np.nan)
         rp = float(opts["design_return_period"])
-        for method, col in (("long_term", f"return_tension_{rp:g}y_N"), ("contour", f"contour_tension_{rp:g}y_N")):
+        weibull = returns[returns["method"].isin(["long_term", "contour"])] if len(returns) else returns
+        returns = pd.concat([weibull, verdict_returns, returns[~returns.index.isin(weibull.index)]],
+                            ignore_index=True) if len(returns) else verdict_returns
+
+        def by_method(method: str, col: str) -> None:
             if len(returns) and method in set(returns["method"]):
                 sel = returns[(returns["method"] == method) & np.isclose(returns["return_period_years"], rp)]
                 m = dict(zip(sel["configuration"], sel["tension_N"]))
                 conf[col] = conf["configuration"].map(lambda c, m=m: m.get(c, np.nan)
                                                      if isinstance(c, (int, np.integer)) else np.nan)
+
+        for method, col in (("long_term", f"return_tension_{rp:g}y_N"), ("contour", f"contour_tension_{rp:g}y_N")):
+            by_method(method, col)
         if "low_tension_fraction" in frame:
             hours = time_per_year_by_configuration(frame, "low_tension_fraction") / 3600.0
             conf["low_tension_hours_per_year"] = conf["configuration"].map(
@@ -324,23 +343,44 @@ class Study:
         uls = None
         if spec.uls is not None:
             factors = spec.uls_factors
-            uls = uls_table(conf, table, returns, factors, self.records_by_configuration[0].fatigue, opts)
-            if len(uls):
-                worst = uls.groupby("configuration")["utilisation"].max()
-                ok = uls.groupby("configuration")["pass"].all()
-                conf["uls_utilisation"] = conf["configuration"].map(lambda c: worst.get(c, np.nan)
-                                                                    if isinstance(c, (int, np.integer)) else np.nan)
-                conf["uls_pass"] = conf["configuration"].map(lambda c: bool(ok[c]) if isinstance(
-                    c, (int, np.integer)) and c in ok else None)
+            components = self.records_by_configuration[0].fatigue
+            uls = uls_table(conf, table, weibull, factors, components, opts)
+
+            def uls_columns(frame_, prefix: str) -> None:
+                if len(frame_):
+                    worst = frame_.groupby("configuration")["utilisation"].max()
+                    ok = frame_.groupby("configuration")["pass"].agg(
+                        lambda v: None if v.isna().any() else bool(v.astype(bool).all()))
+                    conf[f"{prefix}uls_utilisation"] = conf["configuration"].map(
+                        lambda c: worst.get(c, np.nan) if isinstance(c, (int, np.integer)) else np.nan)
+                    conf[f"{prefix}uls_pass"] = conf["configuration"].map(lambda c: (None if ok[c] is None else bool(
+                        ok[c])) if isinstance(c, (int, np.integer)) and c in ok else None)
+
+            vuls = verdict_uls_table(conf, table, returns, factors, components, opts) if len(table) else uls[:0]
+            uls_columns(uls, "")
             res["uls_meta"] = {"gamma_mean": factors.gamma_mean, "gamma_dyn": factors.gamma_dyn,
                                "consequence_class": factors.consequence_class, "source": factors.source,
                                "factor_set": factors.factor_set, "return_period_years": rp}
+        # the verdict's columns after the Weibull route's (cells not assessable counted, never in a number)
+        by_method("verdict_long_term", f"verdict_return_tension_{rp:g}y_N")
+        by_method("verdict_contour", f"verdict_contour_tension_{rp:g}y_N")
+        if len(verdict_returns):
+            n_out = verdict_returns.drop_duplicates("configuration").set_index("configuration")["cells_not_assessable"]
+            conf["cells_not_assessable"] = conf["configuration"].map(
+                lambda c: int(n_out.get(c, 0)) if isinstance(c, (int, np.integer)) else np.nan)
+        if spec.uls is not None:
+            uls_columns(vuls, "verdict_")
+            if len(uls) or len(vuls):
+                uls = pd.concat([uls.assign(basis="weibull") if len(uls) else uls, vuls], ignore_index=True)
         # the cell's MPM on every record of the cell (cases.csv, study.nc)
         cases = frame.copy()
         if len(table):
             mpm = table.set_index(["configuration", "sea_state", "tide"])["mpm_N"]
             idx = pd.MultiIndex.from_frame(cases[["configuration", "sea_state", "tide"]])
             cases["mpm_N"] = mpm.reindex(idx).to_numpy()
+            verdict = table.set_index(["configuration", "sea_state", "tide"])[["verdict_mpm_N", "assessable"]]
+            cases["verdict_mpm_N"] = verdict["verdict_mpm_N"].reindex(idx).to_numpy()
+            cases["assessable"] = verdict["assessable"].reindex(idx).to_numpy()
         res.update(extremes=table, return_tension=returns, uls=uls, configurations=conf, cases=cases)
         return res
 
