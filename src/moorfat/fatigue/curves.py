@@ -416,7 +416,7 @@ def load_curve_file(path: str | Path) -> dict[str, SNCurve]:
 
 
 _NON_CURVE_FILES = {"chain_grades.toml", "design_fatigue_factors.toml", "uls_factors.toml", "line_materials.toml",
-                    "end_stops.toml"}
+                    "end_stops.toml", "design_load_cases.toml"}
 
 
 def _bundled() -> dict[str, SNCurve]:

@@ -199,7 +199,8 @@ def run_schema() -> dict[str, dict[str, Field]]:
     (``1e30``) from reaching the solvers.
     """
     from ..hydro.io import FORMATS
-    from ..model.devices import CONTROLS, END_STOP_LAWS, HYDROSTATICS_MODELS, LOCK_MODELS, TETHER_MODELS
+    from ..model.devices import (CONTROLS, END_STOP_LAWS, HYDROSTATICS_MODELS, LOCK_MODELS, SURVIVAL_SETTINGS,
+                                 TETHER_MODELS)
     from ..model.geometry import HULL_KINDS
     from ..sim.simulation import RADIATION_METHODS
     from ..waves.specs import WAVE_KINDS
@@ -261,6 +262,11 @@ def run_schema() -> dict[str, dict[str, Field]]:
             "lock_damping": f("number", allowed="a damping >= 0 [N s/m]", low=0.0, high=1e12),
             "slow_drift": f("bool", allowed="true or false"),
             "drift_coefficients": f("string", allowed="hemisphere or a CSV path (omega_rad_s, c_refl)"),
+            "survival_hm0": f("number", allowed="the operating limit Hm0 [m] above which the device is in survival "
+                                                "mode; yours to set (no public standard sets one)", low=0.0, high=50.0,
+                              low_open=True),
+            "survival_setting": f("string", allowed="damping or locked", choices=SURVIVAL_SETTINGS),
+            "survival_damping": f("number", allowed="the survival PTO damping >= 0 [N s/m]", low=0.0, high=1e12),
             **water,  # the old names of environment.* (one release)
         },
         "environment": water,

@@ -31,6 +31,10 @@ TETHER_MODELS = ("coupled", "decoupled")
 HYDROSTATICS_MODELS = ("nonlinear", "linear")
 END_STOP_LAWS = ("none", "spring_damper", "damper")
 CONTROLS = ("none", "latching")
+#: Survival settings of the PTO above the operating limit (:meth:`Device.in_survival`).
+SURVIVAL_SETTINGS = ("damping", "locked")
+#: Device fields of survival mode; left out of a record's key when no limit is set.
+SURVIVAL_FIELDS = ("survival_hm0", "survival_setting", "survival_damping")
 LOCK_MODELS = ("kinematic", "damper")
 
 
@@ -120,6 +124,17 @@ class Device:
     drift_coefficients : str
         Reflection-coefficient table: ``"hemisphere"`` (bundled) or a CSV path
         (columns ``omega_rad_s, c_refl``).
+    survival_hm0 : float or None
+        Operating limit [m]: in an irregular sea of larger Hm0 the device is in survival
+        mode (:meth:`in_survival`: control off, the PTO at its survival setting, the
+        stops as built) and no energy is counted. The limit is the user's: the public
+        summaries of IEC TS 62600-2 name survival load cases but set no limit. ``None``
+        (default): no survival mode.
+    survival_setting : str
+        ``"damping"`` (the PTO at ``survival_damping``) or ``"locked"`` (the translator
+        held by the damper lock: PTO damping ``lock_damping``).
+    survival_damping : float or None
+        Linear PTO damping of the ``"damping"`` survival setting [N s/m].
     name : str
         Label.
     description : str
@@ -156,6 +171,9 @@ class Device:
     lock_damping: float = 1.0e7
     slow_drift: bool = False
     drift_coefficients: str = "hemisphere"
+    survival_hm0: float | None = None
+    survival_setting: str = "damping"
+    survival_damping: float | None = None
     name: str = "device"
     description: str = field(default="", compare=False)
 
@@ -167,6 +185,38 @@ class Device:
                                  rule="choice")
         if self.end_stop_law != "none":
             self.stroke_limits  # raises if the travel is not defined
+        self._check_survival()
+
+    def _check_survival(self) -> None:
+        if self.survival_setting not in SURVIVAL_SETTINGS:
+            raise InputError(f"allowed: {', '.join(SURVIVAL_SETTINGS)}", key="device.survival_setting",
+                             value=self.survival_setting, rule="choice")
+        limit = self.survival_hm0
+        if limit is None:
+            if self.survival_damping is not None or self.survival_setting != "damping":
+                raise InputError("a survival setting needs the operating limit device.survival_hm0 [m] above which "
+                                 "the device goes to it; the limit is yours (no public standard sets one)",
+                                 key="device.survival_hm0", value=None, rule="survival")
+            return
+        if isinstance(limit, bool) or not (isinstance(limit, int | float) and math.isfinite(limit) and limit > 0):
+            raise InputError("must be an operating limit Hm0 > 0 [m], the user's (no public standard sets one)",
+                             key="device.survival_hm0", value=limit, rule="survival")
+        if self.survival_setting == "damping":
+            c = self.survival_damping
+            if c is None or isinstance(c, bool) or not (math.isfinite(c) and c >= 0):
+                raise InputError('survival_setting = "damping" needs the survival PTO damping >= 0 [N s/m] (or '
+                                 'survival_setting = "locked")', key="device.survival_damping", value=c,
+                                 rule="survival")
+
+    def survives(self, hm0: float | None) -> bool:
+        """Whether a sea of significant wave height ``hm0`` [m] is above the operating limit."""
+        return self.survival_hm0 is not None and hm0 is not None and float(hm0) > float(self.survival_hm0)
+
+    def in_survival(self) -> Device:
+        """The device in survival mode: control off, a linear PTO at the survival damping
+        (``"locked"``: ``lock_damping``), stroke limits, stops, line and spring as built."""
+        c = self.lock_damping if self.survival_setting == "locked" else self.survival_damping
+        return replace(self, control="none", pto_damping=float(c), pto_exponent=1.0)
 
     @property
     def stroke_limits(self) -> tuple[float, float]:

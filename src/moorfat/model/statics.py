@@ -198,6 +198,11 @@ def _copy(d: dict) -> dict:
 def _device_dict(op: OperatingPoint) -> dict:
     device, env = op.device, op.environment
     d = asdict(device)
+    if device.survival_hm0 is None:  # no survival mode: the keys of devices without one stay what they were
+        from .devices import SURVIVAL_FIELDS
+
+        for k in SURVIVAL_FIELDS:
+            d.pop(k)
     d["floater"] = device.floater.key()
     d.update(water_depth=env.depth, rho=env.rho, g=env.g)
     if not op.at_design_point:

@@ -213,8 +213,20 @@ class RecordSpec:
     # ------------------------------------------------------------ views
     @cached_property
     def operating_point(self) -> OperatingPoint:
-        """The device's static state in the record's water (solved once per spec)."""
-        return equilibrium(self.device, self.environment, pretension=self.tide_pretension)
+        """The device's static state in the record's water (solved once per spec).
+
+        In survival mode (:attr:`in_survival`) the device is its survival setting
+        (:meth:`moorfat.model.devices.Device.in_survival`): the record runs it, and its key
+        holds it.
+        """
+        device = self.device.in_survival() if self.in_survival else self.device
+        return equilibrium(device, self.environment, pretension=self.tide_pretension)
+
+    @property
+    def in_survival(self) -> bool:
+        """An irregular sea above the device's operating limit ``survival_hm0`` [m]: survival mode
+        (regular waves, calm water and measured records never switch)."""
+        return isinstance(self.waves, SeaState) and self.device.survives(self.waves.hs)
 
     @property
     def run_waves(self) -> WaveSpec:

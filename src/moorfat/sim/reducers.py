@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     from ..extremes.short_term import PeakSample
     from ..extremes.snatch import PopulationSample
 
-__all__ = ["run_record", "evaluate_record", "fatigue_columns", "threshold_columns", "record_peak_sample",
+__all__ = ["run_record", "evaluate_record", "survival_columns", "fatigue_columns", "threshold_columns", "record_peak_sample",
            "label_record_peaks"]
 
 
@@ -67,6 +67,8 @@ def evaluate_record(spec: RecordSpec, hydro: HydroModel) -> tuple[dict[str, Any]
 
     ds = run_record(spec, hydro)
     values = dict(json.loads(ds.attrs["summary"]))
+    if spec.device.survival_hm0 is not None:
+        values.update(survival_columns(values, spec.in_survival))
     thresholds = spec.peak_threshold is not None or spec.extremes or spec.low_tension_threshold is not None
     history = None
     if (spec.fatigue or thresholds) and ds["time"].size:
@@ -78,6 +80,29 @@ def evaluate_record(spec: RecordSpec, hydro: HydroModel) -> tuple[dict[str, Any]
     if thresholds:
         values.update(threshold_columns(ds, spec, history=history))
     return values, ds
+
+
+def survival_columns(summary: dict[str, Any], in_survival: bool) -> dict[str, Any]:
+    """A record's energy with survival mode: none is counted above the operating limit.
+
+    Parameters
+    ----------
+    summary : dict
+        The record's summary (``mean_power_W``, ``mean_effective_power_W`` [W]).
+    in_survival : bool
+        The record ran in survival mode.
+
+    Returns
+    -------
+    dict
+        ``survival`` (bool); in survival mode ``mean_power_W`` and ``mean_effective_power_W``
+        0 (the device is not producing) and ``survival_dissipated_power_W``, the power its
+        survival damper took [W].
+    """
+    if not in_survival:
+        return {"survival": False}
+    return {"survival": True, "survival_dissipated_power_W": float(summary.get("mean_power_W", 0.0)),
+            "mean_power_W": 0.0, "mean_effective_power_W": 0.0}
 
 
 def fatigue_columns(ds: Any, spec: RecordSpec, *, history: Any = None) -> dict[str, float]:

@@ -325,15 +325,20 @@ def contour_records(configs: list, points: pd.DataFrame, tides: list, seeds) -> 
     return records, pd.DataFrame(rows)
 
 
-def contour_tensions(cases: pd.DataFrame, rows: list, opts: dict, contour) -> pd.DataFrame:
+def contour_tensions(cases: pd.DataFrame, rows: list, opts: dict, contour, *, gravity: float = 9.81) -> pd.DataFrame:
     """Contour-route return tension per configuration: the largest MPM over the design points.
 
     Returns
     -------
     pandas.DataFrame
         ``configuration``, ``return_period_years``, ``method`` (``contour``), ``tension_N``,
-        ``point``, ``hs``, ``tp``.
+        ``point``, ``hs``, ``tp``; then the verdict's rows (``verdict_contour``: the largest
+        assessable MPM, ``cells_not_assessable``, and the governing storm's IEC TS 62600-2
+        survival peak-period band ``survival_tp_low_s``, ``survival_tp_high_s`` for its
+        Hs, :func:`moorfat.waves.load_cases.survival_tp_band`, with ``gravity`` [m/s^2]).
     """
+    from ..waves.load_cases import survival_tp_band
+
     from ..extremes.long_term import contour_return_tension
 
     table, fits, assessments = cell_extremes(cases, rows, opts, group=("configuration", "point", "tide"),
@@ -361,8 +366,9 @@ def contour_tensions(cases: pd.DataFrame, rows: list, opts: dict, contour) -> pd
                "cells_not_assessable": int((~g["assessable"]).sum())}
         if len(ok):
             best = ok.loc[ok["verdict_mpm_N"].idxmax()]
+            lo, hi, _ = survival_tp_band(float(best["hm0"]), g=gravity)
             row.update(tension_N=float(best["verdict_mpm_N"]), point=int(best["point"]), hs=float(best["hm0"]),
-                       tp=float(best["tp"]))
+                       tp=float(best["tp"]), survival_tp_low_s=lo, survival_tp_high_s=hi)
         out.append(row)
     return pd.DataFrame(out)
 

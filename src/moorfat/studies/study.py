@@ -316,7 +316,9 @@ class Study:
             records, ccases = contour_records(configs, points, tides, spec.seeds)
             crun = run_records(records, out=out, executor=ex, progress=progress)
             res["n_failed_contour"] += sum(1 for r in crun.rows if r.get("error"))
-            returns = pd.concat([returns, contour_tensions(ccases, crun.rows, opts, contour)], ignore_index=True)
+            returns = pd.concat([returns, contour_tensions(ccases, crun.rows, opts, contour,
+                                                          gravity=rs0.environment.g)],
+                                ignore_index=True)
         conf = configurations.copy()
         mpm = table.groupby("configuration")["mpm_N"].max() if len(table) else pd.Series(dtype=float)
         # the governing cell's MPM, and the design return period's tension both ways, named by the period
