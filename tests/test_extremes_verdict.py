@@ -140,7 +140,8 @@ def test_governing_cell_gets_storm_length_seeds_until_the_interval_holds():
     1 %, and then the seed maxima govern the cell."""
     from moorfat.datafiles import examples_folder
     from moorfat.sim.record import RecordSpec
-    from moorfat.studies.loads import cell_extremes, refine_governing_cells, verdict_return_tensions
+    from moorfat.studies.governing import refine_governing_cells
+    from moorfat.studies.loads import cell_extremes, verdict_return_tensions
 
     storm = 600.0
     opts = _opts(storm_duration=storm, governing_seeds=10, mpm_interval=0.01)

@@ -291,8 +291,9 @@ class Study:
                "configurations": configurations, "cases": frame, "n_failed_contour": 0}
         if spec.extremes is None:
             return res
-        from .loads import cell_extremes, contour_points, contour_records, contour_tensions, refine_governing_cells, \
-            return_tensions, uls_table, verdict_return_tensions, verdict_uls_table
+        from .governing import refine_governing_cells
+        from .loads import cell_extremes, contour_points, contour_records, contour_tensions, return_tensions, \
+            uls_table, verdict_columns, verdict_return_tensions, verdict_uls_table
         from .runner import run_records
 
         opts = spec.extremes
@@ -326,54 +327,38 @@ class Study:
                                                          if isinstance(c, (int, np.integer)) else np.nan)
         rp = float(opts["design_return_period"])
         weibull = returns[returns["method"].isin(["long_term", "contour"])] if len(returns) else returns
-        returns = pd.concat([weibull, verdict_returns, returns[~returns.index.isin(weibull.index)]],
-                            ignore_index=True) if len(returns) else verdict_returns
-
-        def by_method(method: str, col: str) -> None:
+        for method, col in (("long_term", f"return_tension_{rp:g}y_N"), ("contour", f"contour_tension_{rp:g}y_N")):
             if len(returns) and method in set(returns["method"]):
                 sel = returns[(returns["method"] == method) & np.isclose(returns["return_period_years"], rp)]
                 m = dict(zip(sel["configuration"], sel["tension_N"]))
                 conf[col] = conf["configuration"].map(lambda c, m=m: m.get(c, np.nan)
                                                      if isinstance(c, (int, np.integer)) else np.nan)
-
-        for method, col in (("long_term", f"return_tension_{rp:g}y_N"), ("contour", f"contour_tension_{rp:g}y_N")):
-            by_method(method, col)
         if "low_tension_fraction" in frame:
             hours = time_per_year_by_configuration(frame, "low_tension_fraction") / 3600.0
             conf["low_tension_hours_per_year"] = conf["configuration"].map(
                 lambda c: hours.get(c, np.nan) if isinstance(c, (int, np.integer)) else np.nan)
-        uls = None
+        uls = vuls = None
         if spec.uls is not None:
             factors = spec.uls_factors
-            components = self.records_by_configuration[0].fatigue
-            uls = uls_table(conf, table, weibull, factors, components, opts)
-
-            def uls_columns(frame_, prefix: str) -> None:
-                if len(frame_):
-                    worst = frame_.groupby("configuration")["utilisation"].max()
-                    ok = frame_.groupby("configuration")["pass"].agg(
-                        lambda v: None if v.isna().any() else bool(v.astype(bool).all()))
-                    conf[f"{prefix}uls_utilisation"] = conf["configuration"].map(
-                        lambda c: worst.get(c, np.nan) if isinstance(c, (int, np.integer)) else np.nan)
-                    conf[f"{prefix}uls_pass"] = conf["configuration"].map(lambda c: (None if ok[c] is None else bool(
-                        ok[c])) if isinstance(c, (int, np.integer)) and c in ok else None)
-
-            vuls = verdict_uls_table(conf, table, returns, factors, components, opts) if len(table) else uls[:0]
-            uls_columns(uls, "")
+            uls = uls_table(conf, table, weibull, factors, self.records_by_configuration[0].fatigue, opts)
+            if len(uls):
+                worst = uls.groupby("configuration")["utilisation"].max()
+                ok = uls.groupby("configuration")["pass"].all()
+                conf["uls_utilisation"] = conf["configuration"].map(lambda c: worst.get(c, np.nan)
+                                                                    if isinstance(c, (int, np.integer)) else np.nan)
+                conf["uls_pass"] = conf["configuration"].map(lambda c: bool(ok[c]) if isinstance(
+                    c, (int, np.integer)) and c in ok else None)
             res["uls_meta"] = {"gamma_mean": factors.gamma_mean, "gamma_dyn": factors.gamma_dyn,
                                "consequence_class": factors.consequence_class, "source": factors.source,
                                "factor_set": factors.factor_set, "return_period_years": rp}
-        # the verdict's columns after the Weibull route's (cells not assessable counted, never in a number)
-        by_method("verdict_long_term", f"verdict_return_tension_{rp:g}y_N")
-        by_method("verdict_contour", f"verdict_contour_tension_{rp:g}y_N")
-        if len(verdict_returns):
-            n_out = verdict_returns.drop_duplicates("configuration").set_index("configuration")["cells_not_assessable"]
-            conf["cells_not_assessable"] = conf["configuration"].map(
-                lambda c: int(n_out.get(c, 0)) if isinstance(c, (int, np.integer)) else np.nan)
-        if spec.uls is not None:
-            uls_columns(vuls, "verdict_")
-            if len(uls) or len(vuls):
+            if len(table):  # the verdict's check (basis "verdict"), after the Weibull route's rows
+                vuls = verdict_uls_table(conf, table, verdict_returns, factors, self.records_by_configuration[0].fatigue,
+                                         opts)
                 uls = pd.concat([uls.assign(basis="weibull") if len(uls) else uls, vuls], ignore_index=True)
+        # the verdict's rows and columns after the Weibull route's (not-assessable cells counted, never in a number)
+        returns = pd.concat([weibull, verdict_returns, returns[~returns.index.isin(weibull.index)]],
+                            ignore_index=True) if len(returns) else verdict_returns
+        conf = verdict_columns(conf, returns, verdict_returns, vuls, opts)
         # the cell's MPM on every record of the cell (cases.csv, study.nc)
         cases = frame.copy()
         if len(table):
