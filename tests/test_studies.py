@@ -182,7 +182,10 @@ def test_record_key_changes_with_every_physical_input():
     key = record_key(spec)
     d = spec.device
     seen = set()
-    skip = {"name", "description", "floater"}
+    from moorfat.model.devices import SURVIVAL_FIELDS
+
+    # survival mode's fields act only with a limit set (test_survival.py holds them in the key)
+    skip = {"name", "description", "floater", *SURVIVAL_FIELDS}
     for f in fields(d):
         if f.name in skip:
             continue
@@ -443,7 +446,7 @@ def test_unfitted_extreme_cells_are_summarised_in_one_log_line(caplog):
     rows = [{"peaks": sample(400)}, {"peaks": sample(2)}, {"peaks": sample(3)}]
     opts = dict(EXTREMES_DEFAULTS, return_periods=[1.0, 50.0])
     with caplog.at_level(logging.WARNING, logger="moorfat.studies.loads"):
-        table, fits = cell_extremes(frame, rows, opts)
+        table, fits, _ = cell_extremes(frame, rows, opts)
     assert list(fits) == [(0, 0, 0)]
     reasons = table.set_index("sea_state")["warnings"]
     assert reasons[1].startswith("not fitted") and reasons[2].startswith("not fitted")

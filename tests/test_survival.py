@@ -51,6 +51,8 @@ def test_a_sea_above_the_limit_runs_the_survival_setting_and_one_below_as_built(
     assert locked.operating_point.device.pto_damping == locked.device.lock_damping
     # the survival device is what the key holds; a device without the option keeps its key
     assert record_key(above) != record_key(above.with_device(survival_damping=8.0e5))
+    assert record_key(above) != record_key(above.with_device(survival_hm0=1.6))
+    assert record_key(above) != record_key(above.with_device(survival_setting="locked"))
     assert record_key(_spec()) == record_key(_spec().with_device(survival_hm0=None))
     assert "survival_hm0" not in _spec().to_dict()["device"]
 

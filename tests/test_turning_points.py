@@ -269,5 +269,6 @@ def test_record_peaks_for_extremes_see_the_snatch_peaks():
         if contacts:
             assert sampled["record_maxima_N"][0] < s["max_tension_N"]
             assert max(peaks["excess_N"]) > max(sampled["excess_N"])
-        else:
-            assert peaks == sampled
+        else:  # the PeakSample keys as sampled; the labels beside them (no contact: all ordinary)
+            assert {k: peaks[k] for k in sampled} == sampled
+            assert set(peaks["population"]) == {0} and peaks["event_excess_N"] == []
