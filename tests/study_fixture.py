@@ -459,15 +459,18 @@ def handmade_study(out: str | Path) -> Path:
                         "gamma_mean": 1.1, "gamma_dyn": 1.5, "T_design_N": 2.6e6, "S_C_N": 5e6,
                         "utilisation": 0.5 + 0.1 * n, "pass": True, "source": "hand-made placeholder factors"})
     # the damping steps per immersion group, and the choices (with the holes of HAND_HOLES)
-    opt = []
+    opt, steps = [], []
+    numbers = {k: v for k, v in conf[0].items() if k not in ("configuration", *HAND_KEYS) and not k.startswith(
+        ("mpm_", "return_", "uls_"))}
     for imm in (0.0, 7.5):
         group = [n for n, (i, _) in enumerate(HAND_SWEEP) if i == imm]
-        tag = f"[device.immersion={imm}]"
         best = max(group, key=lambda n: conf[n]["aep_MWh"])
-        conf.append({**conf[best], "configuration": f"step0{tag}", "pareto": False})
+        row = {k: conf[best][k] for k in numbers}
+        steps.append({"step": "step0", HAND_KEYS[0]: imm, "configuration": best, HAND_KEYS[1]: HAND_SWEEP[best][1],
+                      **row, "pareto": False})
         for step in ("step1", "step2"):
-            conf.append({**conf[best], "configuration": f"{step}{tag}", HAND_KEYS[1]: math.nan, "pareto": False,
-                         "aep_MWh": conf[best]["aep_MWh"] + (1.0 if step == "step1" else 0.5)})
+            steps.append({"step": step, HAND_KEYS[0]: imm, "configuration": None, HAND_KEYS[1]: math.nan, **row,
+                          "pareto": False, "aep_MWh": conf[best]["aep_MWh"] + (1.0 if step == "step1" else 0.5)})
             for i, (hm0, te) in enumerate(HAND_SEA_STATES):
                 for k in range(len(HAND_TIDES)):
                     hole = (imm == 0.0 and step == "step2" and i == 4 and k in (0, 1)) or (imm == 7.5 and k == 2) \
@@ -480,7 +483,8 @@ def handmade_study(out: str | Path) -> Path:
                                 "mean_effective_power_W": 8e3 * hm0 ** 2, "peaks_over_threshold": float(k)})
     ranges = [{"component": c, "seed": seed, "range_N": 1e5 * (1 + r), "count": 1.0 if r % 3 else 0.5}
               for c in comps for seed in (1, 2) for r in range(12)]
-    for name, rows in (("cases", cases), ("configurations", conf), ("annual", annual),
+    steps = pd.DataFrame(steps).astype({"configuration": "Int64"})
+    for name, rows in (("cases", cases), ("configurations", conf), ("steps", steps), ("annual", annual),
                        ("damage_by_sea_state", dss), ("tides", tides), ("optimal_damping", opt),
                        ("extremes", ext), ("return_tension", ret), ("uls", uls), ("ranges_governing", ranges)):
         _csv(out / f"{name}.csv", pd.DataFrame(rows))

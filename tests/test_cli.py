@@ -154,8 +154,9 @@ def test_demo_runs_the_default_study_to_its_report(tmp_path):
     out = tmp_path / "demo"
     assert main(["demo", "--out", str(out)]) == 0
     conf = pd.read_csv(out / "configurations.csv")
-    numeric = conf[~conf["configuration"].astype(str).str.startswith("step")]
-    assert len(numeric) == 12 and numeric["aep_MWh"].gt(0).all()
+    numeric = conf
+    assert conf["configuration"].tolist() == list(range(12)) and numeric["aep_MWh"].gt(0).all()
+    assert len(pd.read_csv(out / "steps.csv")) == 4 * 3  # (immersion, control) groups x steps 0-2
     # extremes columns named as the study contract gives them (the demo's design return period: 50 years)
     ext_cols = ["mpm_tension_N", "return_tension_50y_N", "contour_tension_50y_N", "uls_utilisation"]
     assert numeric[ext_cols].notna().all().all() and not {"mpm_max_tension_N", "return_tension_N"} & set(conf)

@@ -95,6 +95,37 @@ def test_hand_made_study_with_missing_combinations_renders_every_section(hand):
     assert _dash(next(c for c in energy if c["data-key"] == "peaks_over_threshold_per_year"))
 
 
+def test_the_damping_steps_table_is_steps_csv_and_a_step_can_be_the_recommended_design(hand):
+    """steps.csv in its own table (every number the file's, step 0's configuration named, the
+    others a marked dash); study.json may recommend a step by its name and group."""
+    steps = pd.read_csv(hand / "steps.csv", dtype={"configuration": str}, float_precision="round_trip")
+    study = json.loads((hand / "study.json").read_text())
+    study["recommended"] = {"configuration": None, "step": "step1", "group": {"device.immersion": 7.5},
+                            "reason": "a test", "aep_MWh": 0.0, "fatigue_life_years": 0.0}
+    (hand / "study.json").write_text(json.dumps(study))
+    ctx = build_context(hand)
+    assert ctx["failed"] == {}
+    tr = ctx["tradeoff"]
+    assert [r["configuration"] for r in tr["energy"]["rows"]] == ["0", "1", "2", "3"]  # no step row in it
+    rows = tr["steps"]["rows"]
+    assert [(r["step"], r["device.immersion"]) for r in rows] == list(zip(steps["step"], steps["device.immersion"]))
+    for r, (_, f) in zip(rows, steps.iterrows()):
+        assert r["aep_MWh"] == f["aep_MWh"] and r["annual_damage"] == f["annual_damage"]
+        assert r["configuration"] == (None if pd.isna(f["configuration"]) else f["configuration"])
+    # the figure has every configuration and step; the recommended step is found in steps.csv
+    assert tr["points"]["step"] == [False] * 4 + [True] * len(steps)
+    assert tr["recommended"] == "step1[device.immersion=7.5]" in tr["points"]["configuration"]
+    want = steps[(steps["step"] == "step1") & (steps["device.immersion"] == 7.5)].iloc[0]
+    assert ctx["verdict"]["step"] == "step1" and ctx["verdict"]["aep_MWh"] == want["aep_MWh"]
+    assert ctx["recommended"]["found"] and ctx["recommended"]["aep_MWh"] == want["aep_MWh"]
+    html = render_html(ctx)
+    assert report_status(html) == []
+    page = _parse(html)
+    cells = _cells(page, "steps")
+    assert sum(1 for c in cells if c["data-key"] == "configuration" and _dash(c)) == 4  # steps 1 and 2
+    assert "Recommended design.</strong> PTO damping step1" in html
+
+
 def test_verdict_configuration_without_extremes_or_damage_rows_says_so(hand):
     """The recommended configuration has no row in extremes.csv, return_tension.csv, uls.csv and,
     for one component, damage_by_sea_state.csv: each part says so instead of an empty table."""

@@ -76,7 +76,7 @@ def test_study_configurations_equal_site_fatigue_runs(toy_run):
     tmp, path, result = toy_run
     table = load_scatter_table(tmp / "toy.csv")
     conf = result.configurations
-    assert len(conf[conf["configuration"].map(lambda v: isinstance(v, (int, np.integer)))]) == 4
+    assert conf["configuration"].tolist() == [0, 1, 2, 3]  # the control steps are in their own table
     base = RecordSpec.from_file(examples_folder() / "sphere-irregular.toml", ["simulation.duration=150.0"])
     for c in range(4):
         row = conf[conf["configuration"] == c].iloc[0]
@@ -122,15 +122,28 @@ def test_rerun_runs_nothing_and_one_more_value_runs_only_its_records(toy_run, tm
 
 
 def test_steps_and_pareto_rows(toy_run):
-    _, _, result = toy_run
-    conf = result.configurations
-    names = [c for c in conf["configuration"] if isinstance(c, str)]
-    assert any(n.startswith("step0") for n in names) and any(n.startswith("step2") for n in names)
-    s1 = conf[conf["configuration"].astype(str).str.startswith("step1")]
-    numeric = conf[conf["configuration"].map(lambda v: isinstance(v, (int, np.integer)))]
-    for _, row in s1.iterrows():
-        group = numeric[numeric["device.control"] == row["device.control"]]
-        assert row["aep_MWh"] >= group["aep_MWh"].max() - 1e-9  # per-cell tuning can only gain
+    tmp, _, result = toy_run
+    conf, steps = result.configurations, result.steps
+    # one row per group of the other swept key (the control) x step
+    assert steps[["step", "device.control"]].values.tolist() == [
+        [s, c] for c in ("none", "latching") for s in ("step0", "step1", "step2")]
+    for _, row in steps.iterrows():
+        group = conf[conf["device.control"] == row["device.control"]]
+        if row["step"] == "step0":  # the configuration of most energy, its numbers
+            best = group.loc[group["aep_MWh"].idxmax()]
+            assert row["configuration"] == best["configuration"] and row["aep_MWh"] == best["aep_MWh"]
+            assert row["device.pto_damping"] == best["device.pto_damping"]
+        else:  # a damping per cell: no one configuration
+            assert pd.isna(row["configuration"]) and pd.isna(row["device.pto_damping"])
+        if row["step"] == "step1":  # per-cell tuning can only gain
+            assert row["aep_MWh"] >= group["aep_MWh"].max() - 1e-9
+    # the Pareto front judges configurations and steps together; the written table is the returned one
+    both = pd.concat([conf, steps])
+    assert (both["pareto"].to_numpy() == pareto_front(both["annual_damage"].to_numpy(),
+                                                      both["aep_MWh"].to_numpy())).all()
+    written = pd.read_csv(tmp / "out" / "steps.csv", float_precision="round_trip")
+    assert written.columns[:4].tolist() == ["step", "device.control", "configuration", "device.pto_damping"]
+    assert np.array_equal(written["aep_MWh"].to_numpy(), steps["aep_MWh"].to_numpy(dtype=float))
     opt = result.optimal_damping
     assert set(opt["step"]) == {"step1", "step2"}
     assert set(opt["device.pto_damping"]) <= {1.25e5, 2.5e5}

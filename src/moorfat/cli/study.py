@@ -15,9 +15,11 @@ from pathlib import Path
 import pandas as pd
 
 
-def format_configurations(conf: pd.DataFrame, swept: list[str], *, max_rows: int = 80) -> str:
-    """The configuration table as aligned text (units in the headers)."""
-    cols = ["configuration", *swept, "aep_MWh", "efficiency", "tide_loss", "annual_damage", "fatigue_life_years",
+def format_configurations(conf: pd.DataFrame, swept: list[str], *, max_rows: int = 80,
+                          first: tuple[str, ...] = ("configuration",), file: str = "configurations.csv") -> str:
+    """The configuration table (or, with ``first=("step", ...)``, the steps table) as aligned text
+    (units in the headers); ``first`` the leading columns, ``file`` the table's file."""
+    cols = [*first, *[k for k in swept if k not in first], "aep_MWh", "efficiency", "tide_loss", "annual_damage", "fatigue_life_years",
             "fatigue_pass", "max_tension_N", "peaks_over_threshold_per_year", "pareto"]
     cols = [c for c in cols if c in conf]
     heads = {"aep_MWh": "AEP [MWh/yr]", "efficiency": "efficiency [-]", "tide_loss": "tide loss [-]",
@@ -25,7 +27,7 @@ def format_configurations(conf: pd.DataFrame, swept: list[str], *, max_rows: int
              "max_tension_N": "T max [kN]", "peaks_over_threshold_per_year": "peaks>thr [1/yr]", "pareto": "pareto"}
 
     def cell(col: str, v) -> str:
-        if v is None or (isinstance(v, float) and math.isnan(v)):
+        if v is None or v is pd.NA or (isinstance(v, float) and math.isnan(v)):
             return "-"
         if col == "max_tension_N":
             return f"{v / 1e3:.0f}"
@@ -45,8 +47,16 @@ def format_configurations(conf: pd.DataFrame, swept: list[str], *, max_rows: int
     width = [max(len(row[j]) for row in rows) for j in range(len(cols))]
     lines = ["  " + "  ".join(v.rjust(w) for v, w in zip(row, width)) for row in rows]
     if len(conf) > max_rows:
-        lines.append(f"  ... {len(conf) - max_rows} more rows in configurations.csv")
+        lines.append(f"  ... {len(conf) - max_rows} more rows in {file}")
     return "\n".join(lines)
+
+
+def design_name(rec: dict) -> str:
+    """``"configuration 5"`` or ``"step1 (device.immersion=0.0)"`` of ``study.json``'s ``recommended``."""
+    if rec.get("step") is None:
+        return f"configuration {rec['configuration']}"
+    group = ", ".join(f"{k}={v}" for k, v in (rec.get("group") or {}).items())
+    return rec["step"] + (f" ({group})" if group else "")
 
 
 def print_study(result, out) -> None:
@@ -63,9 +73,17 @@ def print_study(result, out) -> None:
         print(f"  Te -> Tp    moments-clipped: {meta['n_clipped_cells']} cell(s) clipped "
               f"({meta['clipped_probability'] * 100:.2f} % of the time)")
     print(format_configurations(result.configurations, meta["swept_keys"]))
+    if result.steps is not None and len(result.steps):
+        from ..studies.tradeoffs import DAMPING_KEY
+
+        others = [k for k in meta["swept_keys"] if k != DAMPING_KEY]
+        print("  control steps (step0: the best single damping; step1: the best damping per sea state and tide; "
+              "step2: step 1 under the peak limit)")
+        print(format_configurations(result.steps, meta["swept_keys"], first=("step", *others, "configuration"),
+                                    file="steps.csv"))
     rec = meta.get("recommended")
     if rec:
-        print(f"  recommended configuration {rec['configuration']}: {rec['reason']} "
+        print(f"  recommended {design_name(rec)}: {rec['reason']} "
               f"({rec['aep_MWh']:.1f} MWh/year, fatigue life {rec['fatigue_life_years']:.3g} years)")
     if result.return_tension is not None and len(result.return_tension):
         rt = result.return_tension
@@ -79,7 +97,7 @@ def print_study(result, out) -> None:
         u = result.uls
         print(f"  ULS         utilisation {u['utilisation'].min():.3f} to {u['utilisation'].max():.3f} "
               f"({int(u['pass'].sum())} of {len(u)} pass; factors: {meta['uls']['source']})")
-    extra = [n for n, f in (("optimal_damping.csv", result.optimal_damping), ("extremes.csv", result.extremes),
+    extra = [n for n, f in (("steps.csv", result.steps), ("optimal_damping.csv", result.optimal_damping), ("extremes.csv", result.extremes),
                             ("return_tension.csv", result.return_tension), ("uls.csv", result.uls))
              if f is not None and len(f)]
     print(f"{'kept' if result.reused else 'wrote'} {out}/configurations.csv, cases.csv, tides.csv, annual.csv, "

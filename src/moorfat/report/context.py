@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from .crosstabs import optimal_damping_table, tide_table
+from .crosstabs import DAMPING_COLUMNS, optimal_damping_table, tide_table
 from .tables import (as_bool, as_number, column, configuration_label, device_rows, key_columns, key_label, plain,
                      scatter_grid, table_of)
 from .tables import need_columns as _need
@@ -35,7 +35,7 @@ __all__ = ["FILES", "REQUIRED", "RANGES_FILE", "MAX_SEED_GROUPS", "SECTION_PARTS
 logger = logging.getLogger(__name__)
 
 #: Files a study output directory holds, in the report's reading order (contract).
-FILES = ("study.json", "scatter.csv", "cases.csv", "configurations.csv", "tides.csv", "annual.csv",
+FILES = ("study.json", "scatter.csv", "cases.csv", "configurations.csv", "steps.csv", "tides.csv", "annual.csv",
          "damage_by_sea_state.csv", "optimal_damping.csv", "verification.json", "extremes.csv", "uls.csv",
          "return_tension.csv", "excerpt.nc", "ranges_governing.csv")
 #: Files without which there is no report.
@@ -128,11 +128,62 @@ def read_study(directory: str | Path) -> dict[str, Any]:
     _need(out["configurations"], d / "configurations.csv", ("configuration",))
     if not len(out["configurations"]):
         raise InputError("no configurations (an empty table)", source=str(d / "configurations.csv"))
+    if out["steps"] is not None:
+        _need(out["steps"], d / "steps.csv", ("step", "aep_MWh", "annual_damage"))
+    out["designs"] = _designs(out["configurations"], out["steps"], study.get("swept_keys") or [])
     _need(out["annual"], d / "annual.csv", ("configuration", "component", "damage_per_year", "life_years"))
     _need(out["damage_by_sea_state"], d / "damage_by_sea_state.csv",
           ("configuration", "sea_state", "hm0", "period", "component", "damage_per_year"))
     _need(out["cases"], d / "cases.csv", ("configuration", "sea_state", "tide", "seed", "hm0", "period"))
     return out
+
+
+def _designs(conf, steps, keys: list[str]):
+    """The configurations and the control steps in one table for the verdict and the trade-off figure.
+
+    Column ``design`` names each row: a configuration by its number (``"5"``), a control step
+    by its step and group (``"step1"``, ``"step1[device.immersion=0.0]"``); ``is_step`` marks
+    the steps. A configuration is listed before the steps.
+    """
+    import pandas as pd
+
+    out = conf.assign(design=conf["configuration"].astype(str), is_step=False, step=None)
+    if steps is None or not len(steps):
+        return out
+    others = _step_keys(steps, keys)
+    names = [_step_name(r, others) for _, r in steps.iterrows()]
+    return pd.concat([out, steps.assign(design=names, is_step=True)], ignore_index=True)
+
+
+def _step_keys(steps, keys: list[str]) -> list[str]:
+    """The swept keys that group the control steps (every swept key but the damping)."""
+    return [k for k in keys if k in steps.columns and k not in DAMPING_COLUMNS]
+
+
+def _step_name(row, others: list[str]) -> str:
+    """``"step1"``, or ``"step1[device.immersion=0.0, device.control=none]"`` with other swept keys."""
+    group = ", ".join(f"{k}={plain(row.get(k))}" for k in others)
+    return str(row["step"]) + (f"[{group}]" if group else "")
+
+
+def _same(a, b) -> bool:
+    """Two values of a file equal (numbers as numbers, anything else as text)."""
+    x, y = as_number(a), as_number(b)
+    if x is not None and y is not None:
+        return x == y
+    return plain(a) == plain(b) or str(plain(a)) == str(plain(b))
+
+
+def _design_of(rec: dict, designs) -> str | None:
+    """The ``design`` name of ``study.json``'s ``recommended`` (a configuration or a step), if listed."""
+    if rec.get("step") is not None:
+        group = rec.get("group") or {}
+        for _, r in designs[designs["is_step"]].iterrows():
+            if str(r["step"]) == str(rec["step"]) and all(k in r.index and _same(r[k], v) for k, v in group.items()):
+                return str(r["design"])
+        return None
+    sel = designs[~designs["is_step"] & (designs["design"] == str(rec.get("configuration")))]
+    return str(sel["design"].iloc[0]) if len(sel) else None
 
 
 # ============================================================================ sections
@@ -204,12 +255,12 @@ def _inputs(raw: dict) -> dict[str, Any]:
     }
 
 
-def _verdict_configuration(study: dict, conf) -> tuple[str, str]:
+def _verdict_configuration(study: dict, conf, designs) -> tuple[str, str]:
     ids = list(conf["configuration"].astype(str))
     rec = study.get("recommended") or None
     gov = study.get("governing") or None
-    if rec and str(rec.get("configuration")) in ids:
-        return str(rec["configuration"]), "the recommended design"
+    if rec and _design_of(rec, designs) is not None:
+        return _design_of(rec, designs), "the recommended design"
     if len(ids) == 1:
         return ids[0], "the only configuration"
     if gov and str(gov.get("configuration")) in ids:
@@ -218,9 +269,9 @@ def _verdict_configuration(study: dict, conf) -> tuple[str, str]:
 
 
 def _verdict(raw: dict, config: str, why: str, keys: list[str]) -> dict[str, Any]:
-    study, conf, annual, uls = raw["study"], raw["configurations"], raw["annual"], raw["uls"]
+    study, designs, annual, uls = raw["study"], raw["designs"], raw["annual"], raw["uls"]
     design_life = as_number(study.get("design_life_years"))
-    crow = conf[conf["configuration"].astype(str) == config].iloc[0]
+    crow = designs[designs["design"] == config].iloc[0]
     comps = []
     arows = annual[annual["configuration"].astype(str) == config]
     for _, a in arows.iterrows():
@@ -259,7 +310,9 @@ def _verdict(raw: dict, config: str, why: str, keys: list[str]) -> dict[str, Any
         fatigue_pass = all(c["fatigue_pass"] for c in comps)
     uls_pass = as_bool(crow.get("uls_pass")) if "uls_pass" in crow.index else None
     row = {k: plain(crow.get(k)) for k in keys}
-    return {"configuration": config, "why": why, "label": configuration_label(row, keys) if keys else "",
+    step = str(crow["step"]) if crow["is_step"] else None
+    return {"configuration": config, "step": step, "why": why,
+            "label": configuration_label(row, keys) if keys else "",
             "components": comps, "fatigue_pass": fatigue_pass, "uls_pass": uls_pass,
             "annual_damage": as_number(crow.get("annual_damage")), "governing_component": plain(crow.get("governing_component")),
             "fatigue_life_years": as_number(crow.get("fatigue_life_years")), "aep_MWh": as_number(crow.get("aep_MWh")),
@@ -295,13 +348,14 @@ def _governing(raw: dict, keys: list[str]) -> dict[str, Any] | None:
 
 
 def _recommended(raw: dict, keys: list[str]) -> dict[str, Any] | None:
-    study, conf = raw["study"], raw["configurations"]
+    study, designs = raw["study"], raw["designs"]
     rec = study.get("recommended")
     if not rec:
         return None
-    config = str(rec.get("configuration"))
-    c = conf[conf["configuration"].astype(str) == config]
-    out = {"configuration": config, "reason": rec.get("reason"), "found": bool(len(c))}
+    config = _design_of(rec, designs)
+    c = designs[designs["design"] == config]
+    out = {"configuration": config if config is not None else str(rec.get("step") or rec.get("configuration")),
+           "step": rec.get("step"), "reason": rec.get("reason"), "found": bool(len(c))}
     if len(c):
         r = c.iloc[0]
         out.update({
@@ -310,8 +364,8 @@ def _recommended(raw: dict, keys: list[str]) -> dict[str, Any] | None:
             "annual_damage": as_number(r.get("annual_damage")), "governing_component": plain(r.get("governing_component")),
             "fatigue_life_years": as_number(r.get("fatigue_life_years")), "fatigue_pass": as_bool(r.get("fatigue_pass")),
             "uls_utilisation": as_number(r.get("uls_utilisation")), "uls_pass": as_bool(r.get("uls_pass")),
-            "pareto": as_bool(r.get("pareto")), "n_pareto": int(conf["pareto"].map(as_bool).fillna(False).sum())
-            if "pareto" in conf else None,
+            "pareto": as_bool(r.get("pareto")), "n_pareto": int(designs["pareto"].map(as_bool).fillna(False).sum())
+            if "pareto" in designs else None,
         })
     return out
 
@@ -497,6 +551,7 @@ def _pivot(conf, row_key: str, col_key: str, metric: str) -> dict[str, Any]:
 
 def _tradeoff(raw: dict, keys: list[str], verdict_config: str) -> dict[str, Any] | None:
     study, conf, tides, opt = raw["study"], raw["configurations"], raw["tides"], raw["optimal_damping"]
+    steps, designs = raw["steps"], raw["designs"]
     if len(conf) < 2 and opt is None:
         return None
     keycols = key_columns(keys, conf)
@@ -521,13 +576,15 @@ def _tradeoff(raw: dict, keys: list[str], verdict_config: str) -> dict[str, Any]
         column("uls_utilisation", "ULS utilisation", "-"), column("uls_pass", "ULS", kind="pass"),
         column("pareto", "Pareto", kind="bool"),
     ) if c["key"] in conf.columns]
+    rec = study.get("recommended")
     out: dict[str, Any] = {"energy": table_of(energy, conf), "fatigue": table_of(fatigue, conf), "pivots": [],
                            "swept_keys": keys, "key_columns": keycols, "points": None, "tides": None,
-                           "optimal_damping": None, "recommended": (study.get("recommended") or {}).get("configuration"),
+                           "optimal_damping": None, "recommended": _design_of(rec, designs) if rec else None,
                            "n_configurations": int(study.get("n_configurations") or len(conf)),
-                           "n_rows": int(len(conf))}
-    numbered = conf["configuration"].astype(str).str.fullmatch(r"\d+")  # the sweep; not the damping steps
-    sweep = conf[numbered & conf[keys].notna().all(axis=1)] if keys and all(k in conf for k in keys) else conf.iloc[0:0]
+                           "n_steps": 0 if steps is None else int(len(steps)), "steps": None}
+    if steps is not None and len(steps):
+        out["steps"] = _steps_table(steps, keys, names)
+    sweep = conf[conf[keys].notna().all(axis=1)] if keys and all(k in conf for k in keys) else conf.iloc[0:0]
     if len(keys) == 2 and len(sweep) > 1:
         labels = {"aep_MWh": ("AEP effective", "MWh/year", 1.0), "efficiency": ("efficiency", "-", 1.0),
                   "annual_damage": ("annual damage (governing component)", "1/year", 1.0),
@@ -538,18 +595,40 @@ def _tradeoff(raw: dict, keys: list[str], verdict_config: str) -> dict[str, Any]
                 p.update(metric=metric, label=label, unit=unit, scale=scale,
                          row_label=list(key_label(keys[0])), col_label=list(key_label(keys[1])))
                 out["pivots"].append(p)
-    if len(conf) > 1 and "aep_MWh" in conf and "annual_damage" in conf:
-        out["points"] = {"configuration": [str(v) for v in conf["configuration"]],
-                         "aep_MWh": [as_number(v) for v in conf["aep_MWh"]],
-                         "annual_damage": [as_number(v) for v in conf["annual_damage"]],
-                         "pareto": [bool(as_bool(v)) for v in conf["pareto"]] if "pareto" in conf else None,
-                         "fatigue_pass": [as_bool(v) for v in conf["fatigue_pass"]] if "fatigue_pass" in conf else None,
-                         "step": [not bool(v) for v in numbered]}
+    if len(designs) > 1 and "aep_MWh" in designs and "annual_damage" in designs:
+        out["points"] = {"configuration": [str(v) for v in designs["design"]],
+                         "aep_MWh": [as_number(v) for v in designs["aep_MWh"]],
+                         "annual_damage": [as_number(v) for v in designs["annual_damage"]],
+                         "pareto": [bool(as_bool(v)) for v in designs["pareto"]] if "pareto" in designs else None,
+                         "fatigue_pass": [as_bool(v) for v in designs["fatigue_pass"]]
+                         if "fatigue_pass" in designs else None,
+                         "step": [bool(v) for v in designs["is_step"]]}
     if tides is not None and len(tides):
         out["tides"] = tide_table(raw, tides)
     if opt is not None and len(opt):
         out["optimal_damping"] = optimal_damping_table(raw, opt, keys)
     return out
+
+
+def _steps_table(steps, keys: list[str], components: list[str]) -> dict[str, Any]:
+    """The control steps (``steps.csv``): step, group, step 0's configuration and the numbers."""
+    others = _step_keys(steps, keys)
+    cols = [column("step", "step", kind="text"), *key_columns(others, steps),
+            column("configuration", "config. (step0)", kind="text")]
+    cols += [c for c in (
+        column("aep_MWh", "AEP effective", "MWh/year"), column("aep_absorbed_MWh", "AEP absorbed", "MWh/year"),
+        column("efficiency", "efficiency", "-"),
+        column("annual_damage", "annual damage (governing)", "1/year"),
+        *[column(f"annual_damage.{n}", f"damage {n}", "1/year") for n in components],
+        column("governing_component", "governing", kind="text"),
+        column("fatigue_life_years", "life with DFF", "years"), column("fatigue_pass", "fatigue", kind="pass"),
+        column("max_tension_N", "max tension", "kN", scale=1e-3),
+        column("end_stop_hits_per_year", "end-stop hits", "1/year"),
+        column("slack_events_per_year", "slack events", "1/year"),
+        column("peaks_over_threshold_per_year", "peaks over threshold", "1/year"),
+        column("pareto", "Pareto", kind="bool"),
+    ) if c["key"] in steps.columns]
+    return table_of(cols, steps)
 
 
 def _verification(raw: dict) -> dict[str, Any] | None:
@@ -596,7 +675,7 @@ def build_context(directory: str | Path) -> dict[str, Any]:
     conf = raw["configurations"]
     scatter = raw["scatter"]
     keys = [k for k in (study.get("swept_keys") or []) if k in conf.columns]
-    config, why = _verdict_configuration(study, conf)
+    config, why = _verdict_configuration(study, conf, raw["designs"])
     device = study.get("base_device") or {}
     present = raw["present"]
     meta = {
@@ -605,7 +684,8 @@ def build_context(directory: str | Path) -> dict[str, Any]:
         "created": study.get("created"), "moorfat_version": study.get("moorfat_version"),
         "model_version": plain(study.get("model_version")), "commit": study.get("commit"),
         "study_file": study.get("study_file"), "directory": raw["dir"].name,
-        "n_configurations": int(study.get("n_configurations") or len(conf)), "n_rows": int(len(conf)),
+        "n_configurations": int(study.get("n_configurations") or len(conf)),
+        "n_steps": 0 if raw["steps"] is None else int(len(raw["steps"])),
         "swept_keys": keys, "verdict_configuration": config, "verdict_why": why,
         "height_label": scatter.height_label, "period_label": scatter.period_label,
         "heights": [float(h) for h in scatter.heights], "periods": [float(t) for t in scatter.periods],

@@ -7,6 +7,7 @@
     study = Study.from_toml("case-study-1.toml")
     result = study.run(out="cs1", executor="local")
     result.configurations      # pandas: one row per configuration (AEP, efficiency, damage, life, ...)
+    result.steps               # pandas: the control steps 0-2 of a damping sweep (or None)
     result.cases               # pandas: one row per record
     result.dataset             # xarray over (configuration, sea_state, tide, seed)
 
@@ -42,7 +43,7 @@ logger = logging.getLogger(__name__)
 __all__ = ["Study", "StudyResult"]
 
 #: Tables of ``write_study`` that a study may not have.
-OPTIONAL_TABLES = ("optimal_damping.csv", "extremes.csv", "return_tension.csv", "uls.csv", "scatter.csv")
+OPTIONAL_TABLES = ("steps.csv", "optimal_damping.csv", "extremes.csv", "return_tension.csv", "uls.csv", "scatter.csv")
 #: Per-record columns of ``cases.csv`` after the case columns (when present).
 RECORD_COLUMNS = (
     "mean_power_W", "mean_effective_power_W", "max_tension_N", "min_tension_N", "mean_tension_N", "std_tension_N",
@@ -58,7 +59,7 @@ class StudyResult:
     Attributes
     ----------
     configurations : pandas.DataFrame
-        One row per configuration (and the trade-off rows ``step0``/``step1``/``step2``).
+        One row per configuration (integer ``configuration``).
     cases : pandas.DataFrame
         One row per record.
     tides, annual, damage_by_sea_state : pandas.DataFrame
@@ -82,6 +83,9 @@ class StudyResult:
     dataset: Any
     meta: dict
     sites: list
+    #: The control steps 0-2 of a damping sweep (:func:`moorfat.studies.tradeoffs.control_steps`),
+    #: ``steps.csv``; ``None`` when the damping is not swept.
+    steps: pd.DataFrame | None = None
     extremes: pd.DataFrame | None = None
     return_tension: pd.DataFrame | None = None
     uls: pd.DataFrame | None = None
@@ -238,7 +242,7 @@ class Study:
     def _fold(self, run, cases, parts, records, ex, *, out, progress, report, evidence, t0) -> StudyResult:
         """The tables of a run (and the contour's records on the same executor ``ex``)."""
         from .postprocess import fold_site
-        from .tradeoffs import add_tradeoffs, pareto_front
+        from .tradeoffs import control_steps
 
         sites = []
         start = 0
@@ -257,20 +261,19 @@ class Study:
                            ignore_index=True)
         annual = annual[["configuration", *[k for k in annual.columns if k != "configuration"]]]
         by_ss = _damage_by_sea_state(sites)
-        configurations, optimal = add_tradeoffs(configurations, frame, by_ss, self.spec, sites)
-        configurations["pareto"] = pareto_front(configurations["annual_damage"].to_numpy(dtype=float),
-                                                configurations["aep_MWh"].to_numpy(dtype=float))
+        steps, optimal = control_steps(configurations, frame, self.spec, sites)
+        _mark_pareto(configurations, steps)
         loads = self._loads(frame, run, configurations, ex, out, progress)
         configurations = loads.pop("configurations")
         frame = loads.pop("cases")
         dataset = _dataset(frame, self.spec)
-        meta = self._meta(run, sites, configurations, time.perf_counter() - t0)
+        meta = self._meta(run, sites, configurations, steps, time.perf_counter() - t0)
         meta["uls"] = loads.pop("uls_meta")
         complete = not loads.pop("n_failed_contour") and not meta["n_failed"]  # (a rerun retries failed records)
         meta["extremes"] = self.spec.extremes
         result = StudyResult(configurations=configurations, cases=frame, tides=tides, annual=annual,
                              damage_by_sea_state=by_ss, optimal_damping=optimal, dataset=dataset, meta=meta,
-                             sites=sites, **loads)
+                             sites=sites, steps=steps, **loads)
         if out is not None:
             from .cache import fold_key, save_fold
             from .evidence import discard_evidence, write_evidence
@@ -317,19 +320,16 @@ class Study:
         conf = configurations.copy()
         mpm = table.groupby("configuration")["mpm_N"].max() if len(table) else pd.Series(dtype=float)
         # the governing cell's MPM, and the design return period's tension both ways, named by the period
-        conf["mpm_tension_N"] = conf["configuration"].map(lambda c: mpm.get(c, np.nan)
-                                                         if isinstance(c, (int, np.integer)) else np.nan)
+        conf["mpm_tension_N"] = conf["configuration"].map(lambda c: mpm.get(c, np.nan))
         rp = float(opts["design_return_period"])
         for method, col in (("long_term", f"return_tension_{rp:g}y_N"), ("contour", f"contour_tension_{rp:g}y_N")):
             if len(returns) and method in set(returns["method"]):
                 sel = returns[(returns["method"] == method) & np.isclose(returns["return_period_years"], rp)]
                 m = dict(zip(sel["configuration"], sel["tension_N"]))
-                conf[col] = conf["configuration"].map(lambda c, m=m: m.get(c, np.nan)
-                                                     if isinstance(c, (int, np.integer)) else np.nan)
+                conf[col] = conf["configuration"].map(lambda c, m=m: m.get(c, np.nan))
         if "low_tension_fraction" in frame:
             hours = time_per_year_by_configuration(frame, "low_tension_fraction") / 3600.0
-            conf["low_tension_hours_per_year"] = conf["configuration"].map(
-                lambda c: hours.get(c, np.nan) if isinstance(c, (int, np.integer)) else np.nan)
+            conf["low_tension_hours_per_year"] = conf["configuration"].map(lambda c: hours.get(c, np.nan))
         uls = None
         if spec.uls is not None:
             factors = spec.uls_factors
@@ -337,10 +337,8 @@ class Study:
             if len(uls):
                 worst = uls.groupby("configuration")["utilisation"].max()
                 ok = uls.groupby("configuration")["pass"].all()
-                conf["uls_utilisation"] = conf["configuration"].map(lambda c: worst.get(c, np.nan)
-                                                                    if isinstance(c, (int, np.integer)) else np.nan)
-                conf["uls_pass"] = conf["configuration"].map(lambda c: bool(ok[c]) if isinstance(
-                    c, (int, np.integer)) and c in ok else None)
+                conf["uls_utilisation"] = conf["configuration"].map(lambda c: worst.get(c, np.nan))
+                conf["uls_pass"] = conf["configuration"].map(lambda c: bool(ok[c]) if c in ok else None)
             res["uls_meta"] = {"gamma_mean": factors.gamma_mean, "gamma_dyn": factors.gamma_dyn,
                                "consequence_class": factors.consequence_class, "source": factors.source,
                                "factor_set": factors.factor_set, "return_period_years": rp}
@@ -392,7 +390,7 @@ class Study:
             rows.append(row)
         return pd.DataFrame(rows)
 
-    def _meta(self, run, sites, configurations: pd.DataFrame, wall: float) -> dict:
+    def _meta(self, run, sites, configurations: pd.DataFrame, steps: pd.DataFrame | None, wall: float) -> dict:
         from .. import __version__
         from ..sim.record import MODEL_VERSION
         from .cache import file_sha256, git_commit, input_hashes
@@ -412,12 +410,11 @@ class Study:
                                "curve_source": getattr(comp.curve, "source", "") or "",
                                "signal": signal, "mbs_N": comp.mbs, "diameter_m": comp.diameter,
                                "grade": comp.grade, "kind": comp.kind})
-        numeric = configurations[configurations["configuration"].map(lambda v: isinstance(v, (int, np.integer)))]
         gov = None
-        if len(numeric):
-            ci = int(numeric["annual_damage"].astype(float).idxmax())
-            c = int(numeric.loc[ci, "configuration"])
-            comp = str(numeric.loc[ci, "governing_component"])
+        if len(configurations):
+            ci = int(configurations["annual_damage"].astype(float).idxmax())
+            c = int(configurations.loc[ci, "configuration"])
+            comp = str(configurations.loc[ci, "governing_component"])
             d = sites[c].damage["damage_per_year"].sel(component=comp)
             ss, td = np.unravel_index(int(np.nanargmax(d.values)), d.shape)
             gov = {"configuration": c, "component": comp, "sea_state": int(ss), "tide": int(td)}
@@ -462,7 +459,7 @@ class Study:
             "n_failed": int(sum(1 for r in run.rows if r.get("error"))),
             "wall_seconds": wall, "bem_seconds": run.hydro_seconds,
             "records_seconds": max(run.wall_seconds - run.hydro_seconds, 0.0),
-            "governing": gov, "recommended": _recommended(configurations, spec),
+            "governing": gov, "recommended": _recommended(configurations, steps, spec),
             "uls": None,
         })
 
@@ -601,14 +598,40 @@ def _dataset(frame: pd.DataFrame, spec: StudySpec):
     return ds
 
 
-def _recommended(configurations: pd.DataFrame, spec: StudySpec) -> dict | None:
-    """The configuration (or trade-off row) of most energy whose fatigue passes (or most energy)."""
+def _mark_pareto(configurations: pd.DataFrame, steps: pd.DataFrame | None) -> None:
+    """The ``pareto`` column of both tables: the configurations and the control steps are judged
+    together (no other design, configuration or step, has less damage and more energy)."""
+    from .tradeoffs import pareto_front
+
+    designs = [configurations] if steps is None else [configurations, steps]
+    front = pareto_front(np.concatenate([d["annual_damage"].to_numpy(dtype=float) for d in designs]),
+                         np.concatenate([d["aep_MWh"].to_numpy(dtype=float) for d in designs]))
+    configurations["pareto"] = front[:len(configurations)]
+    if steps is not None:
+        steps["pareto"] = front[len(configurations):]
+
+
+def _recommended(configurations: pd.DataFrame, steps: pd.DataFrame | None, spec: StudySpec) -> dict | None:
+    """The design (a configuration or a control step) of most energy whose fatigue passes (or most energy).
+
+    Returns
+    -------
+    dict or None
+        ``configuration`` (int; of a step, the configuration step 0 chose, else ``None``),
+        ``step`` (``None`` for a configuration, else ``"step0"``, ``"step1"`` or
+        ``"step2"``) and ``group`` (a step's values of the other swept keys, ``{}`` without
+        any; ``None`` for a configuration), ``reason``, ``aep_MWh``, ``fatigue_life_years``.
+        Ties go to the configuration (listed first).
+    """
     if configurations.empty:
         return None
-    ok = configurations
+    designs = configurations.assign(step=None)
+    if steps is not None and len(steps):
+        designs = pd.concat([designs, steps.astype({"configuration": object})], ignore_index=True)
+    ok = designs
     reason = "the most effective annual energy"
-    if spec.design_life_years is not None and "fatigue_pass" in configurations:
-        passing = configurations[configurations["fatigue_pass"] == True]  # noqa: E712 (None = unknown)
+    if spec.design_life_years is not None and "fatigue_pass" in designs:
+        passing = designs[designs["fatigue_pass"] == True]  # noqa: E712 (None = unknown)
         if len(passing):
             ok = passing
             reason = f"the most effective annual energy among the designs whose fatigue life reaches " \
@@ -616,8 +639,13 @@ def _recommended(configurations: pd.DataFrame, spec: StudySpec) -> dict | None:
         else:
             reason = f"no design reaches the {spec.design_life_years:g}-year fatigue life; the most energy shown"
     best = ok.loc[ok["aep_MWh"].astype(float).idxmax()]
-    conf = best["configuration"]
-    return {"configuration": conf if isinstance(conf, str) else int(conf), "reason": reason,
+    conf, step = best["configuration"], best["step"]
+    group = None
+    if step is not None:
+        from .tradeoffs import DAMPING_KEY
+
+        group = {k: best[k] for k in spec.swept_keys if k != DAMPING_KEY}
+    return {"configuration": None if pd.isna(conf) else int(conf), "step": step, "group": group, "reason": reason,
             "aep_MWh": float(best["aep_MWh"]), "fatigue_life_years": float(best["fatigue_life_years"])}
 
 
@@ -669,6 +697,8 @@ def write_study(result: StudyResult, out: str | Path, table) -> list[str]:
     csv("tides.csv", result.tides)
     csv("annual.csv", result.annual)
     csv("damage_by_sea_state.csv", result.damage_by_sea_state)
+    if result.steps is not None:
+        csv("steps.csv", result.steps)
     if result.optimal_damping is not None:
         csv("optimal_damping.csv", result.optimal_damping)
     for name, frame in (("extremes.csv", result.extremes), ("return_tension.csv", result.return_tension),

@@ -1,7 +1,8 @@
 """Trade-offs of a study: the Pareto front and the damping steps 0-2 (model.md section 8).
 
-When the PTO damping is swept, the study's control steps become extra rows of the
-configuration table, per group of the other swept keys:
+When the PTO damping is swept, the study's control steps are the rows of their own table
+(:func:`control_steps`, ``steps.csv``: the configuration table keeps one row per
+configuration), one per group of the other swept keys and step:
 
 ``step0``
     the best single damping: the configuration of most effective annual energy;
@@ -15,8 +16,9 @@ configuration table, per group of the other swept keys:
 
 A cell's contributions (energy, damage per component, peaks, stop hits) are those of the
 chosen configuration in that cell, weighted like the damage; a step's totals are their
-sums. :func:`pareto_front` marks the configurations no other beats in both annual damage
-and annual energy.
+sums. :func:`pareto_front` marks the designs no other beats in both annual damage and annual
+energy; a study judges its configurations and its control steps together (a step can
+dominate a configuration).
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ import pandas as pd
 
 from ..constants import SECONDS_PER_YEAR
 
-__all__ = ["pareto_front", "select_per_cell", "add_tradeoffs", "DAMPING_KEY"]
+__all__ = ["pareto_front", "select_per_cell", "control_steps", "DAMPING_KEY"]
 
 DAMPING_KEY = "device.pto_damping"
 
@@ -114,7 +116,7 @@ def _cells(frame: pd.DataFrame, sites, configurations: list[int]) -> pd.DataFram
 def _step_row(name: str, chosen: pd.DataFrame, group: dict, spec, components: list[str], dff: float) -> dict:
     w = chosen["p_ss"] * chosen["p_tide"]
     year = SECONDS_PER_YEAR / 3.6e9
-    row: dict[str, Any] = {"configuration": name, **group, DAMPING_KEY: None}
+    row: dict[str, Any] = {"step": name, **group, "configuration": None, DAMPING_KEY: None}
     row["aep_MWh"] = float((chosen["power"] * w).sum() * year)
     row["aep_absorbed_MWh"] = float((chosen["absorbed"] * w).sum() * year)
     damages = {comp: float(chosen[f"damage.{comp}"].sum()) for comp in components}
@@ -137,33 +139,45 @@ def _step_row(name: str, chosen: pd.DataFrame, group: dict, spec, components: li
     return row
 
 
-def add_tradeoffs(configurations: pd.DataFrame, frame: pd.DataFrame, by_ss: pd.DataFrame, spec, sites
-                  ) -> tuple[pd.DataFrame, pd.DataFrame | None]:
-    """Append the step 0-2 rows when the damping is swept; returns the table and ``optimal_damping``.
+def control_steps(configurations: pd.DataFrame, frame: pd.DataFrame, spec, sites
+                  ) -> tuple[pd.DataFrame | None, pd.DataFrame | None]:
+    """The control steps 0-2 when the damping is swept (the ``steps.csv`` rows) and their choices.
+
+    Parameters
+    ----------
+    configurations : pandas.DataFrame
+        The configuration table (integer ``configuration``, the swept keys, the numbers).
+    frame : pandas.DataFrame
+        The case table (one row per record).
+    spec : moorfat.studies.spec.StudySpec
+    sites : list of moorfat.studies.postprocess.SiteFatigue
+        Each configuration's fold.
 
     Returns
     -------
-    configurations : pandas.DataFrame
-        With rows ``step0``, ``step1``, ``step2`` (per group of the other swept keys;
-        step 2 needs ``peak_threshold_N``).
+    steps : pandas.DataFrame or None
+        One row per group of the other swept keys x step: ``step`` (``step0``, ``step1``,
+        ``step2``; step 2 needs ``peak_threshold_N``), the group's keys, ``configuration``
+        (the configuration step 0 chose; empty for steps 1 and 2, which choose per cell),
+        ``device.pto_damping`` (step 0's; empty otherwise) and the numbers of the
+        configuration table under its column names. ``None`` without a damping sweep.
     optimal : pandas.DataFrame or None
         One row per step x group x (sea_state, tide): the damping chosen and its numbers.
     """
     if DAMPING_KEY not in spec.swept_keys:
-        return configurations, None
+        return None, None
     others = [k for k in spec.swept_keys if k != DAMPING_KEY]
     components = [str(c) for c in sites[0].annual.index]
     dff = float(sites[0].annual["dff"].iloc[0])
-    base = configurations[configurations["configuration"].map(lambda v: isinstance(v, (int, np.integer)))]
-    extra, optimal = [], []
-    groups = base.groupby(others, sort=False, dropna=False) if others else [((), base)]
+    numbers = [c for c in configurations.columns if c != "configuration" and c not in spec.swept_keys]
+    rows, optimal = [], []
+    groups = configurations.groupby(others, sort=False, dropna=False) if others else [((), configurations)]
     for gkey, g in groups:
         gkey = gkey if isinstance(gkey, tuple) else (gkey,)
         group = dict(zip(others, gkey))
-        suffix = "" if not others else "[" + ", ".join(f"{k}={v}" for k, v in group.items()) + "]"
-        best = g.loc[g["aep_MWh"].astype(float).idxmax()].to_dict()
-        best["configuration"] = f"step0{suffix}"
-        extra.append(best)
+        best = g.loc[g["aep_MWh"].astype(float).idxmax()]
+        rows.append({"step": "step0", **group, "configuration": int(best["configuration"]),
+                     DAMPING_KEY: best[DAMPING_KEY], **{k: best[k] for k in numbers}})
         cells = _cells(frame, sites, [int(c) for c in g["configuration"]])
         damping = dict(zip(g["configuration"].astype(int), g[DAMPING_KEY].astype(float)))
         steps = [("step1", None)]
@@ -171,11 +185,11 @@ def add_tradeoffs(configurations: pd.DataFrame, frame: pd.DataFrame, by_ss: pd.D
             steps.append(("step2", "peaks"))
         for name, limit in steps:
             chosen = select_per_cell(cells, limit=limit)
-            row = _step_row(f"{name}{suffix}", chosen, group, spec, components, dff)
+            row = _step_row(name, chosen, group, spec, components, dff)
             row["available_MWh_per_m"] = float(g["available_MWh_per_m"].iloc[0])
             row["efficiency"] = row["aep_absorbed_MWh"] * float(g["efficiency"].iloc[0] / g["aep_absorbed_MWh"].iloc[0]) \
                 if float(g["aep_absorbed_MWh"].iloc[0]) > 0 else float("nan")
-            extra.append(row)
+            rows.append(row)
             optimal.append(pd.DataFrame({
                 "step": name, **{k: v for k, v in group.items()}, "sea_state": chosen["sea_state"].astype(int),
                 "tide": chosen["tide"].astype(int), "hm0": chosen["hm0"], "period": chosen["period"],
@@ -183,5 +197,6 @@ def add_tradeoffs(configurations: pd.DataFrame, frame: pd.DataFrame, by_ss: pd.D
                 DAMPING_KEY: chosen["configuration"].map(damping), "mean_effective_power_W": chosen["power"],
                 "peaks_over_threshold": chosen["peaks"],
             }))
-    out = pd.concat([configurations, pd.DataFrame(extra)], ignore_index=True)
-    return out, pd.concat(optimal, ignore_index=True) if optimal else None
+    steps = pd.DataFrame(rows, columns=["step", *others, "configuration", DAMPING_KEY, *numbers])
+    steps["configuration"] = steps["configuration"].astype("Int64")  # empty for steps 1 and 2
+    return steps, pd.concat(optimal, ignore_index=True) if optimal else None
