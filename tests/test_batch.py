@@ -274,5 +274,5 @@ def test_deferred_geometries_are_solved_while_the_records_run(base, monkeypatch)
         assert "no mesh for this one" in rows[i]["error"]
     for i in (0, 1, 4, 5):
         assert rows[i]["error"] is None
-        assert rows[i]["mean_power_W"] == plain[i]["mean_power_W"]
-        assert rows[i]["max_tension_N"] == plain[i]["max_tension_N"]
+        assert rows[i]["summary"]["mean_power_W"] == plain[i]["summary"]["mean_power_W"]
+        assert rows[i]["summary"]["max_tension_N"] == plain[i]["summary"]["max_tension_N"]

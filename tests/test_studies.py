@@ -447,12 +447,12 @@ def test_unfitted_extreme_cells_are_summarised_in_one_log_line(caplog):
                           "tide_fraction": [1.0, 1.0, 1.0]})
 
     def sample(n):
-        return PeakSample(rng.rayleigh(1e5, n) + 1.0, 1e6, 7e4, 1800.0).to_dict()
+        return PeakSample(rng.rayleigh(1e5, n) + 1.0, 1e6, 7e4, 1800.0)
 
-    rows = [{"peaks": sample(400)}, {"peaks": sample(2)}, {"peaks": sample(3)}]
+    peaks = [sample(400), sample(2), sample(3)]
     opts = dict(EXTREMES_DEFAULTS, return_periods=[1.0, 50.0])
     with caplog.at_level(logging.WARNING, logger="moorfat.studies.loads"):
-        table, fits = cell_extremes(frame, rows, opts)
+        table, fits = cell_extremes(frame, peaks, opts)
     assert list(fits) == [(0, 0, 0)]
     reasons = table.set_index("sea_state")["warnings"]
     assert reasons[1].startswith("not fitted") and reasons[2].startswith("not fitted")

@@ -287,7 +287,7 @@ def test_changed_record_code_or_model_version_refolds(finished, tmp_path, caplog
     # a record's row changed in the journal (its last line wins): folded again from it
     lines = (out / "records.jsonl").read_text().splitlines()
     item = json.loads(lines[0])
-    item["row"]["mean_power_W"] *= 2.0
+    item["row"]["summary"]["mean_power_W"] *= 2.0
     (out / "records.jsonl").write_text("\n".join(lines + [json.dumps(item)]) + "\n")
     edited = _run(path, out, caplog)
     assert not edited.reused and edited.meta["n_computed"] == 0

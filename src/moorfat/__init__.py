@@ -11,7 +11,7 @@ functions that need them.
 
 from __future__ import annotations
 
-__version__ = "0.1.0"
+from ._version import __version__
 
 __all__ = ["__version__", "Study"]
 

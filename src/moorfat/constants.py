@@ -13,3 +13,7 @@ RHO: float = 1025.0
 G: float = 9.81
 #: Seconds in a (Julian) year [s], 365.25 days.
 SECONDS_PER_YEAR: float = 365.25 * 86400.0
+#: Seconds in an hour [s].
+SECONDS_PER_HOUR: float = 3600.0
+#: Joules in a megawatt-hour [J/MWh]: energies per year in MWh are ``power [W] x seconds / JOULES_PER_MWH``.
+JOULES_PER_MWH: float = 3.6e9

@@ -108,7 +108,6 @@ def run(args: argparse.Namespace) -> int:
     """Execute ``moorfat study``; returns the exit status."""
     from ..studies.pool import default_workers
     from ..studies import Study
-    from ..studies.cache import reuse_fold
     from ..studies.checks import check_study, estimate_study
     from ..studies.lock import directory_lock
     from ..inputs.validation import raise_problems
@@ -119,7 +118,7 @@ def run(args: argparse.Namespace) -> int:
     n = len(study.spec.configurations)
     report = not args.no_report and _report_available()
     with directory_lock(args.out):  # before anything is computed or written (Study.run takes it again)
-        result = reuse_fold(study, args.out, report=report, evidence=report)  # finished and unchanged: kept
+        result = study.stored(args.out, report=report, evidence=report)  # finished and unchanged: kept
         if result is not None:
             print(f"study {study.spec.name}: {n} configuration(s) x {len(study.cells)} sea states over "
                   f"{study.table.site} -> {args.out}: finished before, nothing changed")

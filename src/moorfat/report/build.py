@@ -306,7 +306,7 @@ def render_html(ctx: dict[str, Any]) -> str:
     """
     from markupsafe import Markup
 
-    from .. import __version__
+    from .._version import __version__
     from .context import failure
 
     env = _environment()

@@ -1,17 +1,24 @@
 """One record, run and reduced in place: the worker function of every executor.
 
 :func:`evaluate_record` runs a :class:`moorfat.sim.record.RecordSpec` exactly as ``moorfat
-simulate`` does (:func:`run_record`) and reduces it to plain row values where it ran (in
-a pool worker, a dask worker or the calling process): the summary, the rainflow fatigue of
-each component (:func:`fatigue_columns`) and the peaks and threshold statistics
-(:func:`threshold_columns`, with :func:`record_peak_sample`, which ``moorfat extremes``
-also takes on stored records), so only small rows travel back. :mod:`moorfat.studies.pool`
+simulate`` does (:func:`run_record`) and reduces it where it ran (in a pool worker, a dask
+worker or the calling process) to a :class:`RecordResult` (:func:`reduce_record`): the
+summary, the rainflow fatigue of each component (:func:`fatigue_columns`) and the peaks
+and threshold statistics (:func:`threshold_columns`, with :func:`record_peak_sample`, which
+``moorfat extremes`` also takes on stored records), so only a small result travels back.
+:meth:`RecordResult.to_dict` is the record's row in the result store (nested JSON);
+:meth:`RecordResult.from_dict` reads it back, and reads the flat rows earlier versions
+journaled too; :meth:`RecordResult.to_row` is the flat view (the columns of
+``simulate_batch``'s summaries and of a study's ``cases.csv``). :mod:`moorfat.studies.pool`
 re-exports these functions.
 """
 
 from __future__ import annotations
 
 import json
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from ..hydro.radiation import HydroModel
@@ -20,7 +27,11 @@ from .record import RecordSpec, _thaw
 if TYPE_CHECKING:
     from ..extremes.short_term import PeakSample
 
-__all__ = ["run_record", "evaluate_record", "fatigue_columns", "threshold_columns", "record_peak_sample"]
+__all__ = ["RecordResult", "ComponentFatigue", "Thresholds", "run_record", "evaluate_record", "reduce_record",
+           "fatigue_columns", "threshold_columns", "record_peak_sample", "ROW_META", "flat_row"]
+
+#: Keys of a result row that are about the run, not the record's result.
+ROW_META = ("index", "label", "seed", "error", "wall_seconds", "worker_pid")
 
 
 def run_record(spec: RecordSpec, hydro: HydroModel) -> Any:
@@ -44,35 +55,49 @@ def run_record(spec: RecordSpec, hydro: HydroModel) -> Any:
     return simulate(spec.device, hydro, waves, spec.settings)
 
 
-def evaluate_record(spec: RecordSpec, hydro: HydroModel) -> tuple[dict[str, Any], Any]:
+def evaluate_record(spec: RecordSpec, hydro: HydroModel) -> tuple[RecordResult, Any]:
     """Run one record and reduce it in place: the worker function of every executor.
-
-    The reducers: the summary (:func:`moorfat.sim.simulation.summarize`), the rainflow
-    fatigue of each component (:func:`fatigue_columns`) and, with a peak threshold,
-    :func:`threshold_columns`.
 
     Returns
     -------
-    values : dict
-        The reduced row values (plain numbers).
+    result : RecordResult
+        The reducers' output (:func:`reduce_record`).
     dataset : xarray.Dataset
         The record.
     """
+    ds = run_record(spec, hydro)
+    return reduce_record(ds, spec), ds
+
+
+def reduce_record(ds: Any, spec: RecordSpec) -> RecordResult:
+    """The reducers of one record: what a study keeps of it.
+
+    The summary (:func:`moorfat.sim.simulation.summarize`, as the record carries it), the
+    rainflow fatigue of each component of ``spec.fatigue`` (:func:`fatigue_columns`) and,
+    with a peak threshold, extremes or a low-tension threshold, :func:`threshold_columns`.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The record (:func:`run_record`).
+    spec : RecordSpec
+
+    Returns
+    -------
+    RecordResult
+    """
     from ..fatigue.counting import tension_history
 
-    ds = run_record(spec, hydro)
-    values = dict(json.loads(ds.attrs["summary"]))
+    summary = dict(json.loads(ds.attrs["summary"]))
     thresholds = spec.peak_threshold is not None or spec.extremes or spec.low_tension_threshold is not None
     history = None
     if (spec.fatigue or thresholds) and ds["time"].size:
         # the fairlead history after the transient, made once for the count and the peaks
-        start = float(values.get("summary_start_s", 0.0)) - float(ds["time"].values[0])
+        start = float(summary.get("summary_start_s", 0.0)) - float(ds["time"].values[0])
         history = tension_history(ds, "tension_fairlead", start=max(start, 0.0))
-    if spec.fatigue:
-        values.update(fatigue_columns(ds, spec, history=history))
-    if thresholds:
-        values.update(threshold_columns(ds, spec, history=history))
-    return values, ds
+    duration, fatigue = _fatigue(ds, spec, history) if spec.fatigue else (None, {})
+    counts, peaks = _thresholds(ds, spec, history) if thresholds else (None, None)
+    return RecordResult(summary=summary, fatigue_duration=duration, fatigue=fatigue, thresholds=counts, peaks=peaks)
 
 
 def fatigue_columns(ds: Any, spec: RecordSpec, *, history: Any = None) -> dict[str, float]:
@@ -92,23 +117,26 @@ def fatigue_columns(ds: Any, spec: RecordSpec, *, history: Any = None) -> dict[s
         ``fatigue.NAME.del_N`` [N], ``fatigue.NAME.load_moment`` (``sum n S^m``
         [N^m cycles]) and ``fatigue.NAME.del_m`` (its slope ``m``).
     """
+    duration, fatigue = _fatigue(ds, spec, history)
+    return RecordResult(fatigue_duration=duration, fatigue=fatigue).to_row()
+
+
+def _fatigue(ds: Any, spec: RecordSpec, history: Any) -> tuple[float, dict[str, ComponentFatigue]]:
+    """The record length after the transient [s] and each component's fatigue (:func:`fatigue_columns`)."""
     from ..fatigue.damage import run_fatigue_rows
 
     opts = _thaw(spec.fatigue_options)
     given = None if history is None else {"tension_fairlead": history.value}
     rows = run_fatigue_rows(ds, spec.fatigue, n_ref=opts.get("n_ref"), m=opts.get("del_m"), spectral=False,
                             histories=given)
-    out: dict[str, float] = {"fatigue_duration_s": float(rows[0]["duration_s"])}
+    out = {}
     for r in rows:
-        name = r["component"]
-        out[f"fatigue.{name}.n_cycles"] = float(r["n_cycles"])
-        out[f"fatigue.{name}.damage_per_record"] = float(r["damage_per_record"])
-        out[f"fatigue.{name}.del_N"] = float(r["del"])
         # sum n S^m of the record (S the tension range [N], m the DEL slope): lets
         # records be combined into a DEL over any exposure
-        out[f"fatigue.{name}.load_moment"] = float(r["del"]) ** float(r["del_m"]) * float(r["del_n_ref"])
-        out[f"fatigue.{name}.del_m"] = float(r["del_m"])
-    return out
+        out[r["component"]] = ComponentFatigue(
+            n_cycles=float(r["n_cycles"]), damage=float(r["damage_per_record"]), equivalent_load=float(r["del"]),
+            load_moment=float(r["del"]) ** float(r["del_m"]) * float(r["del_n_ref"]), slope=float(r["del_m"]))
+    return float(rows[0]["duration_s"]), out
 
 
 def threshold_columns(ds: Any, spec: RecordSpec, *, history: Any = None) -> dict[str, Any]:
@@ -129,6 +157,13 @@ def threshold_columns(ds: Any, spec: RecordSpec, *, history: Any = None) -> dict
         [-]; with ``spec.extremes``: ``peaks`` (the :class:`moorfat.extremes.PeakSample`
         as plain data).
     """
+    counts, peaks = _thresholds(ds, spec, history)
+    return RecordResult(thresholds=counts, peaks=peaks).to_row() if counts is not None else {}
+
+
+def _thresholds(ds: Any, spec: RecordSpec, history: Any) -> tuple[Thresholds | None, PeakSample | None]:
+    """The threshold statistics and (with ``spec.extremes``) the peaks (:func:`threshold_columns`);
+    ``(None, None)`` for a record of fewer than 3 samples after the transient."""
     import numpy as np
 
     from ..extremes.short_term import peaks_over_threshold
@@ -138,19 +173,16 @@ def threshold_columns(ds: Any, spec: RecordSpec, *, history: Any = None) -> dict
     start = float(summary.get("summary_start_s", 0.0))
     keep = t >= start
     tension = np.asarray(ds["tension_fairlead"].values[keep], dtype=float)
-    out: dict[str, Any] = {}
     if len(tension) < 3:
-        return out
+        return None, None
     sample = record_peak_sample(ds, "tension_fairlead", start=start - float(t[0]), history=history)
+    over = n_peaks = low = None
     if spec.peak_threshold is not None:
-        out["peaks_over_threshold"] = peaks_over_threshold(sample, pretension=summary["pretension_N"],
-                                                           threshold=float(spec.peak_threshold))
-        out["n_peaks"] = int(sample.n_peaks)
+        over = peaks_over_threshold(sample, pretension=summary["pretension_N"], threshold=float(spec.peak_threshold))
+        n_peaks = int(sample.n_peaks)
     if spec.low_tension_threshold is not None:
-        out["low_tension_fraction"] = float(np.count_nonzero(tension < spec.low_tension_threshold) / tension.size)
-    if spec.extremes:
-        out["peaks"] = sample.to_dict()
-    return out
+        low = float(np.count_nonzero(tension < spec.low_tension_threshold) / tension.size)
+    return Thresholds(over, n_peaks, low), sample if spec.extremes else None
 
 
 def record_peak_sample(ds: Any, signal: str = "tension_fairlead", *, start: float = 0.0,
@@ -197,3 +229,200 @@ def record_peak_sample(ds: Any, signal: str = "tension_fairlead", *, start: floa
     if history is None:
         history = tension_history(ds, signal, start=start)
     return record_peaks(history.value, duration=duration, level=float(np.mean(tension)), std=float(np.std(tension)))
+
+
+# ============================================================================ the typed result
+#: ComponentFatigue field -> its key in the store row and in the columns ``fatigue.NAME.<key>``.
+_FATIGUE_KEYS = {"n_cycles": "n_cycles", "damage": "damage_per_record", "equivalent_load": "del_N",
+                 "load_moment": "load_moment", "slope": "del_m"}
+_THRESHOLD_KEYS = ("peaks_over_threshold", "n_peaks", "low_tension_fraction")
+
+
+def _plain(value: Any) -> Any:
+    """A JSON value: numpy scalars as Python numbers, NaN and infinities as None (nested)."""
+    if isinstance(value, Mapping):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def _number(value: Any) -> float:
+    return math.nan if value is None else float(value)
+
+
+@dataclass(frozen=True)
+class ComponentFatigue:
+    """Rainflow fatigue of one component in one record (after the transient).
+
+    Attributes
+    ----------
+    n_cycles : float
+        Counted cycles (half cycles as 0.5) [-].
+    damage : float
+        Miner damage of the record [-].
+    equivalent_load : float
+        Damage-equivalent tension range of the record (DEL) [N].
+    load_moment : float
+        ``sum n S^m`` of the record (``S`` the tension range, ``m`` :attr:`slope`)
+        [N^m]: lets records be combined into a DEL over any exposure.
+    slope : float
+        The DEL's S-N slope ``m`` [-].
+    """
+
+    n_cycles: float
+    damage: float
+    equivalent_load: float
+    load_moment: float
+    slope: float
+
+    def to_dict(self) -> dict[str, float | None]:
+        """``n_cycles``, ``damage_per_record``, ``del_N``, ``load_moment``, ``del_m`` (the row keys)."""
+        return {key: _plain(float(getattr(self, name))) for name, key in _FATIGUE_KEYS.items()}
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> ComponentFatigue:
+        """Inverse of :meth:`to_dict` (a key missing is NaN)."""
+        return cls(**{name: _number(data.get(key)) for name, key in _FATIGUE_KEYS.items()})
+
+
+@dataclass(frozen=True)
+class Thresholds:
+    """Threshold statistics of one record's fairlead tension after the transient (None: not asked).
+
+    Attributes
+    ----------
+    peaks_over_threshold : int or None
+        Peaks of ``T - F_p`` above the study's ``peak_threshold_N`` [-].
+    n_peaks : int or None
+        Peaks of the record (maxima between mean up-crossings) [-].
+    low_tension_fraction : float or None
+        Fraction of the samples below the low-tension threshold [-].
+    """
+
+    peaks_over_threshold: int | None = None
+    n_peaks: int | None = None
+    low_tension_fraction: float | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The statistics that were computed, by name."""
+        return {k: _plain(getattr(self, k)) for k in _THRESHOLD_KEYS if getattr(self, k) is not None}
+
+
+@dataclass(frozen=True)
+class RecordResult:
+    """What a study keeps of one record: the reducers' output (:func:`reduce_record`).
+
+    Attributes
+    ----------
+    summary : dict
+        The simulator's summary (:func:`moorfat.sim.simulation.summarize`) by its JSON keys,
+        units in the names: ``mean_power_W`` [W], ``max_tension_N`` [N], ``slack_events``
+        [-], ``end_stop_law`` (text), ... (``None`` where a value does not exist, e.g. no
+        snatch event). Read-only by convention.
+    fatigue_duration : float or None
+        Record length after the transient that the fatigue and the counts refer to [s]
+        (``None`` without fatigue components).
+    fatigue : dict of str to ComponentFatigue
+        Per fatigue component, in the spec's order.
+    thresholds : Thresholds or None
+        Peak and low-tension statistics (``None`` when none was asked).
+    peaks : moorfat.extremes.PeakSample or None
+        The record's peaks (with ``extremes``), for the cells' short-term fits.
+    """
+
+    summary: dict = field(default_factory=dict)
+    fatigue_duration: float | None = None
+    fatigue: dict = field(default_factory=dict)
+    thresholds: Thresholds | None = None
+    peaks: PeakSample | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The record's row in the result store: plain nested JSON (NaN as None).
+
+        ``{"summary": {...}, "fatigue_duration_s": ..., "fatigue": {NAME: {"n_cycles",
+        "damage_per_record", "del_N", "load_moment", "del_m"}}, "thresholds": {...},
+        "peaks": PeakSample.to_dict()}``; the parts a record has not are left out.
+        """
+        out: dict[str, Any] = {"summary": _plain(self.summary)}
+        if self.fatigue_duration is not None:
+            out["fatigue_duration_s"] = _plain(float(self.fatigue_duration))
+        if self.fatigue:
+            out["fatigue"] = {name: c.to_dict() for name, c in self.fatigue.items()}
+        if self.thresholds is not None:
+            out["thresholds"] = self.thresholds.to_dict()
+        if self.peaks is not None:
+            out["peaks"] = _plain(self.peaks.to_dict())
+        return out
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> RecordResult:
+        """A result from its store row (:meth:`to_dict`), or from a flat row.
+
+        The flat form (``fatigue_duration_s``, ``fatigue.NAME.n_cycles``, ...,
+        ``peaks_over_threshold``, ``peaks`` and the summary's keys side by side, as
+        :meth:`to_row` gives and as versions before the nested row journaled them) is read
+        too, so a result store written by an earlier version is reused as it is. Keys of
+        the run (:data:`ROW_META`) are ignored.
+        """
+        from ..extremes.short_term import PeakSample
+
+        if "summary" in data:
+            thr = data.get("thresholds")
+            peaks = data.get("peaks")
+            duration = data.get("fatigue_duration_s")
+            return cls(summary=dict(data["summary"]), fatigue_duration=None if duration is None else float(duration),
+                       fatigue={str(k): ComponentFatigue.from_dict(v) for k, v in (data.get("fatigue") or {}).items()},
+                       thresholds=None if thr is None else Thresholds(**{k: thr.get(k) for k in _THRESHOLD_KEYS}),
+                       peaks=None if peaks is None else PeakSample.from_dict(peaks))
+        summary: dict[str, Any] = {}
+        parts: dict[str, dict[str, Any]] = {}
+        thresholds: dict[str, Any] = {}
+        for key, value in data.items():
+            if key in ROW_META or key in ("fatigue_duration_s", "peaks"):
+                continue
+            if key in _THRESHOLD_KEYS:
+                thresholds[key] = value
+            elif key.startswith("fatigue.") and key.count(".") >= 2:
+                name, item = key[len("fatigue."):].rsplit(".", 1)
+                parts.setdefault(name, {})[item] = value
+            else:
+                summary[key] = value
+        duration = data.get("fatigue_duration_s")
+        peaks = data.get("peaks")
+        return cls(summary=summary, fatigue_duration=None if duration is None else float(duration),
+                   fatigue={name: ComponentFatigue.from_dict(v) for name, v in parts.items()},
+                   thresholds=Thresholds(**thresholds) if thresholds else None,
+                   peaks=None if peaks is None else PeakSample.from_dict(peaks))
+
+    def to_row(self) -> dict[str, Any]:
+        """The flat view: the summary's keys, ``fatigue_duration_s``, ``fatigue.NAME.<key>`` per
+        component, the threshold statistics and ``peaks`` (plain data), in that order."""
+        out = dict(self.summary)
+        if self.fatigue_duration is not None:
+            out["fatigue_duration_s"] = float(self.fatigue_duration)
+        for name, c in self.fatigue.items():
+            for fname, key in _FATIGUE_KEYS.items():
+                out[f"fatigue.{name}.{key}"] = float(getattr(c, fname))
+        if self.thresholds is not None:
+            out.update(self.thresholds.to_dict())
+        if self.peaks is not None:
+            out["peaks"] = self.peaks.to_dict()
+        return out
+
+
+def flat_row(row: Mapping[str, Any]) -> dict[str, Any]:
+    """A result row with the record's result flat: ``index``, ``label``, ``seed``, ``error``, the
+    :meth:`RecordResult.to_row` columns, ``wall_seconds``, ``worker_pid`` (the layout of the rows
+    versions before the nested row journaled; a flat or a failed row is kept as it is)."""
+    head = {k: row[k] for k in ROW_META[:4] if k in row}
+    tail = {k: row[k] for k in ROW_META[4:] if k in row}
+    if "summary" in row:
+        body = RecordResult.from_dict(row).to_row()
+    else:
+        body = {k: v for k, v in row.items() if k not in ROW_META}
+    return {**head, **body, **tail}

@@ -187,7 +187,7 @@ def fold_key(study, out: str | os.PathLike) -> str:
     out : path
         The study directory (its journal's bytes are part of the key).
     """
-    from .. import __version__
+    from .._version import __version__
     from ..sim.record import MODEL_VERSION, record_key
     from .store import JOURNAL
 
@@ -293,18 +293,19 @@ def load_fold(out: str | os.PathLike, key: str):
         return None
 
 
-def reuse_fold(study, out: str | os.PathLike, *, report: bool, evidence: bool):
+def reuse_fold(study, out: str | os.PathLike, *, evidence: bool):
     """The stored fold of an unchanged study, its deleted or edited outputs written again.
 
-    Call it holding the directory's lock (:func:`moorfat.studies.lock.directory_lock`).
+    Call it holding the directory's lock (:func:`moorfat.studies.lock.directory_lock`); the
+    caller brings the report up to date (:meth:`moorfat.studies.Study.run`).
 
     Parameters
     ----------
     study : moorfat.studies.Study
     out : path
-    report, evidence : bool
-        As :meth:`Study.run`: the report is brought up to date (rebuilt only if its inputs
-        changed), the evidence written if the stored fold has none or it was removed.
+    evidence : bool
+        As :meth:`Study.run`: the evidence is written if the stored fold has none or it
+        was removed.
 
     Returns
     -------
@@ -315,9 +316,8 @@ def reuse_fold(study, out: str | os.PathLike, *, report: bool, evidence: bool):
     """
     import time
 
-    from ..report.build import discard_report, write_report
     from .evidence import EVIDENCE_FILES, discard_evidence, write_evidence
-    from .study import OPTIONAL_TABLES, write_study
+    from .tables import OPTIONAL_TABLES, write_study
 
     t0 = time.perf_counter()
     if not (Path(out) / FOLD_STAMP).is_file():  # a first run: no key to compute
@@ -347,10 +347,6 @@ def reuse_fold(study, out: str | os.PathLike, *, report: bool, evidence: bool):
         save_fold(d, key, result, tables, proofs)
     logger.info("%s: journal, inputs and code unchanged since %s: the stored fold is used", d,
                 result.meta.get("created"))
-    if report:  # rebuilt only if its inputs changed
-        write_report(d)
-    else:  # never a report of other tables
-        discard_report(d)
     meta = result.meta
     meta = {**meta, "n_computed": 0, "n_reused": meta["n_computed"] + meta["n_reused"], "bem_seconds": 0.0,
             "records_seconds": 0.0, "wall_seconds": time.perf_counter() - t0}

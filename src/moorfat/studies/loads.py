@@ -6,7 +6,8 @@ case, the seeds' peaks are pooled and fitted (:func:`moorfat.extremes.short_term
 Weibull of the peaks, Gumbel of the storm maximum, MPM = its 37 % quantile). From them:
 
 * the **long-term** N-year return tension (:func:`moorfat.extremes.long_term.long_term_return_tension`)
-  over the simulated cells weighted by their exposure ``p_ss p_tide year``;
+  over the simulated cells weighted by their exposure ``p_ss p_tide year`` (the study's
+  exposure table, :mod:`moorfat.studies.exposure`);
 * the **environmental-contour** value (``contour = true``): an IFORM contour of the
   design return period on a joint Hs-T model fitted to the scatter table, its design sea
   states simulated for every configuration, tide case and seed, the largest MPM;
@@ -32,7 +33,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
-from ..constants import SECONDS_PER_YEAR
+from ..constants import SECONDS_PER_HOUR
 from ..errors import InputError
 
 if TYPE_CHECKING:
@@ -41,7 +42,7 @@ if TYPE_CHECKING:
 logger = logging.getLogger(__name__)
 
 __all__ = ["EXTREMES_DEFAULTS", "check_extremes", "fit_cell", "cell_extremes", "return_tensions", "contour_records",
-           "contour_tensions", "uls_table"]
+           "contour_tensions", "uls_table", "study_loads"]
 
 EXTREMES_DEFAULTS: dict[str, Any] = {
     "storm_duration": 10800.0, "n_parameters": 3, "method": "mle", "tail_quantile": None, "n_bootstrap": 0,
@@ -123,9 +124,9 @@ def fit_cell(sample: PeakSample, opts: dict) -> ShortTermExtremes:
 
 
 def _fit(samples: list, opts: dict):
-    from ..extremes.short_term import PeakSample, pool_peaks
+    from ..extremes.short_term import pool_peaks
 
-    return fit_cell(pool_peaks([PeakSample.from_dict(s) for s in samples]), opts)
+    return fit_cell(pool_peaks(samples), opts)
 
 
 def _fit_job(job):
@@ -163,7 +164,8 @@ def _fit_all(jobs: list) -> list:
         return list(pool.map(_fit_job, jobs, chunksize=max(1, len(jobs) // (8 * n))))
 
 
-def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple = ("configuration", "sea_state", "tide"),
+def cell_extremes(frame: pd.DataFrame, peaks: list, opts: dict, *, exposure=None,
+                  group: tuple = ("configuration", "sea_state", "tide"),
                   unfitted_note: str = "each listed with its reason in the extremes table"
                   ) -> tuple[pd.DataFrame, dict]:
     """Short-term extremes of every cell from the records' peaks.
@@ -171,11 +173,15 @@ def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple =
     Parameters
     ----------
     frame : pandas.DataFrame
-        The case table (one row per record, aligned with ``rows``).
-    rows : list of dict
-        The records' result rows (with ``peaks``).
+        The case table (one row per record, aligned with ``peaks``).
+    peaks : list of moorfat.extremes.PeakSample or None
+        Each record's peaks (:attr:`moorfat.sim.reducers.RecordResult.peaks`; ``None``: none).
     opts : dict
         :func:`check_extremes` output.
+    exposure : xarray.DataArray, optional
+        The cells' exposure [s/year] over (``sea_state``, ``tide``)
+        (:func:`moorfat.studies.exposure.exposure_table` ``seconds``); without it (the
+        contour's design points, not cells of the site) ``exposure_s`` is 0.
     unfitted_note : str
         What becomes of the cells no Weibull fits, for the one log line that counts them.
 
@@ -191,30 +197,27 @@ def cell_extremes(frame: pd.DataFrame, rows: list, opts: dict, *, group: tuple =
     out, fits = [], {}
     unfitted: dict[str, int] = {}
     idx = frame.groupby(list(group), sort=True).indices
-    jobs = [(key, where, [rows[i]["peaks"] for i in where if rows[i].get("peaks")]) for key, where in idx.items()]
+    jobs = [(key, where, [peaks[i] for i in where if peaks[i] is not None]) for key, where in idx.items()]
     jobs = [j for j in jobs if j[2]]
     results = _fit_all([(samples, opts) for _, _, samples in jobs])
+    seconds = {} if exposure is None else {
+        (int(ss), int(t)): float(v) for ss, row in zip(exposure["sea_state"].values, exposure.transpose(
+            "sea_state", "tide").values) for t, v in zip(exposure["tide"].values, row)}
     for (key, where, _), (ext, error) in zip(jobs, results):
         first = frame.iloc[where[0]]
-        if ext is None:  # listed with the reason, never dropped silently
-            logger.debug("extremes of cell %s not fitted: %s", key, error)
-            reason = re.sub(r" = [^:]*:", ":", str(error), count=1)  # the rule, without the cell's value
-            unfitted[reason] = unfitted.get(reason, 0) + 1
-            row = dict(zip(group, key))
-            row.update({"hm0": float(first["hm0"]), "tp": float(first["tp"]),
-                        "probability": float(first.get("probability", np.nan)),
-                        "tide_fraction": float(first.get("tide_fraction", np.nan)), "mpm_N": np.nan,
-                        "warnings": f"not fitted: {error}"})
-            row["exposure_s"] = row["probability"] * row["tide_fraction"] * SECONDS_PER_YEAR
-            out.append(row)
-            continue
-        fits[key] = ext
         row = dict(zip(group, key))
         row.update({"hm0": float(first["hm0"]), "tp": float(first["tp"]),
                     "probability": float(first.get("probability", np.nan)),
                     "tide_fraction": float(first.get("tide_fraction", np.nan))})
-        row["exposure_s"] = row["probability"] * row["tide_fraction"] * SECONDS_PER_YEAR
-        row.update(ext.summary())
+        if ext is None:  # listed with the reason, never dropped silently
+            logger.debug("extremes of cell %s not fitted: %s", key, error)
+            reason = re.sub(r" = [^:]*:", ":", str(error), count=1)  # the rule, without the cell's value
+            unfitted[reason] = unfitted.get(reason, 0) + 1
+            row.update({"mpm_N": np.nan, "warnings": f"not fitted: {error}"})
+        row["exposure_s"] = 0.0 if exposure is None else seconds[(int(first["sea_state"]), int(first["tide"]))]
+        if ext is not None:
+            fits[key] = ext
+            row.update(ext.summary())
         out.append(row)
     if unfitted:
         # one line for the log, the cells with their reasons in the table (extremes.csv)
@@ -307,7 +310,7 @@ def contour_records(configs: list, points: pd.DataFrame, tides: list, seeds) -> 
     return records, pd.DataFrame(rows)
 
 
-def contour_tensions(cases: pd.DataFrame, rows: list, opts: dict, contour) -> pd.DataFrame:
+def contour_tensions(cases: pd.DataFrame, peaks: list, opts: dict, contour) -> pd.DataFrame:
     """Contour-route return tension per configuration: the largest MPM over the design points.
 
     Returns
@@ -318,7 +321,7 @@ def contour_tensions(cases: pd.DataFrame, rows: list, opts: dict, contour) -> pd
     """
     from ..extremes.long_term import contour_return_tension
 
-    table, fits = cell_extremes(cases, rows, opts, group=("configuration", "point", "tide"),
+    table, fits = cell_extremes(cases, peaks, opts, group=("configuration", "point", "tide"),
                                 unfitted_note="cells of the contour's design points; left out of its largest MPM")
     out = []
     for c, g in table.groupby("configuration"):
@@ -375,3 +378,93 @@ def uls_table(configurations: pd.DataFrame, extremes: pd.DataFrame, returns: pd.
         df["governing_tide"] = int(gov["tide"])
         out.append(df)
     return pd.concat(out, ignore_index=True) if out else pd.DataFrame()
+
+
+def study_loads(study, frame: pd.DataFrame, peaks: list, configurations: pd.DataFrame, ds, exposure, *, executor,
+                out=None, progress: bool = False) -> dict:
+    """A study's extreme loads: extremes per cell, return tension (long term, contour), ULS.
+
+    Parameters
+    ----------
+    study : moorfat.studies.Study
+        Its spec (``[extremes]``, ``[uls]``), site, tide cases and base records.
+    frame : pandas.DataFrame
+        The case table with the records' numbers (``cases.csv`` so far).
+    peaks : list of moorfat.extremes.PeakSample or None
+        Each record's peaks, aligned with ``frame``.
+    configurations : pandas.DataFrame
+        The configuration table; the extremes' columns are added to a copy.
+    ds, exposure : xarray.Dataset
+        The fold and its exposure table.
+    executor : Executor
+        Where the contour's records run (the study's).
+    out : path, optional
+        The study directory (its result store keeps the contour's records too).
+    progress : bool
+        Progress bar on a terminal.
+
+    Returns
+    -------
+    dict
+        ``extremes``, ``return_tension``, ``uls`` (tables or None), ``uls_meta``,
+        ``configurations`` (with ``mpm_tension_N``, ``return_tension_{rp}y_N``,
+        ``contour_tension_{rp}y_N``, ``low_tension_hours_per_year``, ``uls_utilisation``,
+        ``uls_pass``), ``cases`` (with each cell's ``mpm_N``) and ``n_failed_contour``.
+    """
+    spec = study.spec
+    res = {"extremes": None, "return_tension": None, "uls": None, "uls_meta": None,
+           "configurations": configurations, "cases": frame, "n_failed_contour": 0}
+    if spec.extremes is None:
+        return res
+    from .tables import time_per_year_by_configuration
+
+    opts = spec.extremes
+    table, fits = cell_extremes(frame, peaks, opts, exposure=exposure["seconds"])
+    returns = return_tensions(table, fits, opts)
+    if opts["contour"]:
+        from ..model.tide import tide_devices
+        from .runner import run_records
+
+        rs0 = study.records_by_configuration[0]
+        points, contour = contour_points(study.table, opts, tp_method=spec.tp_method,
+                                         spectrum=rs0.waves.spectrum, gamma=rs0.waves.gamma)
+        tides = study.tides if study.tides is not None else (study.table.tide or [(0.0, 1.0)])
+        configs = [(c, tide_devices(rs.device, tides), rs) for c, rs in enumerate(study.records_by_configuration)]
+        records, ccases = contour_records(configs, points, tides, spec.seeds)
+        crun = run_records(records, out=out, executor=executor, progress=progress)
+        res["n_failed_contour"] = sum(1 for r in crun.rows if r.get("error"))
+        cpeaks = [None if r is None else r.peaks for r in crun.results()]
+        returns = pd.concat([returns, contour_tensions(ccases, cpeaks, opts, contour)], ignore_index=True)
+    conf = configurations.copy()
+    mpm = table.groupby("configuration")["mpm_N"].max() if len(table) else pd.Series(dtype=float)
+    # the governing cell's MPM, and the design return period's tension both ways, named by the period
+    conf["mpm_tension_N"] = conf["configuration"].map(lambda c: mpm.get(c, np.nan))
+    rp = float(opts["design_return_period"])
+    for method, col in (("long_term", f"return_tension_{rp:g}y_N"), ("contour", f"contour_tension_{rp:g}y_N")):
+        if len(returns) and method in set(returns["method"]):
+            sel = returns[(returns["method"] == method) & np.isclose(returns["return_period_years"], rp)]
+            m = dict(zip(sel["configuration"], sel["tension_N"]))
+            conf[col] = conf["configuration"].map(lambda c, m=m: m.get(c, np.nan))
+    if "low_tension_fraction" in ds:
+        hours = time_per_year_by_configuration(ds, exposure, "low_tension_fraction") / SECONDS_PER_HOUR
+        conf["low_tension_hours_per_year"] = conf["configuration"].map(lambda c: hours.get(c, np.nan))
+    uls = None
+    if spec.uls is not None:
+        factors = spec.uls_factors
+        uls = uls_table(conf, table, returns, factors, study.records_by_configuration[0].fatigue, opts)
+        if len(uls):
+            worst = uls.groupby("configuration")["utilisation"].max()
+            ok = uls.groupby("configuration")["pass"].all()
+            conf["uls_utilisation"] = conf["configuration"].map(lambda c: worst.get(c, np.nan))
+            conf["uls_pass"] = conf["configuration"].map(lambda c: bool(ok[c]) if c in ok else None)
+        res["uls_meta"] = {"gamma_mean": factors.gamma_mean, "gamma_dyn": factors.gamma_dyn,
+                           "consequence_class": factors.consequence_class, "source": factors.source,
+                           "factor_set": factors.factor_set, "return_period_years": rp}
+    # the cell's MPM on every record of the cell (cases.csv, study.nc)
+    cases = frame.copy()
+    if len(table):
+        mpm = table.set_index(["configuration", "sea_state", "tide"])["mpm_N"]
+        idx = pd.MultiIndex.from_frame(cases[["configuration", "sea_state", "tide"]])
+        cases["mpm_N"] = mpm.reindex(idx).to_numpy()
+    res.update(extremes=table, return_tension=returns, uls=uls, configurations=conf, cases=cases)
+    return res

@@ -51,7 +51,8 @@ from typing import Any
 
 from ..hydro.radiation import HydroModel
 from ..sim.record import RecordSpec
-from ..sim.reducers import evaluate_record, fatigue_columns, run_record, threshold_columns  # noqa: F401 - interface
+from ..sim.reducers import (ROW_META, evaluate_record, fatigue_columns, flat_row, run_record,  # noqa: F401
+                            threshold_columns)
 from ..sim.simulation import SimulationSettings
 
 LOG = logging.getLogger(__name__)
@@ -59,8 +60,6 @@ LOG = logging.getLogger(__name__)
 __all__ = ["RecordSpec", "BatchResult", "Deferred", "simulate_batch", "iter_batch", "prepare_hydro", "run_record",
            "evaluate_record", "hydro_for_spec", "default_workers", "fatigue_columns", "threshold_columns", "record_row"]
 
-#: Columns of a summary row that are not simulation results.
-ROW_META = ("index", "label", "seed", "error", "wall_seconds", "worker_pid")
 
 
 # ===================================================================== hydrodynamics
@@ -94,7 +93,8 @@ def hydro_for_spec(spec: RecordSpec) -> HydroModel:
 
 
 def record_row(index: int, spec: RecordSpec, hydro: HydroModel | None, error: str | None = None) -> dict:
-    """One record's result row (errors caught into ``row["error"]``), as every executor returns it."""
+    """One record's result row (errors caught into ``row["error"]``), as every executor returns it:
+    the run's keys (:data:`ROW_META`) and the :meth:`RecordResult.to_dict` of the record."""
     return _row(index, spec, hydro, error, False)[0]
 
 
@@ -112,8 +112,8 @@ def _row(index: int, spec: RecordSpec, hydro: HydroModel | None, hydro_error: st
         row["seed"] = spec.effective_seed
         if hydro is None:
             raise RuntimeError(f"hydrodynamic model failed: {hydro_error}")
-        values, ds = evaluate_record(spec, hydro)
-        row.update(values)
+        result, ds = evaluate_record(spec, hydro)
+        row.update(result.to_dict())
     except Exception as exc:  # noqa: BLE001 - a failing record is reported, not raised
         row["error"] = f"{type(exc).__name__}: {exc}"
         LOG.debug("record %d failed:\n%s", index, traceback.format_exc())
@@ -572,6 +572,7 @@ def simulate_batch(
     for row, ds in iter_batch(specs, n_workers=n_workers, keys=keys, models=models, errors=errors,
                               keep_timeseries=keep_timeseries, chunk_size=chunk_size, max_in_flight=max_in_flight,
                               mp_context=mp_context, warm_up=warm_up, worker_rss=worker_rss):
+        row = flat_row(row)
         rows[row["index"]] = row
         if series is not None:
             series[row["index"]] = ds
@@ -580,7 +581,7 @@ def simulate_batch(
 
     for i, row in enumerate(rows):
         if row is None:  # pragma: no cover - defensive: every record gets a row
-            rows[i] = _failed_rows([(i, specs[i], keys[i])], "not run")[0][0]
+            rows[i] = flat_row(_failed_rows([(i, specs[i], keys[i])], "not run")[0][0])
     frame = pd.DataFrame.from_records(rows)
     if len(frame):
         head, tail = ["label", "seed", "error"], ["wall_seconds", "worker_pid"]

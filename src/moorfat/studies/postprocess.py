@@ -1,10 +1,13 @@
-"""Post-processors of one configuration over a site: annual damage, energy, tides, screening.
+"""Post-processors of a study's fold: annual damage, seed spread, DEL, energy, tides, screening.
 
-Each is a function of the records' case table and result rows (the result store's
-content): :func:`fold_site` gives a configuration's :class:`SiteFatigue` (annual damage
-per component with the seed spread, DEL, life, energy yield, the tide table and the tide
-loss); :func:`spectral_site_damage` the linear frequency-domain screening of the same
-site. Annual damage::
+Each is a function of the fold (:func:`moorfat.studies.fold.fold_records`, one Dataset of
+every record over configuration, sea state, tide and seed) and of its exposure table
+(:func:`moorfat.studies.exposure.exposure_table`), for every configuration at once:
+:func:`site_numbers` gives the annual damage of every cell, per component and
+configuration the damage per year with the seed spread, DEL and life (``annual.csv``),
+the energy yield and the tide table with the tide loss; :func:`spectral_site_damage` the
+linear frequency-domain screening of a site. :func:`fold_site` is one configuration's
+(``moorfat site-fatigue``: :class:`SiteFatigue`). Annual damage::
 
     D_year = sum_ss sum_tide mean_seeds(D_record) * p_ss * p_tide * SECONDS_PER_YEAR / T_record
 
@@ -24,14 +27,15 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ..constants import SECONDS_PER_YEAR
+from ..constants import JOULES_PER_MWH, SECONDS_PER_YEAR
 from ..sim.record import RecordSpec
 from ..waves.scatter import ScatterTable, SeaStateCell
 from ..model.tide import TideCase
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["SiteFatigue", "fold_site", "spectral_site_damage", "tide_table", "tide_loss"]
+__all__ = ["SiteFatigue", "SiteNumbers", "fold_site", "site_numbers", "spectral_site_damage", "tide_table",
+           "tide_loss", "fatigue_pass"]
 
 
 def spectral_site_damage(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[SeaStateCell] | None = None,
@@ -250,7 +254,7 @@ def tide_table(frame: pd.DataFrame, p_ss: np.ndarray, tide_first: pd.DataFrame, 
     -------
     pandas.DataFrame
     """
-    year = SECONDS_PER_YEAR / 3.6e9
+    year = SECONDS_PER_YEAR / JOULES_PER_MWH
     hits = (np.nanmean(hits_up + hits_lo, axis=2) / duration[:, None]) * SECONDS_PER_YEAR
     rows = []
     for k, (_, t) in enumerate(tide_first.iterrows()):
@@ -276,6 +280,151 @@ def tide_loss(tides: pd.DataFrame, column: str = "effective_energy_MWh_per_year"
         return float("nan")
     weighted = float((tides[column] * tides["tide_fraction"]).sum())
     return 1.0 - weighted / float(mean[column].iloc[0])
+
+
+def fatigue_pass(life: float, design_life: float | None) -> bool | None:
+    """``life >= design_life`` [years]; None without a design life or a life (NaN)."""
+    if design_life is None or math.isnan(life):
+        return None
+    return bool(life >= design_life)
+
+
+@dataclass(frozen=True)
+class SiteNumbers:
+    """The annual numbers of every configuration of a fold (:func:`site_numbers`).
+
+    Attributes
+    ----------
+    damage : xarray.Dataset
+        Over ``configuration``, ``sea_state``, ``tide``, ``component`` (and ``seed``):
+        ``damage_mean``, ``damage_std`` [-], ``damage_per_year`` [1/year],
+        ``total_damage_per_year`` [1/year], ``record_damage`` [-], ``duration`` (per
+        configuration and sea state) [s], ``mean_power`` (seed mean, per cell) [W].
+    annual : pandas.DataFrame
+        Per configuration and component: the columns of ``annual.csv``
+        (:class:`SiteFatigue` ``annual``).
+    energy : pandas.DataFrame
+        Per configuration (index): ``energy_MWh_per_year``, ``effective_energy_MWh_per_year``
+        [MWh/year], ``tide_loss``, ``covered_probability``, ``n_clipped_cells``,
+        ``clipped_probability``, ``n_failed``.
+    tides : pandas.DataFrame
+        Per configuration and tide case: :func:`tide_table` with ``configuration``.
+    """
+
+    damage: xr.Dataset
+    annual: pd.DataFrame
+    energy: pd.DataFrame
+    tides: pd.DataFrame
+
+
+def _durations(ds: xr.Dataset) -> np.ndarray:
+    """Record length after the transient per configuration and sea state [s], shape (n_conf, n_ss).
+
+    It depends on the sea state only (the ramp follows Tp)."""
+    n_c, n_ss = ds.sizes["configuration"], ds.sizes["sea_state"]
+    if "fatigue_duration_s" not in ds:
+        return np.full((n_c, n_ss), np.nan)
+    out = np.full((n_c, n_ss), np.nan)
+    for c in range(n_c):
+        dur = ds["fatigue_duration_s"].values[c].astype(float).reshape(n_ss, -1)
+        if np.isfinite(dur).any():
+            out[c] = np.nanmax(dur, axis=1)
+            if np.any(out[c] - np.nanmin(dur, axis=1) > 1e-9):  # pragma: no cover - a bug
+                raise RuntimeError("records of one sea state have different lengths; cannot weight them")
+    return out
+
+
+def site_numbers(ds: xr.Dataset, exposure: xr.Dataset, specs: Sequence[RecordSpec], *, dff: float = 1.0
+                 ) -> SiteNumbers:
+    """Annual damage, seed spread, DEL, life, energy and tides of every configuration of a fold.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        :func:`moorfat.studies.fold.fold_records` (its ``component`` the components of ``specs``).
+    exposure : xarray.Dataset
+        :func:`moorfat.studies.exposure.exposure_table` of ``ds``.
+    specs : sequence of RecordSpec
+        Each configuration's base record: its fatigue components and options.
+    dff : float
+        Design fatigue factor [-].
+
+    Returns
+    -------
+    SiteNumbers
+    """
+    from ..fatigue.damage import fatigue_life, site_annual_damage
+
+    configs = [int(c) for c in ds["configuration"].values]
+    n_ss = ds.sizes["sea_state"]
+    p_ss, p_tide = exposure["p_sea_state"], exposure["p_tide"]
+    weight = exposure["fraction"].values  # (sea_state, tide)
+    duration = xr.DataArray(_durations(ds), dims=("configuration", "sea_state"),
+                            coords={"configuration": ds["configuration"].values, "sea_state": ds["sea_state"].values})
+    record = ds["damage_per_record"].transpose("configuration", "sea_state", "tide", "seed", "component")
+    out = site_annual_damage(record, p_sea_state=p_ss, p_tide=p_tide, duration=duration)
+    out["record_damage"] = record.assign_attrs(long_name="record damage", units="1")
+    out["duration"] = duration.assign_attrs(long_name="record length after the transient", units="s")
+    power = np.mean(ds["mean_power_W"].values.astype(float), axis=3)  # (configuration, sea_state, tide)
+    effective = np.mean(ds["mean_effective_power_W"].values.astype(float), axis=3)
+    out["mean_power"] = xr.DataArray(power, dims=("configuration", "sea_state", "tide")).assign_attrs(units="W")
+    # spread over seeds: standard error of each weighted cell, summed in quadrature
+    n_seeds = ds.sizes["seed"]
+    if n_seeds > 1:
+        se = out["damage_std"] / math.sqrt(n_seeds) * p_ss * p_tide * SECONDS_PER_YEAR / duration
+        se_total = np.sqrt((se ** 2).sum(("sea_state", "tide")))
+    else:
+        se_total = xr.full_like(out["total_damage_per_year"], np.nan)
+    # DEL of one year of operation: the year's load moment sum mean_seeds(M) p_ss p_tide
+    # year / T over n_ref cycles (fatigue.n_ref, default 1 Hz x one year)
+    moment = ds["load_moment"].transpose(*record.dims)
+    moment_year = (moment.mean("seed") * p_ss * p_tide * SECONDS_PER_YEAR / duration).sum(("sea_state", "tide"))
+    failed = ds["failed"].values.reshape(len(configs), -1).any(axis=1)
+    total = out["total_damage_per_year"].transpose("configuration", "component").values
+    se_total = se_total.transpose("configuration", "component").values
+    moment_year = moment_year.transpose("configuration", "component").values
+    slopes = ds["del_m"].values.reshape(len(configs), -1, ds.sizes["component"])  # records in their order
+    annual, energy, tides = [], [], []
+    for i, (c, spec) in enumerate(zip(configs, specs)):
+        n_ref_year = dict(spec.fatigue_options).get("n_ref") or SECONDS_PER_YEAR * 1.0
+        for j, (comp, signal) in enumerate(spec.fatigue):
+            m = slopes[i, :, j]
+            slope = float(m[~np.isnan(m)][0]) if (~np.isnan(m)).any() else float("nan")
+            # no number rather than a wrong one: a failed record leaves its sea state out
+            d_year = float(total[i, j]) if not failed[i] else float("nan")
+            annual.append({
+                "configuration": c, "component": comp.name, "damage_per_year": d_year,
+                "seed_cov": float(se_total[i, j]) / d_year if d_year > 0 else float("nan"),
+                "dff": dff, "life_years": fatigue_life(d_year, dff=dff) if math.isfinite(d_year) else np.nan,
+                "curve": comp.curve.name, "signal": signal,
+                "del_N": (float(moment_year[i, j]) / n_ref_year) ** (1.0 / slope) if not failed[i] else float("nan"),
+                "del_m": slope, "del_n_ref": float(n_ref_year),
+            })
+        tides_c = tide_table(None, p_ss.to_numpy(), _tide_first(ds, i), power[i], effective[i],
+                             ds["end_stop_hits_upper"].values[i].astype(float),
+                             ds["end_stop_hits_lower"].values[i].astype(float), duration.values[i])
+        tides.append(tides_c.assign(configuration=c))
+        clipped = ds["clipped"].values[i, :, 0, 0].astype(bool) if "clipped" in ds else np.zeros(n_ss, bool)
+        probability = ds["probability"].values[i, :, 0, 0]
+        energy.append({
+            "configuration": c,
+            "energy_MWh_per_year": float(np.sum(power[i] * weight) * SECONDS_PER_YEAR / JOULES_PER_MWH),
+            "effective_energy_MWh_per_year": float(np.sum(effective[i] * weight) * SECONDS_PER_YEAR
+                                                   / JOULES_PER_MWH),
+            "tide_loss": tide_loss(tides_c), "covered_probability": float(p_ss.sum()),
+            "n_clipped_cells": int(clipped.sum()), "clipped_probability": float(probability[clipped].sum()),
+            "n_failed": int(ds["failed"].values[i].sum()),
+        })
+    tides = pd.concat(tides, ignore_index=True)
+    tides = tides[["configuration", *[k for k in tides.columns if k != "configuration"]]]
+    return SiteNumbers(damage=out, annual=pd.DataFrame(annual), energy=pd.DataFrame(energy).set_index("configuration"),
+                       tides=tides)
+
+
+def _tide_first(ds: xr.Dataset, i: int) -> pd.DataFrame:
+    """The ``i``-th configuration's tide cases: ``tide_level``, ``tide_fraction``, ``static_stroke_m``."""
+    cols = {k: ds[k].values[i, 0, :, 0] for k in ("tide_level", "tide_fraction", "static_stroke_m") if k in ds}
+    return pd.DataFrame(cols, index=pd.Index(ds["tide"].values, name="tide"))
 
 
 def fold_site(spec: RecordSpec, table: ScatterTable, records: Sequence[RecordSpec], cases: pd.DataFrame,
@@ -311,120 +460,48 @@ def fold_site(spec: RecordSpec, table: ScatterTable, records: Sequence[RecordSpe
     -------
     SiteFatigue
     """
-    from ..fatigue.damage import fatigue_life, resolve_dff, site_annual_damage
+    from .. import _version
+    from ..fatigue.damage import resolve_dff
+    from ..sim.reducers import RecordResult, flat_row
+    from .exposure import exposure_table
+    from .fold import fold_records
 
     dff_value = 1.0 if dff is None else resolve_dff(dff)
-    frame = pd.DataFrame(list(rows))
+    results = [None if r.get("error") else RecordResult.from_dict(r) for r in rows]
+    ds = fold_records(cases, results, components=[comp.name for comp, _ in spec.fatigue])
+    numbers = site_numbers(ds, exposure_table(ds), [spec], dff=dff_value)
+    frame = pd.DataFrame([flat_row(r) for r in rows])
     frame = pd.concat([cases, frame.drop(columns=[c for c in frame if c in cases or c == "index"])], axis=1)
     frame["key"] = keys
     if "error" not in frame:
         frame["error"] = None
-    failed = frame["error"].notna()
-    names = [comp.name for comp, _ in spec.fatigue]
-
-    # damage over (sea_state, tide, seed, component)
-    n_ss, n_tide = int(cases["sea_state"].max()) + 1, int(cases["tide"].max()) + 1
-    seed_values = sorted(cases["seed"].unique())
-    shape = (n_ss, n_tide, len(seed_values))
-    idx = (cases["sea_state"].to_numpy(), cases["tide"].to_numpy(),
-           np.searchsorted(seed_values, cases["seed"].to_numpy()))
-
-    def gridded(column: str) -> np.ndarray:
-        """A per-record column over (sea_state, tide, seed); NaN where absent (failed)."""
-        out = np.full(shape, np.nan)
-        if column in frame:
-            out[idx] = frame[column].astype(float).to_numpy()
-        return out
-
-    rec = np.stack([gridded(f"fatigue.{n}.damage_per_record") for n in names], axis=-1)
-    moment = np.stack([gridded(f"fatigue.{n}.load_moment") for n in names], axis=-1)
-    slopes = []
-    for name in names:
-        m_col = frame.get(f"fatigue.{name}.del_m")
-        slopes.append(float(m_col.dropna().iloc[0]) if m_col is not None and m_col.notna().any() else float("nan"))
-    power = gridded("mean_power_W").mean(axis=2)
-    effective = gridded("mean_effective_power_W").mean(axis=2)
-    dur = gridded("fatigue_duration_s").reshape(n_ss, -1)
     first = cases.drop_duplicates("sea_state").set_index("sea_state").sort_index()
     tide_first = cases.drop_duplicates("tide").set_index("tide").sort_index()
-    coords = {
-        "sea_state": np.arange(n_ss), "tide": np.arange(n_tide), "seed": np.array(seed_values),
-        "component": names,
+    damage = numbers.damage.isel(configuration=0, drop=True).assign_coords({
         "hm0": ("sea_state", first["hm0"].to_numpy(), {"units": "m"}),
         "period": ("sea_state", first["period"].to_numpy(), {"units": "s", "long_name": f"{table.period_label} bin"}),
         "tp": ("sea_state", first["tp"].to_numpy(), {"units": "s"}),
         "probability": ("sea_state", first["probability"].to_numpy(), {"units": "1"}),
         "tide_level": ("tide", tide_first["tide_level"].to_numpy(), {"units": "m"}),
         "tide_fraction": ("tide", tide_first["tide_fraction"].to_numpy(), {"units": "1"}),
-    }
-    damage = xr.DataArray(rec, dims=("sea_state", "tide", "seed", "component"), coords=coords)
-    # the record length after the transient depends on the sea state only (the ramp follows Tp)
-    if np.isfinite(dur).any():
-        dur_ss = np.nanmax(dur, axis=1)
-        spread = dur_ss - np.nanmin(dur, axis=1)
-    else:
-        dur_ss, spread = np.full(n_ss, np.nan), np.zeros(n_ss)
-    if np.any(spread > 1e-9):
-        raise RuntimeError("records of one sea state have different lengths; cannot weight them")  # pragma: no cover
-    duration = xr.DataArray(dur_ss, dims="sea_state", coords={"sea_state": np.arange(n_ss)})
-    p_ss = xr.DataArray(first["probability"].to_numpy(), dims="sea_state", coords={"sea_state": np.arange(n_ss)})
-    p_tide = xr.DataArray(tide_first["tide_fraction"].to_numpy(), dims="tide", coords={"tide": np.arange(n_tide)})
-    ds = site_annual_damage(damage, p_sea_state=p_ss, p_tide=p_tide, duration=duration)
-    ds["record_damage"] = damage.assign_attrs(long_name="record damage", units="1")
-    ds["duration"] = duration.assign_attrs(long_name="record length after the transient", units="s")
-    ds["mean_power"] = xr.DataArray(power, dims=("sea_state", "tide")).assign_attrs(units="W")
-    ds = ds.assign_coords({k: v for k, v in coords.items() if k not in ds.coords})
-    from .. import __version__
-
-    ds.attrs.update({
+    })
+    energy = numbers.energy.loc[0]
+    damage.attrs.update({
         "site": table.site, "table": table.path or table.name, "table_source": table.source,
         "spectrum": cases.attrs.get("spectrum", ""), "tp_method": tp_method, "config_file": spec.source,
-        "moorfat_version": __version__, "seconds_per_year": SECONDS_PER_YEAR,
+        "moorfat_version": _version.__version__, "seconds_per_year": SECONDS_PER_YEAR,
+        "n_clipped_cells": int(energy["n_clipped_cells"]), "clipped_probability": float(energy["clipped_probability"]),
     })
-
-    # spread over seeds: standard error of each weighted cell, summed in quadrature
-    n_seeds = len(seed_values)
-    if n_seeds > 1:
-        se = ds["damage_std"] / math.sqrt(n_seeds) * p_ss * p_tide * SECONDS_PER_YEAR / duration
-        se_total = np.sqrt((se ** 2).sum(("sea_state", "tide")))
-    else:
-        se_total = xr.full_like(ds["total_damage_per_year"], np.nan)
-    # DEL of one year of operation: the year's load moment sum mean_seeds(M) p_ss p_tide
-    # year / T over n_ref cycles (fatigue.n_ref, default 1 Hz x one year)
-    n_ref_year = dict(spec.fatigue_options).get("n_ref") or SECONDS_PER_YEAR * 1.0
-    moment_year = (xr.DataArray(moment, dims=damage.dims).mean("seed")
-                   * p_ss * p_tide * SECONDS_PER_YEAR / duration).sum(("sea_state", "tide"))
-    annual_rows = []
-    for j, (comp, signal) in enumerate(spec.fatigue):
-        # no number rather than a wrong one: a failed record leaves its sea state out
-        d_year = float(ds["total_damage_per_year"].isel(component=j)) if not failed.any() else float("nan")
-        annual_rows.append({
-            "component": comp.name, "damage_per_year": d_year,
-            "seed_cov": float(se_total.isel(component=j)) / d_year if d_year > 0 else float("nan"),
-            "dff": dff_value, "life_years": fatigue_life(d_year, dff=dff_value) if math.isfinite(d_year) else np.nan,
-            "curve": comp.curve.name, "signal": signal,
-            "del_N": (float(moment_year.isel(component=j)) / n_ref_year) ** (1.0 / slopes[j])
-            if not failed.any() else float("nan"),
-            "del_m": slopes[j], "del_n_ref": float(n_ref_year),
-        })
-    annual = pd.DataFrame(annual_rows).set_index("component")
+    annual = numbers.annual.drop(columns="configuration").set_index("component")
     if spectral:
         fd = _spectral_damage(spec, records, cases)
         annual["damage_per_year_dirlik"] = fd["total_dirlik"].values
         annual["damage_per_year_narrow_band"] = fd["total_narrow_band"].values
-        ds["damage_per_year_dirlik"] = fd["dirlik"].assign_coords(ds["damage_per_year"].coords)
-        ds["damage_per_year_narrow_band"] = fd["narrow_band"].assign_coords(ds["damage_per_year"].coords)
-    weight = (p_ss * p_tide).to_numpy()
-    energy = float(np.sum(power * weight) * SECONDS_PER_YEAR / 3.6e9)
-    energy_effective = float(np.sum(effective * weight) * SECONDS_PER_YEAR / 3.6e9)
-    tides_table = tide_table(frame, p_ss.to_numpy(), tide_first, power, effective,
-                             gridded("end_stop_hits_upper"), gridded("end_stop_hits_lower"), dur_ss)
-    clipped_first = first["clipped"].to_numpy(dtype=bool) if "clipped" in first else np.zeros(n_ss, bool)
-    ds.attrs.update({"n_clipped_cells": int(clipped_first.sum()),
-                     "clipped_probability": float(first["probability"].to_numpy()[clipped_first].sum())})
-    result = SiteFatigue(cases=frame, damage=ds, annual=annual, energy_MWh_per_year=energy,
-                         effective_energy_MWh_per_year=energy_effective,
-                         covered_probability=float(p_ss.sum()), n_computed=n_computed, n_reused=n_reused,
-                         n_failed=int(failed.sum()), wall_seconds=wall_seconds, tides=tides_table,
-                         tide_loss=tide_loss(tides_table))
-    return result
+        damage["damage_per_year_dirlik"] = fd["dirlik"].assign_coords(damage["damage_per_year"].coords)
+        damage["damage_per_year_narrow_band"] = fd["narrow_band"].assign_coords(damage["damage_per_year"].coords)
+    tides = numbers.tides.drop(columns="configuration")
+    return SiteFatigue(cases=frame, damage=damage, annual=annual, energy_MWh_per_year=float(energy["energy_MWh_per_year"]),
+                       effective_energy_MWh_per_year=float(energy["effective_energy_MWh_per_year"]),
+                       covered_probability=float(energy["covered_probability"]), n_computed=n_computed,
+                       n_reused=n_reused, n_failed=int(frame["error"].notna().sum()), wall_seconds=wall_seconds,
+                       tides=tides, tide_loss=float(energy["tide_loss"]))

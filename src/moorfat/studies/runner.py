@@ -47,6 +47,12 @@ class RunOutcome:
     wall_seconds: float
     hydro_seconds: float
 
+    def results(self) -> list:
+        """The rows as :class:`moorfat.sim.reducers.RecordResult` (``None`` for a failed record)."""
+        from ..sim.reducers import RecordResult
+
+        return [None if row.get("error") else RecordResult.from_dict(row) for row in self.rows]
+
 
 def run_records(records: Sequence[RecordSpec], *, out: str | Path | None = None, executor=None,
                 progress: bool = False) -> RunOutcome:

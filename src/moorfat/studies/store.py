@@ -1,7 +1,8 @@
 """The result store: an append-only journal of finished records, keyed by their inputs.
 
 ``DIR/records.jsonl`` holds one JSON line ``{"key": record_key, "row": {...}}`` per finished
-record, written, flushed and synced the moment the record is done, so a run killed at any
+record (the row: the run's keys and the record's :meth:`moorfat.sim.reducers.RecordResult.to_dict`;
+rows of earlier versions, flat, are read by the same :meth:`~moorfat.sim.reducers.RecordResult.from_dict`), written, flushed and synced the moment the record is done, so a run killed at any
 moment (SIGKILL included) loses only the records in flight. Reading keeps the rows of the
 wanted keys that did not fail (the last line of a key wins); a line cut short by a crash
 is skipped and the next append starts on a fresh line. Tables, NetCDF files and the
@@ -29,15 +30,20 @@ JOURNAL = "records.jsonl"
 
 
 def json_safe(row: dict) -> dict:
-    """A row with numpy scalars as Python numbers and NaN/inf as None (plain JSON)."""
-    out = {}
-    for k, v in row.items():
-        if isinstance(v, (np.floating, np.integer, np.bool_)):
-            v = v.item()
-        if isinstance(v, float) and not math.isfinite(v):
-            v = None
-        out[k] = v
-    return out
+    """A row with numpy scalars as Python numbers and NaN/inf as None, at any depth (plain JSON)."""
+    return {k: _plain(v) for k, v in row.items()}
+
+
+def _plain(v: Any) -> Any:
+    if isinstance(v, dict):
+        return {k: _plain(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_plain(x) for x in v]
+    if isinstance(v, (np.floating, np.integer, np.bool_)):
+        v = v.item()
+    if isinstance(v, float) and not math.isfinite(v):
+        v = None
+    return v
 
 
 class ResultStore:

@@ -28,8 +28,10 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+import xarray as xr
 
-from ..constants import SECONDS_PER_YEAR
+from ..constants import JOULES_PER_MWH, SECONDS_PER_YEAR
+from .postprocess import fatigue_pass
 
 __all__ = ["pareto_front", "select_per_cell", "control_steps", "DAMPING_KEY"]
 
@@ -89,33 +91,33 @@ def select_per_cell(cells: pd.DataFrame, *, limit: str | None = None) -> pd.Data
     return pd.DataFrame(chosen).reset_index(drop=True)
 
 
-def _cells(frame: pd.DataFrame, sites, configurations: list[int]) -> pd.DataFrame:
-    """Per (configuration, sea_state, tide): power, peaks, weights, damage per component per year."""
-    out = []
-    for c in configurations:
-        sub = frame[frame["configuration"] == c]
-        g = sub.groupby(["sea_state", "tide"])
-        cell = g.agg(power=("mean_effective_power_W", "mean"), absorbed=("mean_power_W", "mean"),
-                     p_ss=("probability", "first"), p_tide=("tide_fraction", "first"),
-                     duration=("fatigue_duration_s", "first"), max_tension=("max_tension_N", "max"),
-                     hm0=("hm0", "first"), period=("period", "first")).reset_index()
-        cell["peaks"] = g["peaks_over_threshold"].mean().to_numpy() if "peaks_over_threshold" in sub else 0.0
-        hits = (sub["end_stop_hits_upper"] + sub["end_stop_hits_lower"]).groupby([sub["sea_state"], sub["tide"]])
-        cell["hits"] = hits.mean().to_numpy()
-        slack = sub["slack_events"].groupby([sub["sea_state"], sub["tide"]])
-        cell["slack"] = slack.mean().to_numpy()
-        dpy = sites[c].damage["damage_per_year"]  # (sea_state, tide, component), weighted
-        for comp in dpy["component"].values:
-            d = dpy.sel(component=comp).values
-            cell[f"damage.{comp}"] = [float(d[int(i), int(k)]) for i, k in zip(cell["sea_state"], cell["tide"])]
-        cell["configuration"] = c
-        out.append(cell)
-    return pd.concat(out, ignore_index=True)
+def _cells(frame: pd.DataFrame, damage, exposure, configurations: list[int]) -> pd.DataFrame:
+    """Per (configuration, sea_state, tide): power, peaks, exposure, damage per component per year.
+
+    ``damage``: the annual damage of every cell (``damage_per_year`` over configuration,
+    sea_state, tide, component); ``exposure``: the study's exposure table."""
+    sub = frame[frame["configuration"].isin(configurations)]
+    by = [sub["configuration"], sub["sea_state"], sub["tide"]]
+    g = sub.groupby(["configuration", "sea_state", "tide"])
+    cell = g.agg(power=("mean_effective_power_W", "mean"), absorbed=("mean_power_W", "mean"),
+                 duration=("fatigue_duration_s", "first"), max_tension=("max_tension_N", "max"),
+                 hm0=("hm0", "first"), period=("period", "first")).reset_index()
+    cell["peaks"] = g["peaks_over_threshold"].mean().to_numpy() if "peaks_over_threshold" in sub else 0.0
+    cell["hits"] = (sub["end_stop_hits_upper"] + sub["end_stop_hits_lower"]).groupby(by).mean().to_numpy()
+    cell["slack"] = sub["slack_events"].groupby(by).mean().to_numpy()
+    at = {"sea_state": xr.DataArray(cell["sea_state"].to_numpy()), "tide": xr.DataArray(cell["tide"].to_numpy())}
+    cell["p_tide"] = exposure["p_tide"].sel(tide=at["tide"]).values
+    cell["fraction"] = exposure["fraction"].sel(**at).values
+    cell["seconds"] = exposure["seconds"].sel(**at).values
+    dpy = damage["damage_per_year"].sel(configuration=xr.DataArray(cell["configuration"].to_numpy()), **at)
+    for comp in damage["component"].values:  # each cell's damage per year, weighted
+        cell[f"damage.{comp}"] = dpy.sel(component=comp).values.astype(float)
+    return cell
 
 
 def _step_row(name: str, chosen: pd.DataFrame, group: dict, spec, components: list[str], dff: float) -> dict:
-    w = chosen["p_ss"] * chosen["p_tide"]
-    year = SECONDS_PER_YEAR / 3.6e9
+    w = chosen["fraction"]
+    year = SECONDS_PER_YEAR / JOULES_PER_MWH
     row: dict[str, Any] = {"step": name, **group, "configuration": None, DAMPING_KEY: None}
     row["aep_MWh"] = float((chosen["power"] * w).sum() * year)
     row["aep_absorbed_MWh"] = float((chosen["absorbed"] * w).sum() * year)
@@ -127,19 +129,17 @@ def _step_row(name: str, chosen: pd.DataFrame, group: dict, spec, components: li
     row["governing_component"] = gov
     life = math.inf if damages[gov] == 0 else 1.0 / (dff * damages[gov])
     row["fatigue_life_years"] = life
-    from .study import fatigue_pass
-
     row["fatigue_pass"] = fatigue_pass(life, spec.design_life_years)
     weighted = chosen[chosen["p_tide"] > 0]
     row["max_tension_N"] = float(weighted["max_tension"].max())
-    rate = w * SECONDS_PER_YEAR / chosen["duration"]
+    rate = chosen["seconds"] / chosen["duration"]
     row["peaks_over_threshold_per_year"] = float((chosen["peaks"] * rate).sum())
     row["end_stop_hits_per_year"] = float((chosen["hits"] * rate).sum())
     row["slack_events_per_year"] = float((chosen["slack"] * rate).sum())
     return row
 
 
-def control_steps(configurations: pd.DataFrame, frame: pd.DataFrame, spec, sites
+def control_steps(configurations: pd.DataFrame, frame: pd.DataFrame, spec, numbers, exposure
                   ) -> tuple[pd.DataFrame | None, pd.DataFrame | None]:
     """The control steps 0-2 when the damping is swept (the ``steps.csv`` rows) and their choices.
 
@@ -150,8 +150,10 @@ def control_steps(configurations: pd.DataFrame, frame: pd.DataFrame, spec, sites
     frame : pandas.DataFrame
         The case table (one row per record).
     spec : moorfat.studies.spec.StudySpec
-    sites : list of moorfat.studies.postprocess.SiteFatigue
-        Each configuration's fold.
+    numbers : moorfat.studies.postprocess.SiteNumbers
+        The annual numbers of every configuration (the damage of every cell, the DFF).
+    exposure : xarray.Dataset
+        The study's exposure table (:func:`moorfat.studies.exposure.exposure_table`).
 
     Returns
     -------
@@ -167,9 +169,9 @@ def control_steps(configurations: pd.DataFrame, frame: pd.DataFrame, spec, sites
     if DAMPING_KEY not in spec.swept_keys:
         return None, None
     others = [k for k in spec.swept_keys if k != DAMPING_KEY]
-    components = [str(c) for c in sites[0].annual.index]
-    dff = float(sites[0].annual["dff"].iloc[0])
-    numbers = [c for c in configurations.columns if c != "configuration" and c not in spec.swept_keys]
+    components = [str(c) for c in numbers.damage["component"].values]
+    dff = float(numbers.annual["dff"].iloc[0])
+    columns = [c for c in configurations.columns if c != "configuration" and c not in spec.swept_keys]
     rows, optimal = [], []
     groups = configurations.groupby(others, sort=False, dropna=False) if others else [((), configurations)]
     for gkey, g in groups:
@@ -177,8 +179,8 @@ def control_steps(configurations: pd.DataFrame, frame: pd.DataFrame, spec, sites
         group = dict(zip(others, gkey))
         best = g.loc[g["aep_MWh"].astype(float).idxmax()]
         rows.append({"step": "step0", **group, "configuration": int(best["configuration"]),
-                     DAMPING_KEY: best[DAMPING_KEY], **{k: best[k] for k in numbers}})
-        cells = _cells(frame, sites, [int(c) for c in g["configuration"]])
+                     DAMPING_KEY: best[DAMPING_KEY], **{k: best[k] for k in columns}})
+        cells = _cells(frame, numbers.damage, exposure, [int(c) for c in g["configuration"]])
         damping = dict(zip(g["configuration"].astype(int), g[DAMPING_KEY].astype(float)))
         steps = [("step1", None)]
         if spec.peak_threshold is not None:
@@ -197,6 +199,6 @@ def control_steps(configurations: pd.DataFrame, frame: pd.DataFrame, spec, sites
                 DAMPING_KEY: chosen["configuration"].map(damping), "mean_effective_power_W": chosen["power"],
                 "peaks_over_threshold": chosen["peaks"],
             }))
-    steps = pd.DataFrame(rows, columns=["step", *others, "configuration", DAMPING_KEY, *numbers])
+    steps = pd.DataFrame(rows, columns=["step", *others, "configuration", DAMPING_KEY, *columns])
     steps["configuration"] = steps["configuration"].astype("Int64")  # empty for steps 1 and 2
     return steps, pd.concat(optimal, ignore_index=True) if optimal else None
