@@ -17,3 +17,6 @@ SECONDS_PER_YEAR: float = 365.25 * 86400.0
 SECONDS_PER_HOUR: float = 3600.0
 #: Joules in a megawatt-hour [J/MWh]: energies per year in MWh are ``power [W] x seconds / JOULES_PER_MWH``.
 JOULES_PER_MWH: float = 3.6e9
+#: Default duration of a short-term stationary sea state (a "storm") [s]: 3 hours, the
+#: storm of the short-term extremes and the state duration of an environmental contour.
+STORM_DURATION: float = 10800.0

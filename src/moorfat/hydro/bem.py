@@ -69,14 +69,15 @@ from .mesh import (  # noqa: F401 - the meshing is part of this module's interfa
     PANELS_PER_WAVELENGTH,
     TOP_CLEARANCE_FRACTION,
     BEMMesh,
-    _check_positive,
-    _wavenumber,
+    check_positive,
     build_mesh,
     default_panel_size,
 )
 from ..constants import G, RHO
 from ..errors import InputError
 from ..model.geometry import Floater
+from ..output import atomic_write
+from ..waves.resource import wavenumber
 
 logger = logging.getLogger(__name__)
 
@@ -87,6 +88,7 @@ __all__ = [
     "build_mesh",
     "default_panel_size",
     "solve_bem",
+    "run_bem",
     "default_cache_dir",
     "cache_key",
     "benchmark_bem",
@@ -214,19 +216,6 @@ def _from_file(ds: xr.Dataset) -> xr.Dataset:
     return out
 
 
-def _write_atomic(ds: xr.Dataset, path: Path) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.stem + ".", suffix=".tmp.nc", dir=path.parent)
-    os.close(fd)
-    try:
-        _to_file(ds).to_netcdf(tmp, engine="h5netcdf")
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.remove(tmp)
-        raise
-
-
 def _read(path: Path) -> xr.Dataset | None:
     try:
         with xr.open_dataset(path, engine="h5netcdf") as f:
@@ -265,10 +254,13 @@ def _solver() -> Any:
     return _SOLVER
 
 
-def _run_bem(
+def run_bem(
     mesh: BEMMesh, *, omega: np.ndarray, water_depth: float, rho: float, g: float
 ) -> dict[str, np.ndarray]:
-    """Run capytaine; returns moorfat-convention arrays (see :func:`solve_bem`).
+    """Run capytaine on a mesh, uncached; returns moorfat-convention arrays (see :func:`solve_bem`).
+
+    :func:`solve_bem` is this plus the mesh rule, the checks and the disk cache; ``moorfat
+    bench`` times it against capytaine's stock engine on the same mesh.
 
     The problems are solved one by one with ``BEMSolver.solve``, frequency by frequency
     (the surge and heave radiation problems and the diffraction problem of one frequency
@@ -410,8 +402,8 @@ def solve_bem(
         raise InputError("must be a positive depth [m] or numpy.inf", key="water_depth", value=water_depth) from None
     if not (wd > 0) or math.isnan(wd):
         raise InputError("must be a positive depth [m] or numpy.inf", key="water_depth", value=water_depth)
-    rho = _check_positive("rho", rho, "a positive finite density [kg/m^3]")
-    g = _check_positive("g", g, "a positive finite acceleration [m/s^2]")
+    rho = check_positive("rho", rho, "a positive finite density [kg/m^3]")
+    g = check_positive("g", g, "a positive finite acceleration [m/s^2]")
     w = DEFAULT_OMEGA.copy() if omega is None else _check_omega(omega)
     if not isinstance(lid, (bool, np.bool_)):
         raise InputError("must be True or False", key="lid", value=lid)
@@ -429,7 +421,7 @@ def solve_bem(
             value=immersion,
         )
     if mesh.panel_size > rule * (1 + 1e-3):
-        wave = 2 * math.pi / _wavenumber(float(w[-1]), wd, g) / PANELS_PER_WAVELENGTH
+        wave = 2 * math.pi / float(wavenumber(float(w[-1]), depth=wd, g=g)) / PANELS_PER_WAVELENGTH
         logger.warning(
             "panel size %.4g m is coarser than the default %.4g m of this body and band (the smaller of %.4g m, %g "
             "panels per wavelength at omega = %.3f rad/s, and %.4g m, %g x the largest radius); its coefficients "
@@ -450,7 +442,7 @@ def solve_bem(
             return ds
 
     t0 = time.perf_counter()
-    arrays = _run_bem(mesh, omega=w, water_depth=wd, rho=rho, g=g)
+    arrays = run_bem(mesh, omega=w, water_depth=wd, rho=rho, g=g)
     elapsed = time.perf_counter() - t0
     logger.info(
         "BEM: %d hull + %d lid panels, %d frequencies in %.2f s", mesh.n_panels, mesh.n_lid_panels, len(w), elapsed
@@ -481,8 +473,8 @@ def solve_bem(
     )
     if use_cache:
         try:
-            _write_atomic(ds, path)
-        except OSError as exc:
+            atomic_write(path, lambda tmp: _to_file(ds).to_netcdf(tmp, engine="h5netcdf"))
+        except InputError as exc:  # a cache directory that cannot be written: the coefficients are still returned
             logger.warning("could not write BEM cache file %s (%s)", path, exc)
     return ds
 

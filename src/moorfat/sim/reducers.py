@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from ..hydro.radiation import HydroModel
-from .record import RecordSpec, _thaw
+from .record import RecordSpec
 
 if TYPE_CHECKING:
     from ..extremes.short_term import PeakSample
@@ -41,18 +41,20 @@ def run_record(spec: RecordSpec, hydro: HydroModel) -> Any:
     ----------
     spec : RecordSpec
     hydro : moorfat.hydro.radiation.HydroModel
-        The model of ``spec``'s geometry (:func:`moorfat.studies.pool.hydro_for_spec`).
+        The model of ``spec``'s operating point and BEM table
+        (:func:`moorfat.hydro.library.hydro_model`).
 
     Returns
     -------
     xarray.Dataset
         The record of :func:`moorfat.sim.simulation.simulate` (summary in ``attrs["summary"]``).
     """
-    from ..inputs.config import build_waves
+    from ..waves.specs import wave_components
     from .simulation import simulate
 
-    waves = build_waves(spec.waves_section, duration=spec.settings.n_steps * spec.settings.dt, source=spec.source)
-    return simulate(spec.device, hydro, waves, spec.settings)
+    settings = spec.settings
+    waves = wave_components(spec.run_waves, duration=settings.n_steps * settings.dt, source=spec.source)
+    return simulate(spec.operating_point, hydro, waves, settings)
 
 
 def evaluate_record(spec: RecordSpec, hydro: HydroModel) -> tuple[RecordResult, Any]:
@@ -125,10 +127,9 @@ def _fatigue(ds: Any, spec: RecordSpec, history: Any) -> tuple[float, dict[str, 
     """The record length after the transient [s] and each component's fatigue (:func:`fatigue_columns`)."""
     from ..fatigue.damage import run_fatigue_rows
 
-    opts = _thaw(spec.fatigue_options)
+    a = spec.assessment
     given = None if history is None else {"tension_fairlead": history.value}
-    rows = run_fatigue_rows(ds, spec.fatigue, n_ref=opts.get("n_ref"), m=opts.get("del_m"), spectral=False,
-                            histories=given)
+    rows = run_fatigue_rows(ds, a.fatigue, n_ref=a.n_ref, m=a.del_m, spectral=False, histories=given)
     out = {}
     for r in rows:
         # sum n S^m of the record (S the tension range [N], m the DEL slope): lets
@@ -239,16 +240,11 @@ _THRESHOLD_KEYS = ("peaks_over_threshold", "n_peaks", "low_tension_fraction")
 
 
 def _plain(value: Any) -> Any:
-    """A JSON value: numpy scalars as Python numbers, NaN and infinities as None (nested)."""
-    if isinstance(value, Mapping):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
+    """A JSON value: numpy scalars as Python numbers, NaN and infinities as None (nested; the
+    ``"null"`` rule of :func:`moorfat.output.plain_json`, as the journal's rows)."""
+    from ..output import plain_json
+
+    return plain_json(value, nonfinite="null")
 
 
 def _number(value: Any) -> float:

@@ -10,7 +10,6 @@ configuration or control step of most energy whose fatigue passes).
 from __future__ import annotations
 
 import datetime as _dt
-import math
 from pathlib import Path
 from typing import Any
 
@@ -97,7 +96,7 @@ def study_meta(study, run, numbers, ds, configurations: pd.DataFrame, steps: pd.
         "design_life_years": spec.design_life_years, "dff": float(numbers.annual["dff"].iloc[0]),
         "dff_source": spec.dff if isinstance(spec.dff, str) else "given in the study file",
         "peak_threshold_N": spec.peak_threshold,
-        "base_device": base_rs.device.to_dict(),
+        "base_device": base_rs.operating_point.device_dict(),
         "components": components, "swept_keys": list(spec.swept_keys),
         "n_configurations": len(spec.configurations), "n_records": len(run.rows),
         "n_computed": run.n_computed, "n_reused": run.n_reused,
@@ -148,16 +147,11 @@ def recommended(configurations: pd.DataFrame, steps: pd.DataFrame | None, spec) 
 
 
 def plain(value: Any) -> Any:
-    """Plain JSON data: numpy scalars as Python numbers, NaN and infinities as None (nested)."""
-    if isinstance(value, dict):
-        return {str(k): plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [plain(v) for v in value]
-    if isinstance(value, (np.floating, np.integer, np.bool_)):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
+    """``study.json``'s plain JSON: numpy scalars as Python numbers, NaN and infinities as ``null``
+    (the ``"null"`` rule of :func:`moorfat.output.plain_json`)."""
+    from ..output import plain_json
+
+    return plain_json(value, nonfinite="null")
 
 
 def _shown_path(path: str) -> str:

@@ -13,13 +13,12 @@ from __future__ import annotations
 
 import json
 import logging
-import math
 import os
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-import numpy as np
+from ..output import plain_json
 
 logger = logging.getLogger(__name__)
 
@@ -30,20 +29,9 @@ JOURNAL = "records.jsonl"
 
 
 def json_safe(row: dict) -> dict:
-    """A row with numpy scalars as Python numbers and NaN/inf as None, at any depth (plain JSON)."""
-    return {k: _plain(v) for k, v in row.items()}
-
-
-def _plain(v: Any) -> Any:
-    if isinstance(v, dict):
-        return {k: _plain(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [_plain(x) for x in v]
-    if isinstance(v, (np.floating, np.integer, np.bool_)):
-        v = v.item()
-    if isinstance(v, float) and not math.isfinite(v):
-        v = None
-    return v
+    """A row with numpy scalars as Python numbers and NaN/inf as None, at any depth (plain JSON: the
+    ``"null"`` rule of :func:`moorfat.output.plain_json`)."""
+    return plain_json(row, nonfinite="null")
 
 
 class ResultStore:

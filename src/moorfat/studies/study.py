@@ -36,7 +36,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
-from .spec import StudySpec, apply_config, load_study
+from .spec import StudySpec, load_study
 from .tables import OPTIONAL_TABLES, RECORD_COLUMNS, write_study  # noqa: F401 - their home before
 
 logger = logging.getLogger(__name__)
@@ -99,8 +99,6 @@ class Study:
     """
 
     def __init__(self, spec: StudySpec) -> None:
-        from ..sim.record import RecordSpec
-        from ..inputs.config import validate
         from ..waves.scatter import load_scatter_table
 
         self.spec = spec
@@ -117,14 +115,8 @@ class Study:
         if n_records > MAX_RECORDS:
             raise InputError(f"the study has about {n_records:.3g} records, more than {MAX_RECORDS:.3g}; reduce the sweep, "
                              "the seeds or the sea states", source=spec.source, key="study", value=n_records)
-        self.records_by_configuration = []
-        for conf in spec.configurations:
-            cfg = validate(apply_config(spec.base, conf), source=spec.base_source)
-            rs = RecordSpec.from_config(cfg)
-            low = None if spec.extremes is None else spec.extremes["low_tension_threshold_N"]
-            rs = replace(rs, peak_threshold=spec.peak_threshold, extremes=spec.extremes is not None,
-                         low_tension_threshold=low)
-            self.records_by_configuration.append(rs)
+        # each configuration was validated once, when the study file was read
+        self.records_by_configuration = list(spec.records)
 
     @classmethod
     def from_toml(cls, path: str | Path, overrides: list[str] | None = None) -> "Study":

@@ -150,8 +150,8 @@ def configuration_table(ds: xr.Dataset, exposure: xr.Dataset, numbers, specs, sp
         # available energy per metre of crest over the covered sea states (deep water,
         # model.md section 8) x the floater diameter: the capture-width basis
         te = ds["period"] if period_type == "te" else ds["te_achieved"]
-        flux = wave_power_deep(hm0=ds["hm0"].values[i, :, 0, 0], te=te.values[i, :, 0, 0], rho=rs.device.rho,
-                               g=rs.device.g)
+        flux = wave_power_deep(hm0=ds["hm0"].values[i, :, 0, 0], te=te.values[i, :, 0, 0], rho=rs.environment.rho,
+                               g=rs.environment.g)
         available = float(np.sum(flux * exposure["p_sea_state"].values) * SECONDS_PER_YEAR / JOULES_PER_MWH)  # MWh/m
         row["available_MWh_per_m"] = available
         row["efficiency"] = row["aep_absorbed_MWh"] / (available * 2.0 * rs.device.floater.max_radius)
