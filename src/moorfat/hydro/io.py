@@ -60,6 +60,10 @@ stiffness against ``rho g S`` of the device's waterplane: a wrong WAMIT length s
 shows there). :func:`config_problems` and :func:`file_hydrodynamics` are the
 configuration's side (``[hydrodynamics] file``, ``floater = "file"``); :func:`model_key`
 and :func:`keyed_section` put the content hash, not the path, into the keys.
+
+The readers and this module share :mod:`moorfat.hydro.io_common` (:func:`bad_file`, the
+frequency grid's rules and :func:`~moorfat.hydro.io_common.assemble`, the checked dataset);
+the readers never import this module, which dispatches to them.
 """
 
 from __future__ import annotations
@@ -73,11 +77,11 @@ import os
 from pathlib import Path
 from typing import Any, Mapping
 
-import numpy as np
 import xarray as xr
 
 from ..constants import G, RHO
 from ..errors import InputError
+from .io_common import MIN_FREQUENCIES, assemble, bad_file
 
 logger = logging.getLogger(__name__)
 
@@ -89,9 +93,6 @@ __all__ = ["FORMATS", "MIN_FREQUENCIES", "STIFFNESS_TOLERANCE", "BEM_KEYS", "PHA
 FORMATS: tuple[str, ...] = ("capytaine", "wamit", "nemoh")
 _EXTENSIONS = {".nc": "capytaine", ".nc4": "capytaine", ".h5": "capytaine", ".1": "wamit", ".2": "wamit",
                ".3": "wamit", ".hst": "wamit", ".tec": "nemoh"}
-#: Fewest frequencies of a file: the radiation kernel's tail is fitted to the top quarter
-#: of the grid (at least four points, :func:`moorfat.hydro.radiation.damping_tail_exponent`).
-MIN_FREQUENCIES = 8
 #: Allowed relative difference of the file's heave hydrostatic stiffness from ``rho g S``
 #: of the device. A panel mesh's waterline is a polygon (a 24-sided one holds 1.1 % less
 #: area than its circle; the 2.5 m sphere mesh's C33 is 1.8 % low), while a WAMIT length
@@ -118,12 +119,6 @@ _CONVERSION = {
              "WAMIT phasors are exp(+i w t): not conjugated",
     "nemoh": "dimensional SI, phase in radians; Nemoh's exp(-i w t) amplitudes complex-conjugated",
 }
-
-
-def bad_file(path: Path | str, message: str, *, key: str = "hydrodynamics.file", rule: str = "bem-file",
-             value: Any = None) -> InputError:
-    """The one-line error of a BEM file: ``"NAME: message"`` (``source`` = the file)."""
-    return InputError(f"{Path(path).name}: {message}", source=str(path), key=key, rule=rule, value=value)
 
 
 # ============================================================================ files
@@ -275,7 +270,7 @@ def _read_cached(stat: tuple, fmt: str, rho: float, g: float, length_scale: floa
         raise
     except (OSError, ValueError, KeyError, IndexError, TypeError) as exc:
         raise bad_file(main, f"cannot be read as a {fmt} BEM result ({type(exc).__name__}: {exc})") from None
-    ds = _assemble(data, main)
+    ds = assemble(data, main)
     ds.attrs.update({
         "format": fmt, "source_files": _source_files(files), "content_hash": _hash_of(stat),
         "phase_convention": PHASE_CONVENTION, "conversion": _CONVERSION[fmt],
@@ -285,49 +280,6 @@ def _read_cached(stat: tuple, fmt: str, rho: float, g: float, length_scale: floa
         ds.attrs["length_scale"] = length_scale
     logger.debug("BEM file %s (%s): %d frequencies %.4g..%.4g rad/s", main, fmt, ds.sizes["omega"],
                  float(ds.omega[0]), float(ds.omega[-1]))
-    return ds
-
-
-def _assemble(data: Mapping[str, Any], path: Path) -> xr.Dataset:
-    """The checked dataset of a reader's arrays (frequency order as in the file)."""
-    from .bem import DOFS, VARIABLE_META
-
-    w = np.asarray(data["omega"], dtype=float)
-    if w.ndim != 1 or w.size < MIN_FREQUENCIES:
-        raise bad_file(path, f"has {w.size} frequencies; at least {MIN_FREQUENCIES} are needed (the radiation "
-                       "kernel's high-frequency tail is fitted to the top quarter of the grid)", rule="bem-grid")
-    if not np.all(np.isfinite(w)) or np.any(w <= 0):
-        raise bad_file(path, "frequencies must be finite and positive", rule="bem-grid")
-    step = np.diff(w)
-    if not (np.all(step > 0) or np.all(step < 0)):
-        where = int(np.nonzero(step <= 0)[0][0] if np.any(step > 0) else np.nonzero(step >= 0)[0][0])
-        raise bad_file(path, f"the frequency grid is not strictly monotonic (omega = {w[where]:.6g} then "
-                       f"{w[where + 1]:.6g} rad/s)", rule="bem-grid")
-    order = np.argsort(w)
-    dims = ("omega", "dof")
-    arrays = {}
-    for name in ("added_mass", "radiation_damping", "excitation_force", "froude_krylov_force", "diffraction_force"):
-        if data.get(name) is None:
-            continue
-        v = np.asarray(data[name])[order]
-        if v.shape != (w.size, 2):
-            raise bad_file(path, f"{name} has shape {v.shape}, expected ({w.size}, 2)")
-        if not np.all(np.isfinite(v)):
-            bad = float(w[order][np.nonzero(~np.all(np.isfinite(v), axis=1))[0][0]])
-            raise bad_file(path, f"{name} is not finite at omega = {bad:.6g} rad/s")
-        arrays[name] = (dims, v)
-    for name in ("added_mass_inf_bem", "hydrostatic_stiffness"):
-        if data.get(name) is not None:
-            arrays[name] = (("dof",), np.asarray(data[name], dtype=float))
-    ds = xr.Dataset(arrays, coords={"omega": w[order], "dof": list(DOFS)})
-    meta = {**VARIABLE_META, "hydrostatic_stiffness": ("N/m", "hydrostatic stiffness (diagonal terms C11, C33)")}
-    for name in (*ds.data_vars, "omega", "dof"):
-        units, long_name = meta[name]
-        ds[name].attrs.update(units=units, long_name=long_name)
-    depth = data.get("water_depth")
-    ds.attrs.update({"title": "moorfat hydrodynamic coefficients read from a BEM file",
-                     **{k: float("nan") if data.get(k) is None else float(data[k]) for k in ("rho", "g")},
-                     "water_depth": float("nan") if depth is None else float(depth)})
     return ds
 
 
@@ -356,7 +308,7 @@ def check_device(ds: xr.Dataset, point: Any) -> list:
         Keys ``environment.rho``, ``environment.g``, ``environment.water_depth`` (the
         water) or the hull's and the length scale's.
     """
-    from ..waves.scatter import wavenumber
+    from ..waves.resource import wavenumber
     from ..errors import Problem
 
     name = json.loads(ds.attrs["source_files"])[0]["name"]

@@ -21,6 +21,8 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from .io_common import bad_file
+
 __all__ = ["read_capytaine"]
 
 
@@ -47,26 +49,26 @@ def read_capytaine(path: Path) -> dict[str, Any]:
         ds = ds.drop_vars("complex")
     for name in ("added_mass", "radiation_damping"):
         if name not in ds:
-            raise _bad(path, f"no variable {name!r}: not a capytaine dataset with radiation results")
+            raise bad_file(path, f"no variable {name!r}: not a capytaine dataset with radiation results")
     if "excitation_force" not in ds:
         if "diffraction_force" in ds and "Froude_Krylov_force" in ds:
             ds["excitation_force"] = ds["diffraction_force"] + ds["Froude_Krylov_force"]
         else:
-            raise _bad(path, "no variable 'excitation_force' (nor diffraction_force + Froude_Krylov_force): "
-                       "not a capytaine dataset with diffraction results")
+            raise bad_file(path, "no variable 'excitation_force' (nor diffraction_force + Froude_Krylov_force): "
+                           "not a capytaine dataset with diffraction results")
     for name in ("rho", "g", "water_depth", "forward_speed"):
         if name in ds.coords and ds[name].size > 1:
-            raise _bad(path, f"holds {ds[name].size} values of {name}; select one (ds.sel({name}=...)) before "
-                       "saving")
+            raise bad_file(path, f"holds {ds[name].size} values of {name}; select one (ds.sel({name}=...)) before "
+                           "saving")
     if "forward_speed" in ds.coords and float(ds["forward_speed"]) != 0.0:
-        raise _bad(path, "computed with a forward speed; moorfat needs zero speed")
+        raise bad_file(path, "computed with a forward speed; moorfat needs zero speed")
     freq_dims = [d for d in ds["added_mass"].dims if d not in ("influenced_dof", "radiating_dof", "wave_direction")]
     if len(freq_dims) != 1:
-        raise _bad(path, f"added_mass must vary over one frequency dimension, found {freq_dims}")
+        raise bad_file(path, f"added_mass must vary over one frequency dimension, found {freq_dims}")
     fdim = freq_dims[0]
     omega = np.asarray((ds["omega"] if "omega" in ds.coords else 2 * np.pi / ds["period"]).values, dtype=float)
     if omega.shape != (ds.sizes[fdim],):
-        raise _bad(path, f"no omega coordinate along {fdim!r}")
+        raise bad_file(path, f"no omega coordinate along {fdim!r}")
     dofs = _capytaine_dofs(ds, path)
     heading = _heading_zero(ds, path)
     finite = np.isfinite(omega) & (omega > 0)
@@ -116,13 +118,13 @@ def _capytaine_dofs(ds: xr.Dataset, path: Path) -> list[str]:
     for want in ("surge", "heave"):
         match = [d for d in found if d.lower() == want]
         if not match:
-            raise _bad(path, f"no {want.capitalize()} degree of freedom (found {', '.join(found)}); moorfat "
-                       "reads the translations named Surge and Heave")
+            raise bad_file(path, f"no {want.capitalize()} degree of freedom (found {', '.join(found)}); moorfat "
+                           "reads the translations named Surge and Heave")
         dofs.append(match[0])
     infl = [str(d) for d in ds["influenced_dof"].values]
     for d in dofs:
         if d not in infl:
-            raise _bad(path, f"no influenced dof {d!r} (found {', '.join(infl)})")
+            raise bad_file(path, f"no influenced dof {d!r} (found {', '.join(infl)})")
     return dofs
 
 
@@ -132,12 +134,7 @@ def _heading_zero(ds: xr.Dataset, path: Path) -> float:
     zero = [b for b in beta if abs(math.remainder(b, 2 * math.pi)) < 1e-9]
     if not zero:
         shown = ", ".join(f"{b:g}" for b in beta) or "none"
-        raise _bad(path, f"no wave heading 0 (waves towards +x) among wave_direction = {shown} rad",
-                   rule="bem-heading")
+        raise bad_file(path, f"no wave heading 0 (waves towards +x) among wave_direction = {shown} rad",
+                       rule="bem-heading")
     return float(zero[0])
 
-
-def _bad(path: Path, message: str, **kw: Any):
-    from .io import bad_file
-
-    return bad_file(path, message, **kw)

@@ -38,6 +38,8 @@ from typing import Any
 
 import numpy as np
 
+from .io_common import bad_file
+
 __all__ = ["nemoh_files", "read_nemoh"]
 
 _RADIATION, _EXCITATION = "RadiationCoefficients.tec", "ExcitationForce.tec"
@@ -61,8 +63,6 @@ def nemoh_files(path: Path) -> list[tuple[str, Path]]:
 
 def _tecplot(path: Path) -> tuple[str, list[tuple[int, int]], list[tuple[str, np.ndarray]]]:
     """Frequency variable, column (body, index) pairs and zones (title, rows) of a Nemoh ``.tec`` file."""
-    from .io import bad_file
-
     lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
     if not lines or not lines[0].strip().upper().startswith("VARIABLES"):
         raise bad_file(path, "does not start with a Tecplot VARIABLES line")
@@ -100,8 +100,6 @@ def _tecplot(path: Path) -> tuple[str, list[tuple[int, int]], list[tuple[str, np
 
 
 def _omega(values: np.ndarray, unit: str, path: Path) -> np.ndarray:
-    from .io import bad_file
-
     if unit in ("rad/s", "rad.s-1"):
         return values
     if unit == "hz":
@@ -114,8 +112,6 @@ def _omega(values: np.ndarray, unit: str, path: Path) -> np.ndarray:
 
 def _calculation(path: Path) -> dict[str, Any]:
     """Environment and body 1's dofs and forces of ``Nemoh.cal``."""
-    from .io import bad_file
-
     lines = [ln.split("!")[0].split() for ln in path.read_text(encoding="utf-8", errors="replace").splitlines()]
     try:
         rho, g, depth = float(lines[1][0]), float(lines[2][0]), float(lines[3][0])
@@ -165,8 +161,6 @@ def read_nemoh(files: dict[str, Path]) -> dict[str, Any]:
         ``hydrostatic_stiffness`` (2,) [N/m] or None, ``rho``, ``g``, ``water_depth``
         [m] (None without Nemoh.cal).
     """
-    from .io import bad_file
-
     rad_path, exc_path = files["radiation"], files["excitation"]
     unit, columns, zones = _tecplot(rad_path)
     cal = _calculation(files["calculation"]) if "calculation" in files else None

@@ -29,6 +29,8 @@ from typing import Any
 
 import numpy as np
 
+from .io_common import bad_file
+
 __all__ = ["wamit_files", "read_wamit"]
 
 _MODES = (1, 3)  # surge, heave
@@ -52,8 +54,6 @@ def wamit_files(path: Path) -> list[tuple[str, Path]]:
 
 def _rows(path: Path, widths: tuple[int, ...]) -> list[list[float]]:
     """Numeric rows of a WAMIT file (each with one of ``widths`` fields)."""
-    from .io import bad_file
-
     rows = []
     for n, line in enumerate(path.read_text(encoding="utf-8", errors="replace").splitlines(), 1):
         fields = line.split()
@@ -91,8 +91,6 @@ def read_wamit(files: dict[str, Path], *, rho: float, g: float, length_scale: fl
         ``added_mass_inf_bem`` (2,) [kg] or None, ``hydrostatic_stiffness`` (2,) [N/m] or
         None, ``rho``, ``g``, ``water_depth`` (None: WAMIT's numeric files do not say).
     """
-    from .io import bad_file
-
     f1, f3 = files["1"], files["3"]
     lscale = float(length_scale)
     radiation: dict[float, dict[tuple[int, int], tuple[float, float]]] = {}
