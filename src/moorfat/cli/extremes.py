@@ -176,7 +176,8 @@ def run(args: argparse.Namespace) -> int:
     """Execute ``moorfat extremes``; returns the exit status."""
     from .. import __version__
     from ..extremes.short_term import pool_peaks
-    from ..inputs.validation import check_output_path, raise_problems
+    from ..errors import raise_problems
+    from ..inputs.options import check_output_path
 
     if args.tail_quantile is not None and not args.tail_quantile < 1.0:
         raise InputError("must be a quantile in (0, 1)", source="command line", key="--tail-quantile",
@@ -211,7 +212,7 @@ def run(args: argparse.Namespace) -> int:
 
 def register(subparsers) -> None:
     """Add the ``extremes`` sub-command to the CLI."""
-    from ..inputs.validation import number_option
+    from ..inputs.options import number_option
 
     p = subparsers.add_parser(
         "extremes",

@@ -33,7 +33,8 @@ def max_memory(args: argparse.Namespace) -> int | None:
 
 def check_outputs(out: str | None = None, *files: str | None) -> None:
     """Refuse, before a run, an output directory or file that cannot be written."""
-    from ..inputs.validation import check_output_path, raise_problems
+    from ..errors import raise_problems
+    from ..inputs.options import check_output_path
 
     problems = check_output_path(out, key="--out") if out is not None else []
     for f in files:

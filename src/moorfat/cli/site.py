@@ -106,7 +106,7 @@ def run(args: argparse.Namespace) -> int:
 
 def register(subparsers) -> None:
     """Add the ``site`` sub-command to the CLI."""
-    from ..inputs.validation import number_option
+    from ..inputs.options import number_option
 
     p = subparsers.add_parser(
         "site",

@@ -21,7 +21,8 @@ def run(args: argparse.Namespace) -> int:
     from ..waves.scatter import load_scatter_table
 
     from ..studies.pool import default_workers
-    from ..inputs.validation import check_budget, estimate_run, raise_problems
+    from ..errors import raise_problems
+    from ..inputs.budget import check_budget, estimate_run
     from .simulate import check_outputs, max_memory
 
     check_outputs(args.out, args.plot)
@@ -127,7 +128,7 @@ def run(args: argparse.Namespace) -> int:
 
 def register(subparsers) -> None:
     """Add the ``site-fatigue`` sub-command to the CLI."""
-    from ..inputs.validation import number_option
+    from ..inputs.options import number_option
 
     p = subparsers.add_parser(
         "site-fatigue",

@@ -63,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
 
 def register(subparsers) -> None:
     """Add the ``spectrum`` sub-command to the CLI."""
-    from ..inputs.validation import number_option
+    from ..inputs.options import number_option
 
     p = subparsers.add_parser(
         "spectrum",

@@ -93,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
     from ..studies.cache import reuse_fold
     from ..studies.checks import check_study, estimate_study
     from ..studies.lock import directory_lock
-    from ..inputs.validation import raise_problems
+    from ..errors import raise_problems
     from .simulate import check_outputs, max_memory
 
     check_outputs(args.out)

@@ -57,8 +57,9 @@ Every reader checks the frequency grid (finite, positive, strictly monotonic, at
 :class:`moorfat.errors.InputError` naming it and what is wrong; :func:`check_device`
 holds the file against the device (density, gravity, depth, and the heave hydrostatic
 stiffness against ``rho g S`` of the device's waterplane: a wrong WAMIT length scale
-shows there). :func:`config_problems` and :func:`file_hydrodynamics` are the
-configuration's side (``[hydrodynamics] file``, ``floater = "file"``); :func:`model_key`
+shows there). :func:`file_hydrodynamics` is the configuration's side (``[hydrodynamics] file``; the
+rules across ``[device]`` and ``[hydrodynamics]`` of a file hull are
+:func:`moorfat.inputs.validation.file_hull_problems`'s); :func:`model_key`
 and :func:`keyed_section` put the content hash, not the path, into the keys.
 
 The readers and this module share :mod:`moorfat.hydro.io_common` (:func:`bad_file`, the
@@ -85,8 +86,8 @@ from .io_common import MIN_FREQUENCIES, assemble, bad_file
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["FORMATS", "MIN_FREQUENCIES", "STIFFNESS_TOLERANCE", "BEM_KEYS", "PHASE_CONVENTION", "infer_format",
-           "file_set", "content_hash", "read_bem_file", "check_device", "config_problems", "file_path",
+__all__ = ["FORMATS", "MIN_FREQUENCIES", "STIFFNESS_TOLERANCE", "PHASE_CONVENTION", "infer_format",
+           "file_set", "content_hash", "read_bem_file", "check_device", "file_path",
            "file_hydrodynamics", "model_key", "keyed_section", "bad_file"]
 
 #: The formats read, by ``[hydrodynamics] format``.
@@ -399,61 +400,6 @@ def keyed_section(hydrodynamics: Mapping[str, Any]) -> dict[str, Any]:
 
 
 # ============================================================================ configuration
-#: ``[hydrodynamics]`` keys of moorfat's own BEM, which do not apply to a file.
-BEM_KEYS = ("omega_min", "omega_max", "n_omega", "panel_size", "lid", "cache_dir")
-
-
-def config_problems(device: Mapping[str, Any], hydrodynamics: Mapping[str, Any], *,
-                    source: str | None = None) -> list:
-    """Rules across ``[device]`` and ``[hydrodynamics]`` of a file-based configuration.
-
-    * ``floater = "file"`` needs ``hydrodynamics.file``; its body frame is its design
-      waterline (``immersion = 0``: the file's coefficients hold at that draft); its
-      hydrostatics are linear (no shape for the instantaneous volume) and it has no
-      slow-drift model (the reflection coefficients are a hemisphere's).
-    * With ``hydrodynamics.file`` the BEM keys (:data:`BEM_KEYS`) do not apply;
-      ``format`` and ``length_scale`` need a file, ``length_scale`` a WAMIT one.
-
-    Returns
-    -------
-    list of moorfat.errors.Problem
-    """
-    from ..errors import Problem
-
-    out = []
-    file_hull = isinstance(device, Mapping) and device.get("floater") == "file"
-    has_file = isinstance(hydrodynamics, Mapping) and "file" in hydrodynamics
-    if file_hull:
-        if not has_file:
-            out.append(Problem('a file hull takes its coefficients from a BEM result: give hydrodynamics.file',
-                               "hydrodynamics.file", None, "file-hull", source))
-        if device.get("immersion", 0.0) != 0:
-            out.append(Problem("a file hull's body frame is its design waterline (the draft of the file's "
-                               "coefficients): allowed immersion = 0", "device.immersion", device.get("immersion"),
-                               "file-hull", source))
-        if device.get("hydrostatics", "linear") != "linear":
-            out.append(Problem('a file hull has no shape for the instantaneous submerged volume: allowed "linear" '
-                               '(for nonlinear hydrostatics give the hull\'s profile, floater = "profile")',
-                               "device.hydrostatics", device.get("hydrostatics"), "file-hull", source))
-        if device.get("slow_drift"):
-            out.append(Problem("the slow-drift force uses a hemisphere's reflection coefficients scaled by the "
-                               "radius: not available for a file hull", "device.slow_drift", True, "file-hull",
-                               source))
-    if not isinstance(hydrodynamics, Mapping):
-        return out
-    if has_file:
-        for key in BEM_KEYS:
-            if key in hydrodynamics:
-                out.append(Problem("the coefficients come from hydrodynamics.file; keys of moorfat's own BEM do not "
-                                   "apply", f"hydrodynamics.{key}", hydrodynamics[key], "bem-file-keys", source))
-    else:
-        for key in ("format", "length_scale"):
-            if key in hydrodynamics:
-                out.append(Problem("only with hydrodynamics.file", f"hydrodynamics.{key}", hydrodynamics[key],
-                                   "bem-file-keys", source))
-    return out
-
-
 def file_path(hydrodynamics: Mapping[str, Any], source: str | None) -> Path:
     """Path of ``hydrodynamics.file``, relative paths resolved against the configuration file."""
     path = Path(str(hydrodynamics["file"]))

@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from ..constants import G
+from ..errors import Problem
 
 #: Bytes per RK4 time step: half-step excitation (2 x 2 x 8), synthesis spectrum and
 #: inverse FFT (3 columns, complex then real, about 150), ramp and free surface.
@@ -280,3 +281,81 @@ def memory_limit(max_memory: int | None = None) -> tuple[int | None, str]:
     if machine is None:
         return None, "no known limit"
     return machine, f"the {format_bytes(machine)} this machine can give ({MEMORY_HEADROOM:.0%} of the available)"
+
+
+def estimate_run(spec: Any, *, record: Any = None) -> tuple[RecordEstimate, BemEstimate]:
+    """Estimates of one record and of its BEM problem (see :mod:`moorfat.inputs.budget`).
+
+    Parameters
+    ----------
+    spec : moorfat.sim.record.RecordSpec
+    record : moorfat.waves.WaveRecord, optional
+        A measured record already read (its samples enter the estimate).
+    """
+    from ..hydro.library import BemFile
+
+    bem = spec.bem
+    rec = estimate_record(spec.settings, spec.run_waves, hydro_omega_max=float(bem.omega_max),
+                                 record_samples=0 if record is None else len(record.eta))
+    if isinstance(bem, BemFile):  # coefficients read from a BEM result, no solve: the memory of its files
+        from ..hydro.io import file_set
+
+        size = sum(f.stat().st_size for _, f in file_set(bem.file, bem.format))
+        return rec, BemEstimate(n_panels=0, n_omega=int(bem.n_omega or 0), bytes=int(size))
+    point = spec.operating_point
+    est = estimate_bem(point.device.floater, panel_size=bem.panel_size, n_omega=int(bem.n_omega),
+                              lid=bool(bem.lid), immersion=float(point.immersion), omega_max=float(bem.omega_max),
+                              water_depth=float(point.water_depth), g=float(point.g))
+    return rec, est
+
+
+def check_budget(record: RecordEstimate | None, bem: BemEstimate | None = None, *,
+                 max_memory: int | None = None, workers: int = 1, source: str | None = None,
+                 n_records: int = 1) -> list[Problem]:
+    """Memory of ``workers`` records at once (and of the BEM) against the limit.
+
+    Parameters
+    ----------
+    record : RecordEstimate or None
+        The largest record.
+    bem : BemEstimate, optional
+        The largest BEM problem (solved one at a time).
+    max_memory : int, optional
+        A user's limit [bytes] (``--max-memory``); the machine's available memory bounds
+        it in any case.
+    workers : int
+        Records held at once (worker processes).
+    n_records : int
+        Records of the run (for the message).
+    """
+    limit, where = memory_limit(max_memory)
+    out = []
+    if limit is None:
+        return out
+    if record is not None:
+        need = record.bytes * max(1, int(workers))
+        if need > limit:
+            per = f" ({workers} workers at once)" if workers > 1 else ""
+            steps = f"{record.n_steps:.3g}" if record.n_steps < _MAX_COUNT else "over 1e18"
+            # name the one of the two furthest from its usual value (1800 s, 0.1 s)
+            long = math.log(max(record.duration, 1e-300) / 1800.0) >= math.log(0.1 / max(record.dt, 1e-300))
+            key, value = ("simulation.duration", record.duration) if long else ("simulation.dt", record.dt)
+            out.append(Problem(
+                f"the record needs about {format_bytes(need)}{per} ({steps} steps of {record.dt:g} s"
+                f"{f', {record.n_wave_components:.3g} wave components' if record.n_wave_components > 1 else ''}"
+                f", about {_duration_text(record.seconds)} of computing), more than {where}; shorten "
+                f"simulation.duration or lengthen simulation.dt", key, value, "memory-budget", source))
+    if bem is not None and bem.bytes > limit:
+        out.append(Problem(
+            f"the BEM mesh would have up to {bem.n_panels:.3g} panels needing about {format_bytes(bem.bytes)}, "
+            f"more than {where}; raise hydrodynamics.panel_size (the default has six panels per wavelength at "
+            f"hydrodynamics.omega_max), lower hydrodynamics.omega_max or check device.radius", "hydrodynamics.panel_size",
+            None, "memory-budget", source))
+    return out
+
+
+def _duration_text(seconds: float) -> str:
+    for unit, scale in (("years", 3.15576e7), ("days", 86400.0), ("hours", 3600.0), ("minutes", 60.0)):
+        if seconds >= 2 * scale:
+            return f"{seconds / scale:.3g} {unit}"
+    return f"{seconds:.3g} s"

@@ -203,7 +203,8 @@ def build_device(section: Mapping[str, Any], *, environment: Any = None, source:
     Parameters
     ----------
     section : mapping
-        The ``[device]`` table (schema-checked).
+        The ``[device]`` table, schema- and rule-checked (a file hull's keys:
+        :func:`moorfat.inputs.validation.file_hull_problems`).
     environment : moorfat.model.environment.Environment, optional
         The water (``tether_length = "auto"`` spans its column); default the old water
         keys of the table itself.
@@ -212,6 +213,7 @@ def build_device(section: Mapping[str, Any], *, environment: Any = None, source:
     """
     from ..model.devices import Device
     from ..model.geometry import FileHull, Floater
+    from .validation import FILE_HULL_KEYS, SHAPE_KEYS
 
     d = {k: v for k, v in section.items() if k not in _WATER}
     if environment is None:
@@ -222,23 +224,12 @@ def build_device(section: Mapping[str, Any], *, environment: Any = None, source:
         d["tether_length"] = float(environment.water_depth - d["immersion"] - d.get("fairlead_offset", 0.0)
                                    - d.get("power_unit_height", 0.0))
     kind = d.pop("floater")
-    statics = ("displaced_volume", "waterplane_area", "draft")
-    shape = ("radius", "height", "chamfer_length", "profile")
-    own, other = (statics, shape) if kind == "file" else (shape, statics)
-    for key in other:
-        if key in d:
-            what = "a file hull is given by its statics" if kind == "file" else \
-                'only for floater = "file" (a shaped floater\'s statics come from its shape)'
-            raise InputError(what, source=source, key=f"device.{key}", value=d[key], rule="file-hull")
+    own = FILE_HULL_KEYS if kind == "file" else SHAPE_KEYS
     floater_kw = {k: d.pop(k) for k in own if k in d}
     if kind == "file":
         # a hull known by its statics (coefficients from a BEM file): linear hydrostatics
         floater_kw = {k: float(v) for k, v in floater_kw.items()}
         d.setdefault("hydrostatics", "linear")
-        for key in statics:
-            if key not in floater_kw:
-                raise InputError('required for floater = "file"', source=source, key=f"device.{key}",
-                                 rule="missing")
     if "profile" in floater_kw:
         floater_kw["profile"] = tuple(tuple(map(float, p)) for p in floater_kw["profile"])
     try:
@@ -327,13 +318,13 @@ def validate(data: dict, *, source: str = "<config>") -> RunConfig:
         a constructor's, or a rule's (:func:`moorfat.inputs.validation.check_record`) and
         the memory budget's.
     """
-    from ..hydro.io import config_problems
     from ..sim.record import RecordSpec
     from ..waves.specs import waves_from_section
+    from .validation import file_hull_problems
 
     raise_problems(check_config_data(data, source=source))
     try:
-        raise_problems(config_problems(data["device"], data.get("hydrodynamics", {}), source=source))
+        raise_problems(file_hull_problems(data["device"], data.get("hydrodynamics", {}), source=source))
         environment = build_environment(environment_table(data))
         device = build_device(data["device"], environment=environment, source=source)
         settings = build_settings(data["simulation"], source=source)
@@ -367,7 +358,8 @@ def check_inputs(spec: Any, *, hydro: Any = None, max_memory: int | None = None,
         Hold the record's values against the schema too (see
         :func:`moorfat.inputs.validation.check_record`).
     """
-    from .validation import check_budget, check_record, estimate_run
+    from .budget import check_budget, estimate_run
+    from .validation import check_record
 
     raise_problems(check_record(spec, hydro=hydro, schema=schema))
     record, bem = estimate_run(spec)
@@ -445,7 +437,7 @@ def run(config: RunConfig, *, hydro=None):
         return simulate(spec.operating_point, hydro, waves, settings)
     except MemoryError:
         from .budget import format_bytes
-        from .validation import estimate_run
+        from .budget import estimate_run
 
         need = estimate_run(spec)[0].bytes
         raise InputError(f"out of memory while simulating the record (estimated {format_bytes(need)}); shorten "

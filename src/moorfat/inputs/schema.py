@@ -199,6 +199,7 @@ def run_schema() -> dict[str, dict[str, Field]]:
     (``1e30``) from reaching the solvers.
     """
     from ..hydro.io import FORMATS
+    from ..hydro.io_common import MIN_FREQUENCIES
     from ..model.devices import CONTROLS, END_STOP_LAWS, HYDROSTATICS_MODELS, LOCK_MODELS, TETHER_MODELS
     from ..model.geometry import HULL_KINDS
     from ..sim.simulation import RADIATION_METHODS
@@ -267,7 +268,7 @@ def run_schema() -> dict[str, dict[str, Field]]:
         "hydrodynamics": {
             "omega_min": f("number", allowed="a positive frequency [rad/s]", low=0.0, high=1e2, low_open=True),
             "omega_max": f("number", allowed="a frequency > omega_min [rad/s]", low=0.0, high=1e2, low_open=True),
-            "n_omega": f("integer", allowed="an integer >= 8", low=8, high=10000),
+            "n_omega": f("integer", allowed=f"an integer >= {MIN_FREQUENCIES}", low=MIN_FREQUENCIES, high=10000),
             "panel_size": f("number", allowed="a positive panel size [m]", low=0.0, high=1e3, low_open=True),
             "lid": f("bool", allowed="true or false"),
             "cache_dir": f("string", allowed="a directory path"),

@@ -1,4 +1,4 @@
-"""One validation layer: the cross-field rules of a record and the resource budget.
+"""One validation layer: the cross-field rules of a record, of a file hull and of a study table.
 
 Every check here reads inputs and returns :class:`moorfat.errors.Problem` objects; nothing
 is built that a run would build (no wave synthesis, no BEM, no array of the record's
@@ -26,8 +26,10 @@ Layers
   ``dt-stability``       every linear pole (heave and surge oscillators with the PTO
                          damping, the radiation state-space poles when the hydrodynamic
                          model is known) inside the RK4 stability region
+                         (:mod:`moorfat.inputs.stability`)
   ``contact-sampling``   at least :data:`SAMPLES_PER_CONTACT_PERIOD` output samples per
-                         period of the stiffest contact (end-stop buffer, elastic tether)
+                         period of the stiffest contact (end-stop buffer, elastic tether;
+                         :mod:`moorfat.inputs.stability`)
   ``record-window``      ramp and summary start inside the record, at least
                          :data:`MIN_WINDOW_SAMPLES` samples analysed after them
   ``spectrum-band``      the synthesised record's Hm0 within :data:`HM0_TOLERANCE` of
@@ -42,8 +44,12 @@ Layers
   ``elastic-tether-damping``, ``convolution-contact``  model combinations the
                          integrator does not support (:func:`moorfat.sim.simulation.model_problems`,
                          the simulator's own rule, reported here before a run)
-* **Budget** (:func:`check_budget`, :mod:`moorfat.inputs.budget`): memory of the record(s) and
-  of the BEM against the machine and ``--max-memory``.
+* **File hulls and BEM files** (:func:`file_hull_problems`, rules ``file-hull``,
+  ``bem-file-keys``): across ``[device]`` and ``[hydrodynamics]``, on the tables.
+* **Study table** (:func:`check_study_table`): the ``[study]`` keys' rules.
+* **Budget** (:func:`moorfat.inputs.budget.check_budget`, re-exported here): memory of the
+  record(s) and of the BEM against the machine and ``--max-memory``.
+* **Command-line options** (:mod:`moorfat.inputs.options`, re-exported here).
 
 A study checker uses the same primitives: :func:`check_record` for every record it
 expands, :func:`check_budget` with its number of workers, and
@@ -52,61 +58,28 @@ expands, :func:`check_budget` with its number of workers, and
 
 from __future__ import annotations
 
-import argparse
 import math
-import os
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from collections.abc import Mapping
+from typing import Any, Callable
 
 from . import budget
 from ..errors import InputError, Problem, raise_problems, suggest  # noqa: F401 (re-exported)
+from .budget import check_budget, estimate_run  # noqa: F401 (re-exported)
+from .options import check_output_path, number_option  # noqa: F401 (re-exported)
 from .schema import (Field, check_config_data, check_points, check_table, check_value,  # noqa: F401 (re-exported)
                      component_fields, run_schema)
+from .stability import (SAMPLES_PER_CONTACT_PERIOD, contact_sampling_problems,  # noqa: F401 (re-exported)
+                        rk4_amplification, stability_problems)
 
 #: Relative tolerance of the synthesised Hm0 against the asked ``hs`` [-].
 HM0_TOLERANCE = 0.05
 #: Fewest time steps per period of the highest forcing wave frequency.
 STEPS_PER_WAVE_PERIOD = 8
-#: Fewest output samples per period of the stiffest contact (two within each contact).
-SAMPLES_PER_CONTACT_PERIOD = 4
 #: Fewest output samples after the ramp / summary start.
 MIN_WINDOW_SAMPLES = 10
 #: Wave components up to which the Hm0 check sums the exact grid (an integral beyond).
 EXACT_GRID_LIMIT = 20000
-
-
-# ============================================================================ RK4 poles
-def rk4_amplification(z: complex) -> float:
-    """``|R(z)|`` of classic RK4, ``R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24``, ``z = lambda dt``.
-
-    A linear mode ``y' = lambda y`` stays bounded under RK4 iff ``|R(lambda dt)| <= 1``
-    (the stability region; on the negative real axis down to ``z = -2.785``, on the
-    imaginary axis up to ``|z| = 2 sqrt 2``; Hairer & Wanner, Solving ODEs II, IV.2).
-    """
-    if abs(z) > 10.0:  # far outside the region (which lies within |z| < 3): avoid overflow
-        return math.inf
-    return abs(1 + z + z * z / 2 + z**3 / 6 + z**4 / 24)
-
-
-def _oscillator_poles(mass: float, damping: float, stiffness: float) -> list[complex]:
-    """Roots of ``m s^2 + c s + k = 0`` [1/s]."""
-    if mass <= 0:
-        return []
-    disc = complex(damping * damping - 4 * mass * stiffness)
-    root = disc**0.5
-    return [(-damping + root) / (2 * mass), (-damping - root) / (2 * mass)]
-
-
-def _largest_stable_dt(poles: Sequence[complex], dt: float) -> float:
-    """Largest step <= dt (by bisection on a log scale) keeping every pole RK4-stable."""
-    lo, hi = 0.0, dt
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        if all(rk4_amplification(p * mid) <= 1 + 1e-12 for p in poles):
-            lo = mid
-        else:
-            hi = mid
-    return lo
 
 
 # ============================================================================ the rules
@@ -418,8 +391,8 @@ def check_record(spec: Any, *, hydro: Any = None, record: Any = None, schema: bo
         out.append(Problem(
             f"too long for {what}, {w_force:.4g} rad/s: fewer than {STEPS_PER_WAVE_PERIOD} steps per period; "
             f"allowed dt <= {limit:.4g} s", "simulation.dt", dt, "dt-waves", source))
-    out += _stability(point, dt, source, hydro)
-    out += _contact_sampling(point, sample, sample_key, source, hydro)
+    out += stability_problems(point, dt, source, hydro)
+    out += contact_sampling_problems(point, sample, sample_key, source, hydro)
     if out:
         return out
     # the sea state asked for is the sea state simulated
@@ -439,57 +412,72 @@ def check_record(spec: Any, *, hydro: Any = None, record: Any = None, schema: bo
     return out
 
 
-def _heave_mass(point: Any, hydro: Any) -> float:
-    return float(point.mass) + (float(hydro.added_mass_inf[1]) if hydro is not None else 0.0)
+# ============================================================ file hulls and BEM files
+#: ``[hydrodynamics]`` keys of moorfat's own BEM, which do not apply to a file.
+BEM_KEYS = ("omega_min", "omega_max", "n_omega", "panel_size", "lid", "cache_dir")
+#: ``[device]`` keys of a file hull (its statics) and of a shaped floater (its shape).
+FILE_HULL_KEYS = ("displaced_volume", "waterplane_area", "draft")
+SHAPE_KEYS = ("radius", "height", "chamfer_length", "profile")
 
 
-def _stability(point: Any, dt: float, source: str | None, hydro: Any) -> list[Problem]:
-    """Linear poles of heave and surge (and of the radiation fit) inside RK4's stability region."""
-    import numpy as np
+def file_hull_problems(device: Mapping[str, Any], hydrodynamics: Mapping[str, Any], *,
+                       source: str | None = None) -> list[Problem]:
+    """Rules across ``[device]`` and ``[hydrodynamics]`` of a file-based configuration.
 
-    device = point.device
-    m_z = _heave_mass(point, hydro)
-    m_x = float(point.mass) + (float(hydro.added_mass_inf[0]) if hydro is not None else 0.0)
-    c = float(device.pto_damping) if device.pto_exponent == 1 else 0.0
-    k_z = float(point.hydrostatic_stiffness) + float(device.spring_stiffness)
-    poles = {"heave": _oscillator_poles(m_z, c, k_z),
-             "surge": _oscillator_poles(m_x, 0.0, float(point.pretension) / float(point.tether_length))}
-    if hydro is not None:
-        for name, ss in zip(("surge radiation", "heave radiation"), hydro.state_space):
-            poles[name] = [complex(p) for p in np.linalg.eigvals(np.asarray(ss.a, dtype=float))] if ss.order else []
+    * ``floater = "file"`` needs ``hydrodynamics.file``; its body frame is its design
+      waterline (``immersion = 0``: the file's coefficients hold at that draft); its
+      hydrostatics are linear (no shape for the instantaneous volume) and it has no
+      slow-drift model (the reflection coefficients are a hemisphere's).
+    * A file hull is given by its statics (``displaced_volume``, ``waterplane_area``,
+      ``draft``, all required), a shaped floater by its shape (``radius``, ``height``,
+      ``chamfer_length``, ``profile``): neither takes the other's keys.
+    * With ``hydrodynamics.file`` the BEM keys (:data:`BEM_KEYS`) do not apply;
+      ``format`` and ``length_scale`` need a file, ``length_scale`` a WAMIT one.
+
+    Returns
+    -------
+    list of moorfat.errors.Problem
+    """
     out = []
-    for name, ps in poles.items():
-        bad = [p for p in ps if rk4_amplification(p * dt) > 1 + 1e-12]
-        if bad:
-            worst = max(bad, key=abs)
-            limit = _largest_stable_dt(ps, dt)
-            cause = {"heave": "device.pto_damping, device.spring_stiffness", "surge": "device.pretension"}.get(
-                name, "the radiation fit of the hull")
-            out.append(Problem(
-                f"too long for the fastest {name} mode (pole {worst.real:.4g}{worst.imag:+.4g}j 1/s, from {cause}): "
-                f"RK4 is unstable; allowed dt <= {limit:.4g} s", "simulation.dt", dt, "dt-stability", source))
+    file_hull = isinstance(device, Mapping) and device.get("floater") == "file"
+    has_file = isinstance(hydrodynamics, Mapping) and "file" in hydrodynamics
+    if file_hull:
+        if not has_file:
+            out.append(Problem('a file hull takes its coefficients from a BEM result: give hydrodynamics.file',
+                               "hydrodynamics.file", None, "file-hull", source))
+        if device.get("immersion", 0.0) != 0:
+            out.append(Problem("a file hull's body frame is its design waterline (the draft of the file's "
+                               "coefficients): allowed immersion = 0", "device.immersion", device.get("immersion"),
+                               "file-hull", source))
+        if device.get("hydrostatics", "linear") != "linear":
+            out.append(Problem('a file hull has no shape for the instantaneous submerged volume: allowed "linear" '
+                               '(for nonlinear hydrostatics give the hull\'s profile, floater = "profile")',
+                               "device.hydrostatics", device.get("hydrostatics"), "file-hull", source))
+        if device.get("slow_drift"):
+            out.append(Problem("the slow-drift force uses a hemisphere's reflection coefficients scaled by the "
+                               "radius: not available for a file hull", "device.slow_drift", True, "file-hull",
+                               source))
+    if isinstance(hydrodynamics, Mapping) and has_file:
+        for key in BEM_KEYS:
+            if key in hydrodynamics:
+                out.append(Problem("the coefficients come from hydrodynamics.file; keys of moorfat's own BEM do not "
+                                   "apply", f"hydrodynamics.{key}", hydrodynamics[key], "bem-file-keys", source))
+    elif isinstance(hydrodynamics, Mapping):
+        for key in ("format", "length_scale"):
+            if key in hydrodynamics:
+                out.append(Problem("only with hydrodynamics.file", f"hydrodynamics.{key}", hydrodynamics[key],
+                                   "bem-file-keys", source))
+    if isinstance(device, Mapping) and "floater" in device:
+        other = SHAPE_KEYS if file_hull else FILE_HULL_KEYS
+        for key in other:
+            if key in device:
+                what = "a file hull is given by its statics" if file_hull else \
+                    'only for floater = "file" (a shaped floater\'s statics come from its shape)'
+                out.append(Problem(what, f"device.{key}", device[key], "file-hull", source))
+        if file_hull:
+            out.extend(Problem('required for floater = "file"', f"device.{key}", None, "missing", source)
+                       for key in FILE_HULL_KEYS if key not in device)
     return out
-
-
-def _contact_sampling(point: Any, sample: float, key: str, source: str | None, hydro: Any) -> list[Problem]:
-    """The output samples resolve the stiffest contact (buffer stop, elastic tether)."""
-    device = point.device
-    springs = []
-    if device.end_stop_law == "spring_damper" and device.contact_stiffness > 0:
-        springs.append(("end-stop buffer (device.contact_stiffness)", float(device.contact_stiffness)))
-    if device.tether_stiffness is not None:
-        springs.append(("elastic tether (device.tether_stiffness / tether_length)",
-                        float(device.tether_stiffness) / float(point.tether_length)))
-    if not springs:
-        return []
-    name, k = max(springs, key=lambda s: s[1])
-    period = 2 * math.pi * math.sqrt(_heave_mass(point, hydro) / k)
-    if sample > period / SAMPLES_PER_CONTACT_PERIOD:
-        return [Problem(
-            f"samples the {name} contact, period {period:.4g} s, fewer than {SAMPLES_PER_CONTACT_PERIOD} times: its "
-            f"tension peaks would be missed; allowed {key.split('.')[-1]} <= "
-            f"{period / SAMPLES_PER_CONTACT_PERIOD:.4g} s", key, sample, "contact-sampling", source)]
-    return []
 
 
 # ============================================================================ study rules
@@ -509,25 +497,22 @@ def check_study_table(study: Any, *, source: str | None = None) -> list[Problem]
     if "seeds" in study and "n_seeds" in study:
         out.append(Problem("give seeds or n_seeds, not both", "study.seeds", study["seeds"], "exclusive", source))
     seeds = study.get("seeds")
-    if seeds is not None and len(set(seeds)) != len(seeds):
-        out.append(Problem("must be a non-empty list of distinct integers", "study.seeds", seeds, "unique", source))
+    if seeds is not None:
+        from ..studies.sweep import seed_problems
+
+        out += seed_problems(seeds, key="study.seeds", source=source)
     from .schema import MAX_SEEDS
 
     if seeds is not None and len(seeds) > MAX_SEEDS:
         out.append(Problem(f"at most {MAX_SEEDS} seeds", "study.seeds", len(seeds), "range", source))
     tide = study.get("tide")
     if isinstance(tide, list):
-        bad = [i for i, c in enumerate(tide) if not isinstance(c, dict)]
-        if bad:
-            out.append(Problem("each tide case is a table {level, fraction, pretension?}", f"study.tide[{bad[0]}]",
-                               tide[bad[0]], "tide", source))
-        else:
-            from ..model.tide import check_tide_cases
+        from ..model.tide import check_tide_cases
 
-            try:
-                check_tide_cases(tide, source=source)
-            except InputError as exc:
-                out.append(Problem(exc.reason, exc.key, exc.value, exc.rule or "tide", exc.source or source))
+        try:
+            check_tide_cases(tide, source=source, key="study.tide", tables=True)
+        except InputError as exc:
+            out.append(Problem(exc.reason, exc.key, exc.value, exc.rule or "tide", exc.source or source))
     if "dff" in study:
         from ..fatigue.damage import resolve_dff
 
@@ -538,132 +523,3 @@ def check_study_table(study: Any, *, source: str | None = None) -> list[Problem]
     return out
 
 
-# ================================================================================ budget
-def estimate_run(spec: Any, *, record: Any = None) -> tuple[budget.RecordEstimate, budget.BemEstimate]:
-    """Estimates of one record and of its BEM problem (see :mod:`moorfat.inputs.budget`).
-
-    Parameters
-    ----------
-    spec : moorfat.sim.record.RecordSpec
-    record : moorfat.waves.WaveRecord, optional
-        A measured record already read (its samples enter the estimate).
-    """
-    from ..hydro.library import BemFile
-
-    bem = spec.bem
-    rec = budget.estimate_record(spec.settings, spec.run_waves, hydro_omega_max=float(bem.omega_max),
-                                 record_samples=0 if record is None else len(record.eta))
-    if isinstance(bem, BemFile):  # coefficients read from a BEM result, no solve: the memory of its files
-        from ..hydro.io import file_set
-
-        size = sum(f.stat().st_size for _, f in file_set(bem.file, bem.format))
-        return rec, budget.BemEstimate(n_panels=0, n_omega=int(bem.n_omega or 0), bytes=int(size))
-    point = spec.operating_point
-    est = budget.estimate_bem(point.device.floater, panel_size=bem.panel_size, n_omega=int(bem.n_omega),
-                              lid=bool(bem.lid), immersion=float(point.immersion), omega_max=float(bem.omega_max),
-                              water_depth=float(point.water_depth), g=float(point.g))
-    return rec, est
-
-
-def check_budget(record: budget.RecordEstimate | None, bem: budget.BemEstimate | None = None, *,
-                 max_memory: int | None = None, workers: int = 1, source: str | None = None,
-                 n_records: int = 1) -> list[Problem]:
-    """Memory of ``workers`` records at once (and of the BEM) against the limit.
-
-    Parameters
-    ----------
-    record : RecordEstimate or None
-        The largest record.
-    bem : BemEstimate, optional
-        The largest BEM problem (solved one at a time).
-    max_memory : int, optional
-        A user's limit [bytes] (``--max-memory``); the machine's available memory bounds
-        it in any case.
-    workers : int
-        Records held at once (worker processes).
-    n_records : int
-        Records of the run (for the message).
-    """
-    limit, where = budget.memory_limit(max_memory)
-    out = []
-    if limit is None:
-        return out
-    if record is not None:
-        need = record.bytes * max(1, int(workers))
-        if need > limit:
-            per = f" ({workers} workers at once)" if workers > 1 else ""
-            steps = f"{record.n_steps:.3g}" if record.n_steps < budget._MAX_COUNT else "over 1e18"
-            # name the one of the two furthest from its usual value (1800 s, 0.1 s)
-            long = math.log(max(record.duration, 1e-300) / 1800.0) >= math.log(0.1 / max(record.dt, 1e-300))
-            key, value = ("simulation.duration", record.duration) if long else ("simulation.dt", record.dt)
-            out.append(Problem(
-                f"the record needs about {budget.format_bytes(need)}{per} ({steps} steps of {record.dt:g} s"
-                f"{f', {record.n_wave_components:.3g} wave components' if record.n_wave_components > 1 else ''}"
-                f", about {_duration_text(record.seconds)} of computing), more than {where}; shorten "
-                f"simulation.duration or lengthen simulation.dt", key, value, "memory-budget", source))
-    if bem is not None and bem.bytes > limit:
-        out.append(Problem(
-            f"the BEM mesh would have up to {bem.n_panels:.3g} panels needing about {budget.format_bytes(bem.bytes)}, "
-            f"more than {where}; raise hydrodynamics.panel_size (the default has six panels per wavelength at "
-            f"hydrodynamics.omega_max), lower hydrodynamics.omega_max or check device.radius", "hydrodynamics.panel_size",
-            None, "memory-budget", source))
-    return out
-
-
-def _duration_text(seconds: float) -> str:
-    for unit, scale in (("years", 3.15576e7), ("days", 86400.0), ("hours", 3600.0), ("minutes", 60.0)):
-        if seconds >= 2 * scale:
-            return f"{seconds / scale:.3g} {unit}"
-    return f"{seconds:.3g} s"
-
-
-# ============================================================================ CLI options
-def number_option(*, low: float | None = None, high: float | None = None, low_open: bool = False,
-                  integer: bool = False, what: str = "a number") -> Callable[[str], float]:
-    """An argparse ``type=`` that accepts a finite number in range, else one clear line.
-
-    Parameters
-    ----------
-    low, high : float, optional
-        Bounds.
-    low_open : bool
-        Exclude ``low``.
-    integer : bool
-        Accept integers only.
-    what : str
-        What is allowed, with the unit (``"a positive diameter [m]"``).
-    """
-    field = Field("integer" if integer else "number", allowed=what, low=low, high=high, low_open=low_open)
-
-    def parse(text: str) -> float:
-        try:
-            value: Any = int(text) if integer else float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}") from None
-        problem = check_value(value, field, key="")
-        if problem is not None:
-            raise argparse.ArgumentTypeError(f"must be {what} ({field.range_text()}), got {text!r}")
-        return value
-
-    parse.__name__ = what
-    return parse
-
-
-def check_output_path(path: str | os.PathLike, *, key: str = "--out", directory: bool = True) -> list[Problem]:
-    """Whether an output directory (or file) can be created and written, before a run starts."""
-    p = Path(path)
-    target = p if directory else p.parent
-    probe = target
-    while not probe.exists():
-        if probe.parent == probe:
-            break
-        probe = probe.parent
-    if directory and p.exists() and not p.is_dir():
-        return [Problem("exists and is not a directory", key, str(path), "output-path")]
-    if not directory and p.is_dir():
-        return [Problem("is a directory, not a file", key, str(path), "output-path")]
-    if not probe.is_dir():
-        return [Problem(f"cannot be created: {str(probe)!r} is not a directory", key, str(path), "output-path")]
-    if not os.access(probe, os.W_OK | os.X_OK):
-        return [Problem(f"cannot be created: no write permission in {str(probe)!r}", key, str(path), "output-path")]
-    return []

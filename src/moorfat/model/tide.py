@@ -98,8 +98,20 @@ def parse_tide_cases(text: str, *, source: str | None = None) -> tuple[TideCase,
     return check_tide_cases(cases, source=source)
 
 
-def check_tide_cases(cases, *, source: str | None = None) -> tuple[TideCase, ...]:
+def check_tide_cases(cases, *, source: str | None = None, key: str = "tide",
+                     tables: bool = False) -> tuple[TideCase, ...]:
     """Validate a sequence of tide cases (``TideCase``, ``(level, fraction[, pretension])`` or mappings).
+
+    Parameters
+    ----------
+    cases : sequence
+        The cases.
+    source : str, optional
+        File named in errors.
+    key : str
+        The key the cases were given as, named in errors (``"study.tide"``).
+    tables : bool
+        Accept mappings ``{level, fraction, pretension?}`` only (a study file's cases).
 
     Returns
     -------
@@ -111,14 +123,14 @@ def check_tide_cases(cases, *, source: str | None = None) -> tuple[TideCase, ...
         Empty, fractions not totalling 1, repeated levels, or no weighted case.
     """
     out = []
-    for c in cases:
+    for i, c in enumerate(cases):
         if isinstance(c, TideCase):
             out.append(c)
-        elif isinstance(c, dict):
-            unknown = set(c) - {"level", "fraction", "pretension"}
-            if unknown or "level" not in c or "fraction" not in c:
-                raise InputError("a tide case is {level, fraction, pretension?}", source=source, key="tide",
-                                 value=c)
+        elif isinstance(c, dict) or tables:
+            unknown = set(c) - {"level", "fraction", "pretension"} if isinstance(c, dict) else None
+            if unknown or not isinstance(c, dict) or "level" not in c or "fraction" not in c:
+                raise InputError("each tide case is a table {level, fraction, pretension?}", source=source,
+                                 key=f"{key}[{i}]", value=c, rule="tide")
             out.append(TideCase(float(c["level"]), float(c["fraction"]),
                                 None if c.get("pretension") is None else float(c["pretension"])))
         else:
@@ -126,14 +138,14 @@ def check_tide_cases(cases, *, source: str | None = None) -> tuple[TideCase, ...
             out.append(TideCase(float(c[0]), float(c[1]), float(c[2]) if len(c) > 2 and c[2] is not None else None))
     out = tuple(out)
     if not out:
-        raise InputError("at least one tide case is needed", source=source, key="tide")
+        raise InputError("at least one tide case is needed", source=source, key=key, rule="tide")
     total = sum(c.fraction for c in out)
     if abs(total - 1.0) > 1e-6:
-        raise InputError(f"tide fractions must total 1, they total {total:.6g}", source=source, key="tide",
-                         value=total)
+        raise InputError(f"tide fractions must total 1, they total {total:.6g}", source=source, key=key,
+                         value=total, rule="tide")
     levels = [c.level for c in out]
     if len(set(levels)) != len(levels):
-        raise InputError("tide levels must be distinct", source=source, key="tide", value=levels)
+        raise InputError("tide levels must be distinct", source=source, key=key, value=levels, rule="tide")
     return out
 
 

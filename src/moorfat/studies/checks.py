@@ -39,7 +39,7 @@ class StudyEstimate:
 
 def estimate_study(records) -> StudyEstimate:
     """Steps, time and memory of a list of records, estimated from their settings alone."""
-    from ..inputs.validation import estimate_run
+    from ..inputs.budget import estimate_run
 
     cache: dict = {}
     steps = seconds = 0.0
@@ -68,7 +68,8 @@ def check_study(study, records, *, max_memory: int | None = None, workers: int =
     workers : int
         Records held at once.
     """
-    from ..inputs.validation import check_budget, check_record, estimate_run
+    from ..inputs.budget import check_budget, estimate_run
+    from ..inputs.validation import check_record
 
     problems = []
     by_conf: dict[str, list] = {}

@@ -14,14 +14,26 @@ from typing import Any
 
 import pandas as pd
 
-from ..errors import InputError
+from ..errors import InputError, Problem, raise_problems
 from ..model.tide import TideCase, check_tide_cases, tide_operating_points, with_mean_level_reference
 from ..sim.record import RecordSpec
 from ..waves.scatter import ScatterTable, SeaStateCell, sea_states
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["site_cases", "expand_sweep"]
+__all__ = ["site_cases", "expand_sweep", "seed_problems"]
+
+
+def seed_problems(seeds: Sequence[int], *, key: str = "seeds", source: str | None = None) -> list[Problem]:
+    """The seeds of a site's records: a non-empty list of distinct integers (rule ``unique``).
+
+    The one rule of a study file's ``study.seeds`` (:func:`moorfat.inputs.validation.check_study_table`)
+    and of :func:`site_cases`'s ``seeds``.
+    """
+    seeds = list(seeds)
+    if not seeds or len(set(seeds)) != len(seeds):
+        return [Problem("must be a non-empty list of distinct integers", key, seeds, "unique", source)]
+    return []
 
 
 def site_cases(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[SeaStateCell] | None = None,
@@ -74,10 +86,7 @@ def site_cases(spec: RecordSpec, table: ScatterTable, *, cells: Sequence[SeaStat
                          source=spec.source, key="waves.kind", value=spec.waves.kind)
     kind, gamma = spec.waves.spectrum, spec.waves.gamma
     seeds = [int(s) for s in seeds]
-    if not seeds:
-        raise InputError("give at least one seed", key="seeds")
-    if len(set(seeds)) != len(seeds):
-        raise InputError("seeds must be distinct", key="seeds", value=seeds)
+    raise_problems(seed_problems(seeds))
     if tides is None:
         tides = table.tide or (TideCase(0.0, 1.0),)
     tides = check_tide_cases(tides, source=table.path or None)
