@@ -22,7 +22,6 @@ step shows as a miss.
 
 from __future__ import annotations
 
-import contextlib
 import json
 import logging
 import math
@@ -32,14 +31,19 @@ import subprocess
 import sys
 import tempfile
 import time
-import types
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
-from ..sim import integrator
-from ..studies.pool import RecordSpec, default_workers, hydro_for_spec, run_record, simulate_batch
+from ..studies.pool import default_workers, hydro_for_spec, run_record, simulate_batch
+from .kernel import (  # noqa: F401 (re-exported)
+    integrator_share,
+    kernel_fraction,
+    reference_record,
+    timed_calls as _timed,
+    uncompiled_integrator,
+)
 from .machine import cpu_counters, machine_info, other_cpu_share  # noqa: F401 (re-exported)
 from .records import (  # noqa: F401 (re-exported: the timed records live in moorfat.bench.records)
     BATCH_DAMPINGS,
@@ -64,6 +68,7 @@ TARGETS: dict[str, tuple[str, Any]] = {
     "sim_realtime_factor_damper": (">=", 10000.0),
     "endstop_damage_step_change": ("<=", 0.02),
     "reference_ratio": (">=", 10.0),
+    "record_kernel_fraction": (">=", 0.85),
     "batch_records_per_second": (">=", 15.0),
     "peak_rss_MB": ("<=", 2048.0),
     "exponent_record_length": ("in", (0.9, 1.15)),
@@ -83,6 +88,8 @@ FIGURES: dict[str, tuple[str, str]] = {
                                      "(15 min, 20 segments, 10 t translator), one core; needs moorfat[moordyn]"),
     "moordyn_slowdown": ("-", "wall time of that MoorDyn-coupled record / the same record with moorfat's spring line"),
     "reference_ratio": ("-", "wall time of the plain-Python reference integrator / compiled, same record"),
+    "record_kernel_fraction": ("-", "the compiled RK4 call (integrator.integrate) / the worker's whole record "
+                                    "(moorfat.sim.reducers.evaluate_record), benchmark record, timed in the same calls"),
     "batch_records_per_second": ("1/s", "48 records of 30 min (24 sea states x 2 dampings), all cores"),
     "bem_seconds_per_frequency": ("s", "capytaine solve of the default sphere mesh, per frequency"),
     "bem_cache_hit_seconds": ("s", "the same call again, served from the disk cache"),
@@ -113,111 +120,15 @@ SIZES: dict[str, dict[str, Any]] = {
     },
 }
 
-# ===================================================================== reference
-def uncompiled_integrator() -> dict[str, Any]:
-    """Plain-Python twins of the compiled functions of :mod:`moorfat.sim.integrator`.
+def _example_fatigue() -> tuple:
+    """The fatigue components of the bundled ``sphere-irregular.toml`` (a study's reducers)."""
+    from ..datafiles import examples_folder
+    from ..inputs.config import load as _load_config
 
-    Every numba dispatcher in the module's namespace (``integrate`` and the model and event
-    helpers it imports from :mod:`moorfat.sim.dynamics` and :mod:`moorfat.sim.tracking`:
-    ``derivative``, ``forces``, ``track_turning_point`` ...) is replaced by its Python source
-    (``py_func``) bound to a copy of the module's globals, so that the uncompiled
-    ``integrate`` calls the uncompiled helpers: the
-    same loops, the same physics and the same arithmetic, run by the interpreter on NumPy
-    arrays. It follows any change of the compiled code by construction.
-
-    Returns
-    -------
-    dict
-        Name -> plain function (and the module's other globals).
-    """
-    from numba.core.registry import CPUDispatcher
-
-    env: dict[str, Any] = dict(vars(integrator))
-    for name, obj in list(env.items()):
-        if isinstance(obj, CPUDispatcher):
-            f = obj.py_func
-            env[name] = types.FunctionType(f.__code__, env, name, f.__defaults__, f.__closure__)
-    return env
-
-
-def integrator_share(spec: RecordSpec, hydro: Any, repeats: int = 5) -> dict:
-    """Split the wall time of a record into the compiled RK4 loop and everything else.
-
-    Returns
-    -------
-    dict
-        ``record_seconds``, ``integrate_seconds`` [s] (best of ``repeats``) and
-        ``integrate_share`` [-].
-    """
-    compiled = integrator.integrate
-    spent: list[float] = []
-
-    def timed(*args: Any) -> Any:
-        t0 = time.perf_counter()
-        try:
-            return compiled(*args)
-        finally:
-            spent.append(time.perf_counter() - t0)
-
-    integrator.integrate = timed
-    try:
-        total, _ = _timed(lambda: run_record(spec, hydro), repeats=repeats)
-    finally:
-        integrator.integrate = compiled
-    if not spent:
-        return {"record_seconds": min(total), "integrate_seconds": None, "integrate_share": None}
-    return {"record_seconds": min(total), "integrate_seconds": min(spent), "integrate_share": min(spent) / min(total)}
-
-
-@contextlib.contextmanager
-def _plain_python_integrator() -> Iterator[None]:
-    """Run :func:`moorfat.sim.simulation.simulate` with the uncompiled integrator inside."""
-    compiled = integrator.integrate
-    integrator.integrate = uncompiled_integrator()["integrate"]
-    try:
-        yield
-    finally:
-        integrator.integrate = compiled
-
-
-def reference_record(spec: RecordSpec, hydro: Any, *, method: str = "state_space") -> Any:
-    """Run a record with a straightforward NumPy/Python integrator (wave synthesis, outputs included).
-
-    Parameters
-    ----------
-    spec : moorfat.studies.pool.RecordSpec
-    hydro : moorfat.hydro.radiation.HydroModel
-    method : str
-        ``"state_space"``: the record of :func:`moorfat.studies.pool.run_record` with the compiled
-        RK4 loop replaced by its own source run uncompiled (:func:`uncompiled_integrator`:
-        same model, plain loops); ``"convolution"``: the radiation memory by direct
-        convolution of the kernel (:func:`moorfat.sim.reference_integrator.integrate_convolution`, the
-        package's own reference; slightly different radiation model).
-
-    Returns
-    -------
-    xarray.Dataset
-        The record (summary in ``attrs["summary"]``).
-    """
-    if method == "state_space":
-        with _plain_python_integrator():
-            return run_record(spec, hydro)
-    if method == "convolution":
-        return run_record(spec.with_settings(radiation="convolution"), hydro)
-    raise ValueError(f"method = {method!r}: allowed state_space, convolution")
+    return _load_config(examples_folder() / "sphere-irregular.toml").fatigue
 
 
 # ===================================================================== timing helpers
-def _timed(fn: Callable[[], Any], repeats: int = 1) -> tuple[list[float], Any]:
-    """Wall times [s] of ``repeats`` calls of ``fn`` and the last result."""
-    times, result = [], None
-    for _ in range(max(1, repeats)):
-        t0 = time.perf_counter()
-        result = fn()
-        times.append(time.perf_counter() - t0)
-    return times, result
-
-
 def loglog_slope(x: list[float], y: list[float]) -> float:
     """Least-squares slope of ``log y`` against ``log x`` [-]."""
     return float(np.polyfit(np.log(np.asarray(x, float)), np.log(np.asarray(y, float)), 1)[0])
@@ -365,7 +276,16 @@ def run_benchmark(*, quick: bool = False, progress: Callable[[str], None] | None
     medians["sim_realtime_factor"] = spec.settings.duration / statistics.median(times)
     details["sim_seconds"] = times
     details["sim_record_s"] = spec.settings.duration
-    details.update(integrator_share(spec, hydro, repeats=size["repeats"]))
+    share = integrator_share(spec, hydro, repeats=size["repeats"])
+    details.update({k: share[k] for k in ("record_seconds", "integrate_seconds", "integrate_share")})
+    say("the bare kernel against the worker's whole record (sim.reducers.evaluate_record)")
+    fraction = kernel_fraction(spec, hydro, repeats=size["repeats"])
+    fig["record_kernel_fraction"] = fraction.pop("record_kernel_fraction")
+    medians["record_kernel_fraction"] = fraction.pop("record_kernel_fraction_median", None)
+    details["kernel_fraction"] = fraction
+    fatigue_spec = spec.with_fatigue(_example_fatigue())
+    fat = kernel_fraction(fatigue_spec, hydro, repeats=size["repeats"])
+    details["kernel_fraction_with_fatigue"] = fat
     details["state_space_order"] = [ss.order for ss in hydro.state_space]
     end_spec = endstop_spec(size["duration"], hydrodynamics=hydro_kw)
     if end_spec is None:
@@ -450,11 +370,7 @@ def run_benchmark(*, quick: bool = False, progress: Callable[[str], None] | None
     details["batch_worker_slowdown"] = float(per_record.median()) / one_core
     details["batch_parallel_efficiency"] = len(recs) * one_core / (n_workers * min(t_b))
     say("the same batch with rainflow fatigue reduced in the workers")
-    from ..inputs.config import load as _load_config
-    from ..datafiles import examples_folder
-
-    components = _load_config(examples_folder() / "sphere-irregular.toml").fatigue
-    recs_f = [r.with_fatigue(components) for r in recs]
+    recs_f = [r.with_fatigue(_example_fatigue()) for r in recs]
     t_f, res_f = _timed(lambda: simulate_batch(recs_f, n_workers=n_workers), repeats=3)
     details["batch_fatigue_seconds"] = t_f
     details["batch_fatigue_failed"] = res_f.n_failed

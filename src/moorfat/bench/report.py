@@ -78,6 +78,11 @@ def _miss_reason(key: str, result: dict) -> str:
     elif key in ("sim_realtime_factor", "sim_realtime_factor_endstops", "sim_realtime_factor_damper", "reference_ratio"):
         why = (f"the compiled RK4 loop is {d['integrate_share'] * 100:.0f} % of a record"
                if d.get("integrate_share") else "see the profile in the details")
+    elif key == "record_kernel_fraction" and d.get("kernel_fraction"):
+        k = d["kernel_fraction"]
+        why = (f"the worker's record took {k['worker_record_seconds'] * 1e3:.1f} ms, the kernel "
+               f"{k['kernel_seconds'] * 1e3:.1f} ms of it; the rest, {k['worker_rest_seconds'] * 1e3:.1f} ms, is the "
+               "wave synthesis and forcing, the output dataset and summary and the reducers")
     elif key == "batch_records_per_second":
         why = (f"records ran {d['batch_worker_slowdown']:.2f} x slower in the workers than alone, parallel "
                f"efficiency {d['batch_parallel_efficiency']:.2f}")
@@ -169,6 +174,15 @@ def render_report(result: dict) -> str:
         + (f"; the compiled RK4 loop (`integrator.integrate`) takes {d['integrate_seconds'] * 1e3:.1f} ms of it "
            f"({d['integrate_share'] * 100:.0f} %), wave synthesis, set-up, output dataset and summary the rest."
            if d.get("integrate_share") else "."),
+        (f"- kernel fraction: the compiled RK4 call of the benchmark record takes "
+         f"{d['kernel_fraction']['kernel_seconds'] * 1e3:.1f} ms of the worker's "
+         f"{d['kernel_fraction']['worker_record_seconds'] * 1e3:.1f} ms (`moorfat.sim.reducers.evaluate_record`, "
+         "best of the calls, timed in the same calls); with the example's rainflow fatigue reducer "
+         f"{d['kernel_fraction_with_fatigue']['kernel_seconds'] * 1e3:.1f} of "
+         f"{d['kernel_fraction_with_fatigue']['worker_record_seconds'] * 1e3:.1f} ms "
+         f"(fraction {d['kernel_fraction_with_fatigue']['record_kernel_fraction']:.2f})."
+         if d.get("kernel_fraction", {}).get("kernel_seconds") and
+         d.get("kernel_fraction_with_fatigue", {}).get("kernel_seconds") else "- kernel fraction: not measured."),
         (f"- end-stop record: bundled `{ENDSTOP_EXAMPLE}` ({d['endstop_summary']['end_stop_law']} stops), "
          f"{d['endstop_summary']['end_stop_hits_upper']} upper and {d['endstop_summary']['end_stop_hits_lower']} lower "
          f"stop contacts, {d['endstop_summary']['slack_events']} slack events, stops engaged "

@@ -350,8 +350,13 @@ def excitation_series(
         return np.zeros((n_samples, 2)), np.zeros(n_samples)
     h = np.column_stack([hydro.excitation_at(waves.omega), np.ones(len(waves.omega))])
     series = synthesize(waves, h, dt=dt, n_samples=n_samples)
-    ramp = half_cosine_ramp(np.arange(n_samples) * dt, ramp_duration)
-    return series[:, :2] * ramp[:, None], series[:, 2]
+    force = np.ascontiguousarray(series[:, :2])
+    # the ramp is 1 after ramp_duration: only the samples inside it are multiplied (x 1.0
+    # is exact, so the force is the one of multiplying them all)
+    t = np.arange(n_samples) * dt
+    n_ramp = int(np.searchsorted(t, ramp_duration, side="left")) if ramp_duration > 0 else 0
+    force[:n_ramp] *= half_cosine_ramp(t[:n_ramp], ramp_duration)[:, None]
+    return force, series[:, 2]
 
 
 def record_forcing(point: OperatingPoint, hydro: HydroModel, waves, settings: SimulationSettings):

@@ -159,9 +159,14 @@ def synthesize(components: WaveComponents, transfer: np.ndarray, *, dt: float, n
         if abs(n_fft - n_fft_f) < 1e-6 * n_fft_f and index.max() < n_fft // 2:
             spec = np.zeros((n_fft // 2 + 1, h.shape[1]), dtype=complex)
             spec[index] = coef
-            base = np.fft.irfft(spec, n=n_fft, axis=0) * (n_fft / 2.0)
-            reps = int(math.ceil(n_samples / n_fft))
-            out = np.tile(base, (reps, 1))[:n_samples]
+            base = np.fft.irfft(spec, n=n_fft, axis=0)
+            base *= n_fft / 2.0
+            if n_samples <= n_fft:
+                out = base[:n_samples]
+            else:  # the record repeats every n_fft samples
+                out = np.empty((n_samples, h.shape[1]))
+                for i0 in range(0, n_samples, n_fft):
+                    out[i0 : i0 + n_fft] = base[: n_samples - i0]
     if out is None:
         t = np.arange(n_samples) * dt
         out = np.zeros((n_samples, h.shape[1]))
