@@ -84,7 +84,14 @@ def _opts(**kw):
 def _record(rng, shape, *, n=300, duration=3000.0, scale=1e5):
     ex = scale * rng.weibull(shape, n)
     return PopulationSample(ex, np.zeros(n, np.int8), LEVEL, scale, duration, record_maxima=[LEVEL + ex.max()],
-                            record_durations=[duration]).to_dict()
+                            record_durations=[duration])
+
+
+def _exposure(cells, fraction=0.1):
+    from moorfat.constants import SECONDS_PER_YEAR
+
+    return xr.DataArray(np.full((cells, 1), fraction * SECONDS_PER_YEAR), dims=("sea_state", "tide"),
+                        coords={"sea_state": np.arange(cells), "tide": [0]})
 
 
 def _frame(cells):
@@ -103,9 +110,9 @@ def test_a_cell_whose_weibull_runs_away_is_not_assessable_with_its_reason():
     from moorfat.extremes.long_term import long_term_return_tension
     from moorfat.studies.loads import cell_extremes, verdict_return_tensions
 
-    rows = [{"peaks": _record(np.random.default_rng(1), 2.0)}, {"peaks": _record(np.random.default_rng(3), 0.4)}]
+    peaks = [_record(np.random.default_rng(1), 2.0), _record(np.random.default_rng(3), 0.4)]
     opts = _opts()
-    table, fits, assessments = cell_extremes(_frame(2), rows, opts)
+    table, fits, assessments = cell_extremes(_frame(2), peaks, opts, exposure=_exposure(2))
     ok, bad = table.iloc[0], table.iloc[1]
     assert ok["assessable"] and ok["verdict_method"] == "competing_risk"
     assert ok["verdict_mpm_N"] == pytest.approx(ok["mpm_N"], rel=1e-9)  # no events: the Weibull's own storm
@@ -127,7 +134,7 @@ def test_a_cell_whose_weibull_runs_away_is_not_assessable_with_its_reason():
 def test_records_without_labels_are_not_assessable():
     from moorfat.extremes.cells import UNLABELLED_REASON, assess_samples
 
-    d = _record(np.random.default_rng(1), 2.0)
+    d = _record(np.random.default_rng(1), 2.0).to_dict()
     old = {k: v for k, v in d.items() if k not in ("population", "event_excess_N", "event_population", "window_s")}
     a = assess_samples([d, old])
     assert not a.assessable and a.verdict.reason == UNLABELLED_REASON and "fresh output directory" in a.verdict.remedy
@@ -147,18 +154,18 @@ def test_governing_cell_gets_storm_length_seeds_until_the_interval_holds():
     opts = _opts(storm_duration=storm, governing_seeds=10, mpm_interval=0.01)
     rng = np.random.default_rng(7)
     frame = _frame(1)
-    rows = [{"peaks": _record(rng, 2.0, n=40, duration=300.0), "summary_start_s": 50.0}]
-    table, _, assessments = cell_extremes(frame, rows, opts)
-    assert table.iloc[0]["verdict_method"] == "competing_risk"
     spec = RecordSpec.from_file(examples_folder() / "sphere-irregular.toml")
+    peaks = [_record(rng, 2.0, n=40, duration=spec.settings.duration - 50.0)]  # a 50 s transient
+    table, _, assessments = cell_extremes(frame, peaks, opts, exposure=_exposure(1))
+    assert table.iloc[0]["verdict_method"] == "competing_risk"
     asked = []
 
     def run(recs):
         asked.extend(recs)
-        return [{"peaks": _record(rng, 2.0, n=60, duration=storm)} for _ in recs]
+        return [_record(rng, 2.0, n=60, duration=storm) for _ in recs]
 
     vr = verdict_return_tensions(table, assessments, opts)
-    table2, assessments2, failed = refine_governing_cells(table, assessments, vr, frame, [spec], rows, opts, run)
+    table2, assessments2, failed = refine_governing_cells(table, assessments, vr, frame, [spec], peaks, opts, run)
     row = table2.iloc[0]
     assert failed == 0 and row["assessable"] and row["verdict_method"] == "seed_maxima"
     assert row["verdict_seeds"] == len(asked) > 10  # 1 % needs more than ten seeds

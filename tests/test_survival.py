@@ -67,13 +67,13 @@ def test_no_energy_is_counted_above_the_limit():
     rows = {}
     for name, hs in (("above", 2.0), ("below", 1.0)):
         spec = base.with_waves(hs=hs)
-        rows[name], _ = evaluate_record(spec, hydro_model(spec.operating_point, spec.bem))
+        rows[name] = evaluate_record(spec, hydro_model(spec.operating_point, spec.bem))[0].to_row()
     a, b = rows["above"], rows["below"]
     assert a["survival"] is True and a["mean_power_W"] == 0.0 and a["mean_effective_power_W"] == 0.0
     assert a["survival_dissipated_power_W"] > 0.0
     assert b["survival"] is False and b["mean_power_W"] > 0.0 and "survival_dissipated_power_W" not in b
-    plain, _ = evaluate_record(_spec().with_settings(duration=120.0).with_waves(hs=1.0),
-                               hydro_model(base.operating_point, base.bem))
+    plain = evaluate_record(_spec().with_settings(duration=120.0).with_waves(hs=1.0),
+                            hydro_model(base.operating_point, base.bem))[0].to_row()
     assert "survival" not in plain
 
 

@@ -139,12 +139,18 @@ def population_of_rows(samples: Sequence[Mapping]) -> PopulationSample | None:
 
     Parameters
     ----------
-    samples : sequence of mapping
-        The records' ``peaks`` (:meth:`moorfat.extremes.snatch.PopulationSample.to_dict`).
+    samples : sequence of PopulationSample or mapping
+        The records' ``peaks`` (or their :meth:`moorfat.extremes.snatch.PopulationSample.to_dict`).
     """
-    if not samples or any("population" not in s for s in samples):
-        return None
-    return pool_populations([PopulationSample.from_dict(s) for s in samples])
+    out = []
+    for s in samples:
+        if isinstance(s, PopulationSample):
+            out.append(s)
+        elif isinstance(s, Mapping) and "population" in s:
+            out.append(PopulationSample.from_dict(s))
+        else:  # a PeakSample, or its plain data, without labels
+            return None
+    return pool_populations(out) if out else None
 
 
 def _storm(est: CellEstimates, verdict: CellVerdict) -> CompetingRiskStorm | GumbelStorm | None:
@@ -183,7 +189,8 @@ def assess_samples(samples: Sequence[Mapping], *, storm_duration: float = STORM_
     """
     pooled = population_of_rows(samples)
     if pooled is None:
-        top = max((max([*s.get("record_maxima_N", [])] or [math.nan]) for s in samples), default=math.nan)
+        top = max((max([*(s.get("record_maxima_N", []) if isinstance(s, Mapping) else s.record_maxima)] or [math.nan])
+                   for s in samples), default=math.nan)
         return CellAssessment(CellVerdict(False, "none", math.nan, math.nan, float(top), UNLABELLED_REASON,
                                           "run the study into a fresh output directory so that the workers "
                                           "label every peak"))

@@ -45,18 +45,18 @@ def governing_cells(table: pd.DataFrame, returns: pd.DataFrame, opts: dict) -> d
     return out
 
 
-def governing_records(frame: pd.DataFrame, records: list, rows: list, cell: tuple, *, n_seeds: int,
+def governing_records(frame: pd.DataFrame, records: list, peaks: list, cell: tuple, *, n_seeds: int,
                       storm_duration: float, first_seed: int) -> list:
     """Records of one cell with ``n_seeds`` new seeds, each of storm length after its transient.
 
     Parameters
     ----------
     frame : pandas.DataFrame
-        The case table, aligned with ``records`` and ``rows``.
+        The case table, aligned with ``records`` and ``peaks``.
     records : list of RecordSpec
         The study's records.
-    rows : list of dict
-        Their result rows (``summary_start_s``, the transient [s]).
+    peaks : list of PeakSample or None
+        Their peaks (the kept record length gives the transient: duration minus it [s]).
     cell : tuple
         (configuration, sea_state, tide).
     n_seeds, first_seed : int
@@ -75,14 +75,15 @@ def governing_records(frame: pd.DataFrame, records: list, rows: list, cell: tupl
     where = np.flatnonzero((frame["configuration"] == c) & (frame["sea_state"] == ss) & (frame["tide"] == tide))
     i = int(where[0])
     base = records[i]
-    transient = float(rows[i].get("summary_start_s", 0.0) or 0.0)
+    kept = [float(peaks[j].record_durations[0]) for j in where if peaks[j] is not None]
+    transient = max(float(base.settings.duration) - kept[0], 0.0) if kept else 0.0
     base = base.with_settings(duration=float(storm_duration) + transient)
     return [replace(base, seed=int(s), label=f"c{c:03d}-ss{ss:04d}-tide{tide}-storm-seed{s}")
             for s in range(first_seed, first_seed + n_seeds)]
 
 
 def refine_governing_cells(table: pd.DataFrame, assessments: dict, returns: pd.DataFrame, frame: pd.DataFrame,
-                           records: list, rows: list, opts: dict, run) -> tuple[pd.DataFrame, dict, int]:
+                           records: list, peaks: list, opts: dict, run) -> tuple[pd.DataFrame, dict, int]:
     """Run each configuration's governing cell with seeds of storm length until its maxima govern.
 
     ``governing_seeds`` (at least 10) records of ``storm_duration`` after the transient are
@@ -96,7 +97,7 @@ def refine_governing_cells(table: pd.DataFrame, assessments: dict, returns: pd.D
     Parameters
     ----------
     run : callable
-        ``run(list of RecordSpec) -> list of row dicts`` in the same order.
+        ``run(list of RecordSpec) -> list of their peaks`` (None where a record failed), in order.
 
     Returns
     -------
@@ -115,13 +116,13 @@ def refine_governing_cells(table: pd.DataFrame, assessments: dict, returns: pd.D
         samples: list = []
         want, assessment, used = n0, None, 0
         while True:
-            recs = governing_records(frame, records, rows, (c, ss, tide), n_seeds=want - len(samples),
+            recs = governing_records(frame, records, peaks, (c, ss, tide), n_seeds=want - len(samples),
                                      storm_duration=storm, first_seed=first + used)
             used += len(recs)
             new = run(recs)
-            bad = sum(1 for r in new if r.get("error") or not r.get("peaks"))
+            bad = sum(1 for r in new if r is None)
             failed += bad
-            samples += [r["peaks"] for r in new if not r.get("error") and r.get("peaks")]
+            samples += [r for r in new if r is not None]
             if bad == len(new):  # nothing ran: more of the same would not either
                 assessment = assess_cell_samples(samples, opts, max_relative_width=width) if samples else assessment
                 break
