@@ -8,6 +8,7 @@ import sys
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``bench`` sub-command to the ``moorfat`` parser."""
     p = sub.add_parser("bench", help="measure simulator, batch and BEM speed on this machine")
     p.add_argument("--quick", action="store_true", help="smoke run with small sizes (< 1 min, for CI)")
     p.add_argument("--json", metavar="FILE", help="write the figures as JSON")
@@ -18,6 +19,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``moorfat bench``; returns the exit status."""
     from ..bench.benchmark import run_benchmark
     from ..bench.report import format_table, write_report
 

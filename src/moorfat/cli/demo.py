@@ -13,6 +13,7 @@ import argparse
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``demo`` sub-command to the ``moorfat`` parser."""
     p = sub.add_parser("demo", help="run the default study (demo.toml, a reduced campaign 1) and write its report")
     p.add_argument("--out", default="moorfat-out/demo", help="output directory (default: moorfat-out/demo)")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
@@ -21,6 +22,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``moorfat demo``; returns the exit status."""
     from ..datafiles import examples_folder
     from . import study as study_cmd
 

@@ -9,12 +9,14 @@ from pathlib import Path
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``examples`` sub-command to the ``moorfat`` parser."""
     p = sub.add_parser("examples", help="list the bundled example configurations, or copy them")
     p.add_argument("--copy", metavar="DIR", help="copy the examples into DIR")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``moorfat examples``; returns the exit status."""
     from ..datafiles import examples_folder
 
     files = sorted(examples_folder().glob("*.toml"))

@@ -7,6 +7,7 @@ import json
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``simulate`` sub-command to the ``moorfat`` parser."""
     p = sub.add_parser("simulate", help="simulate one record from a configuration file")
     p.add_argument("config", help="TOML configuration (see `moorfat examples`)")
     p.add_argument("--out", required=True, help="output directory for timeseries.nc and summary.json")
@@ -109,6 +110,7 @@ def record_fatigue(ds, cfg) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``moorfat simulate``; returns the exit status."""
     summary = run_and_write(args.config, args.out, args.set, args.plot, memory_limit=max_memory(args))
     print(format_summary(summary))
     if "fatigue" in summary:

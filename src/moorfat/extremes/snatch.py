@@ -40,6 +40,7 @@ Peaks over threshold (:func:`pot_extremes`)
     :data:`POT_QUANTILE` quantile, exceedances Poisson: ``P(M <= x) = exp(-lambda_u T
     S(x))``; stability: the MPM refitted over the :data:`POT_STABILITY` quantiles, flagged
     above a :data:`POT_STABLE_SPREAD` spread. A tail-only check; it never governs.
+
 Which of them a verdict uses, and when a cell is not assessable: :mod:`moorfat.extremes.verdict`.
 
 MPM = the 37 % quantile of the storm maximum (``qats``' convention), ``q90`` its 90 %.

@@ -106,6 +106,11 @@ def rainflow_cycles(signal) -> pd.DataFrame:
         One row per counted (half) cycle, columns ``range`` (peak-to-trough *range*, unit
         of the signal), ``mean`` (cycle mean, unit of the signal) and ``count`` (1.0 for a
         full cycle, 0.5 for a half cycle).
+
+    References
+    ----------
+    .. [1] ASTM E1049-85 (reapproved 2011), Standard practices for cycle counting in fatigue
+       analysis, section 5.4.4 (rainflow counting).
     """
     import rainflow
 

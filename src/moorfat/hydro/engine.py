@@ -78,6 +78,7 @@ class SeededDelhommeau(Delhommeau):
 
     @lru_cache(maxsize=256)
     def find_best_exponential_decomposition(self, dimensionless_wavenumber: float, *, method: str | None = None) -> np.ndarray:
+        """capytaine's decomposition at ``kh = dimensionless_wavenumber`` [-], its range drawn from a seeded generator."""
         from capytaine.tools import prony_decomposition
 
         with _PRONY_LOCK:

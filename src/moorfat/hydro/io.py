@@ -4,17 +4,17 @@
 :func:`moorfat.hydro.bem.solve_bem`, so :func:`moorfat.hydro.radiation.hydro_model` builds
 the time-domain model from it unchanged:
 
-========================  ==================  =====================================
-variable                  dims                units
-========================  ==================  =====================================
-``added_mass``            (omega, dof)        kg
-``radiation_damping``     (omega, dof)        N s/m
-``excitation_force``      (omega, dof)        N/m, complex, exp(+i w t)
-``added_mass_inf_bem``    (dof,)              kg, where the file gives omega = inf
-``hydrostatic_stiffness`` (dof,)              N/m (C11, C33), where the file gives it
-``froude_krylov_force``,  (omega, dof)        N/m, complex, where the file gives them
+=========================  ==================  =====================================
+variable                   dims                units
+=========================  ==================  =====================================
+``added_mass``             (omega, dof)        kg
+``radiation_damping``      (omega, dof)        N s/m
+``excitation_force``       (omega, dof)        N/m, complex, exp(+i w t)
+``added_mass_inf_bem``     (dof,)              kg, where the file gives omega = inf
+``hydrostatic_stiffness``  (dof,)              N/m (C11, C33), where the file gives it
+``froude_krylov_force``,   (omega, dof)        N/m, complex, where the file gives them
 ``diffraction_force``
-========================  ==================  =====================================
+=========================  ==================  =====================================
 
 with ``dof = ["surge", "heave"]`` (the diagonal terms) and the heading 0 (waves towards
 +x). Attributes: ``source_files`` (JSON: role, name and SHA-256 of every file read),

@@ -16,29 +16,38 @@ Layers
 * **Rules** across fields of a run (:func:`check_run`, :func:`check_record`), named by
   ``rule``:
 
-  ``hydro-band``         ``0 < hydrodynamics.omega_min < omega_max``
-  ``tether-length``      the line spans the water column: seabed unit + tether + fairlead
-                         offset + immersion equals the depth (from above and below)
-  ``dt-waves``           at least :data:`STEPS_PER_WAVE_PERIOD` steps per period of the
-                         highest wave frequency that forces the body
-  ``dt-stability``       every linear pole (heave and surge oscillators with the PTO
-                         damping, the radiation state-space poles when the hydrodynamic
-                         model is known) inside the RK4 stability region
-  ``contact-sampling``   at least :data:`SAMPLES_PER_CONTACT_PERIOD` output samples per
-                         period of the stiffest contact (end-stop buffer, elastic tether)
-  ``record-window``      ramp and summary start inside the record, at least
-                         :data:`MIN_WINDOW_SAMPLES` samples analysed after them
-  ``spectrum-band``      the synthesised record's Hm0 within :data:`HM0_TOLERANCE` of
-                         the asked ``hs`` (spectrum inside ``waves.omega_min..omega_max``,
-                         frequency grid fine enough)
-  ``spectrum-bem-band``  the same inside the BEM range (above it the excitation is zero)
-  ``wave-bem-band``      a regular wave's frequency inside the BEM range
-  ``record-length``      a measured record at least as long as the simulation
-  ``record-bem-band``    a measured record's variance inside the BEM range (with
-                         ``hydrodynamics.file``, the BEM range is the file's grid and the
-                         three ``*-bem-band`` rules name the file)
-  ``elastic-tether-damping``, ``convolution-contact``  model combinations the
-                         integrator does not support
+  ``hydro-band``
+      ``0 < hydrodynamics.omega_min < omega_max``
+  ``tether-length``
+      the line spans the water column: seabed unit + tether + fairlead offset + immersion
+      equals the depth (from above and below)
+  ``dt-waves``
+      at least :data:`STEPS_PER_WAVE_PERIOD` steps per period of the highest wave frequency
+      that forces the body
+  ``dt-stability``
+      every linear pole (heave and surge oscillators with the PTO damping, the radiation
+      state-space poles when the hydrodynamic model is known) inside the RK4 stability
+      region
+  ``contact-sampling``
+      at least :data:`SAMPLES_PER_CONTACT_PERIOD` output samples per period of the stiffest
+      contact (end-stop buffer, elastic tether)
+  ``record-window``
+      ramp and summary start inside the record, at least :data:`MIN_WINDOW_SAMPLES` samples
+      analysed after them
+  ``spectrum-band``
+      the synthesised record's Hm0 within :data:`HM0_TOLERANCE` of the asked ``hs``
+      (spectrum inside ``waves.omega_min..omega_max``, frequency grid fine enough)
+  ``spectrum-bem-band``
+      the same inside the BEM range (above it the excitation is zero)
+  ``wave-bem-band``
+      a regular wave's frequency inside the BEM range
+  ``record-length``
+      a measured record at least as long as the simulation
+  ``record-bem-band``
+      a measured record's variance inside the BEM range (with ``hydrodynamics.file``, the
+      BEM range is the file's grid and the three ``*-bem-band`` rules name the file)
+  ``elastic-tether-damping``, ``convolution-contact``
+      model combinations the integrator does not support
 * **Budget** (:func:`check_budget`, :mod:`moorfat.inputs.budget`): memory of the record(s) and
   of the BEM against the machine and ``--max-memory``.
 

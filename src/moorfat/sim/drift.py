@@ -1,7 +1,7 @@
 """Slow-drift surge force, wave by wave, from reflection coefficients (model.md section 6).
 
 ``F_drift = 0.5 rho g a^2 C_refl(T)^2 * 2 r`` over each half wave of ``eta`` (split at zero
-crossings, amplitude = crest or |trough|, period = twice the time between crossings),
+crossings, amplitude = crest or ``|trough|``, period = twice the time between crossings),
 with ``C_refl`` interpolated linearly in ``omega = 2 pi / T`` from a table. The bundled
 table is the one the reference study tuned to regular-wave tank tests of the 7.5 m
 hemisphere (``data/drift_reflection_hemisphere.csv``).

@@ -92,7 +92,7 @@ class IrregularSea:
     hs : float
         Spectral significant wave height Hm0 [m].
     tp, te, t02, t01 : float or None
-        Exactly one: peak, energy (T_-1,0), zero-crossing or mean period [s].
+        Exactly one: peak, energy (``T_-1,0``), zero-crossing or mean period [s].
     spectrum : str
         ``jonswap`` (default), ``pierson-moskowitz`` or ``torsethaugen``.
     gamma : float or None

@@ -75,6 +75,7 @@ class LocalExecutor:
         return prepare_hydro(specs, n_workers=self.n_workers, defer=self.n_workers > 1)
 
     def map(self, specs, *, keys, models, errors):
+        """See :meth:`Executor.map`: the records on the process pool, deferred geometries solved here."""
         n = max(1, min(self.n_workers, len(specs)))
         timing: dict = {}
         try:
@@ -139,6 +140,7 @@ class DaskExecutor:
         self._client = self._cluster = None
 
     def prepare_hydro(self, specs):
+        """See :meth:`Executor.prepare_hydro`: one model per distinct geometry, solved on the cluster."""
         from .pool import distinct_geometries
 
         keys, first, errors = distinct_geometries(specs)
@@ -152,6 +154,7 @@ class DaskExecutor:
         return keys, models, errors
 
     def map(self, specs, *, keys, models, errors):
+        """See :meth:`Executor.map`: the models scattered to the workers once, rows as completed."""
         from dask.distributed import as_completed
 
         scattered = {k: self._client.scatter(m, broadcast=True, hash=False) for k, m in models.items()}

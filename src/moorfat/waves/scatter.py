@@ -17,7 +17,7 @@ following row a row bin and its values. Header keys (all required unless marked)
 ``source``
     Citation of the data (publication, edition, table).
 ``period``
-    Period of the period bins: ``te`` (energy period T_-1,0), ``tp``, ``tz`` (= ``t02``)
+    Period of the period bins: ``te`` (energy period ``T_-1,0``), ``tp``, ``tz`` (= ``t02``)
     or ``t01``.
 ``height``
     ``hm0`` (spectral, 4 sqrt(m0)) or ``hs`` (taken as Hm0).
