@@ -15,8 +15,8 @@ picklable). :func:`simulate_batch` runs them and returns one summary row per rec
 How it runs
 -----------
 * The hydrodynamic model (BEM, disk-cached, plus the radiation state-space fit) is built
-  **once per distinct geometry** in the calling process (:func:`hydro_for_spec`, memoised
-  in memory as well) and handed to every worker once, by the pool initializer; records
+  **once per distinct geometry** in the calling process by the hydro library
+  (:func:`moorfat.hydro.library.hydro_model`, memoised in memory as well) and handed to every worker once, by the pool initializer; records
   only carry the key of their geometry.
 * Workers are processes of a :class:`concurrent.futures.ProcessPoolExecutor` (``fork``
   start where available: no re-import, workers start in milliseconds). Each worker warms
@@ -25,8 +25,8 @@ How it runs
   reduced to its summary row at once (its time series is dropped unless
   ``keep_timeseries``), so the memory held does not grow with the batch beyond one small
   row per record.
-* A record runs exactly the code of ``moorfat simulate`` (:func:`moorfat.inputs.config.run` on
-  the same validated inputs), and a record is a pure function of its inputs, so its
+* A record runs exactly the code of ``moorfat simulate`` (:func:`moorfat.sim.reducers.run_record`
+  on the same validated inputs), and a record is a pure function of its inputs, so its
   summary and time series are bit-identical to the command's whatever the worker, the
   number of workers or the order of the records. An exception inside a record (bad input,
   :class:`moorfat.sim.simulation.SimulationError`, a failed BEM solve) is caught and reported
@@ -49,12 +49,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from ..hydro import library as _library
 from ..hydro.radiation import HydroModel
 from ..sim.record import RecordSpec
 from ..sim.reducers import evaluate_record, fatigue_columns, run_record, threshold_columns  # noqa: F401 - interface
 from ..sim.simulation import SimulationSettings
 
-LOG = logging.getLogger(__name__)
+logger = logging.getLogger(__name__)
 
 __all__ = ["RecordSpec", "BatchResult", "Deferred", "simulate_batch", "iter_batch", "prepare_hydro", "run_record",
            "evaluate_record", "hydro_for_spec", "default_workers", "fatigue_columns", "threshold_columns", "record_row"]
@@ -64,33 +65,17 @@ ROW_META = ("index", "label", "seed", "error", "wall_seconds", "worker_pid")
 
 
 # ===================================================================== hydrodynamics
-_HYDRO_MEMO: dict[str, HydroModel] = {}
-_HYDRO_MEMO_MAX = 32
-
-
 def hydro_for_spec(spec: RecordSpec) -> HydroModel:
-    """Hydrodynamic model of a record's geometry, memoised in this process.
+    """Hydrodynamic model of a record: :func:`moorfat.hydro.library.hydro_model` of its operating point and BEM table.
 
-    Computes (or loads from the BEM disk cache) with :func:`moorfat.inputs.config.hydro_for`, the
-    same call as ``moorfat simulate``, and keeps up to 32 models in memory by
-    :meth:`RecordSpec.hydro_key`.
+    Memoised in this process by :meth:`RecordSpec.hydro_key`; the same call as
+    ``moorfat simulate`` makes.
 
     Returns
     -------
     moorfat.hydro.radiation.HydroModel
     """
-    from ..inputs import config
-
-    key = spec.hydro_key()
-    model = _HYDRO_MEMO.get(key)
-    if model is None:
-        t0 = time.perf_counter()
-        model = config.hydro_for(spec.device, spec.hydro_section)
-        LOG.info("hydrodynamic model for %s in %.2f s", spec.device.floater.kind, time.perf_counter() - t0)
-        if len(_HYDRO_MEMO) >= _HYDRO_MEMO_MAX:
-            _HYDRO_MEMO.pop(next(iter(_HYDRO_MEMO)))
-        _HYDRO_MEMO[key] = model
-    return model
+    return _library.hydro_model(spec.operating_point, spec.bem, key=spec.hydro_key())
 
 
 def record_row(index: int, spec: RecordSpec, hydro: HydroModel | None, error: str | None = None) -> dict:
@@ -116,7 +101,7 @@ def _row(index: int, spec: RecordSpec, hydro: HydroModel | None, hydro_error: st
         row.update(values)
     except Exception as exc:  # noqa: BLE001 - a failing record is reported, not raised
         row["error"] = f"{type(exc).__name__}: {exc}"
-        LOG.debug("record %d failed:\n%s", index, traceback.format_exc())
+        logger.debug("record %d failed:\n%s", index, traceback.format_exc())
         ds = None
     row["wall_seconds"] = time.perf_counter() - t0
     row["worker_pid"] = os.getpid()
@@ -129,15 +114,17 @@ _WORKER: dict[str, Any] = {}
 
 def _warm_up(hydro: HydroModel) -> None:
     """Compile (or load from numba's cache) the integrator with a one-second record."""
-    from ..inputs.config import build_device
+    from ..model.devices import Device
+    from ..model.environment import Environment
+    from ..model.geometry import Floater
+    from ..model.statics import equilibrium
     from ..sim.simulation import simulate
     from ..waves.synthesis import regular_wave
 
-    device = build_device(
-        {"floater": "sphere", "radius": 7.5, "immersion": 0.0, "water_depth": 60.0, "tether_length": 60.0,
-         "pretension": 1e6, "spring_stiffness": 1.5e5, "pto_damping": 2.5e5}
-    )
-    simulate(device, hydro, regular_wave(amplitude=0.5, period=8.0), SimulationSettings(duration=1.0, dt=0.1))
+    device = Device(floater=Floater("sphere", radius=7.5), immersion=0.0, tether_length=60.0, pretension=1e6,
+                    spring_stiffness=1.5e5, pto_damping=2.5e5)
+    point = equilibrium(device, Environment(water_depth=60.0))
+    simulate(point, hydro, regular_wave(amplitude=0.5, period=8.0), SimulationSettings(duration=1.0, dt=0.1))
 
 
 def _init_worker(models: dict[str, HydroModel], errors: dict[str, str], warm: bool) -> None:
@@ -148,7 +135,7 @@ def _init_worker(models: dict[str, HydroModel], errors: dict[str, str], warm: bo
         try:
             _warm_up(next(iter(models.values())))
         except Exception:  # noqa: BLE001 - warm-up is an optimisation only
-            LOG.debug("JIT warm-up failed:\n%s", traceback.format_exc())
+            logger.debug("JIT warm-up failed:\n%s", traceback.format_exc())
     _WORKER["warm_seconds"] = time.perf_counter() - t0
 
 
@@ -210,7 +197,7 @@ def _resolve(key: str, models: dict, errors: dict, timing: dict, threads: int | 
     except Exception as exc:  # noqa: BLE001 - reported in the rows of that geometry
         del models[key]
         errors[key] = f"{type(exc).__name__}: {exc}"
-        LOG.warning("hydrodynamic model failed for %s: %s", spec.label or spec.device.name, exc)
+        logger.warning("hydrodynamic model failed for %s: %s", spec.label or spec.device.name, exc)
     timing["hydro_seconds"] = timing.get("hydro_seconds", 0.0) + time.perf_counter() - t0
 
 
@@ -379,14 +366,14 @@ def prepare_hydro(specs: Sequence[RecordSpec], *, n_workers: int = 1, mp_context
     """
     keys, first, errors = distinct_geometries(specs)
     if defer:
-        return keys, {k: _HYDRO_MEMO[k] if k in _HYDRO_MEMO else Deferred(s) for k, s in first.items()}, errors
-    models: dict[str, HydroModel] = {k: _HYDRO_MEMO[k] for k in first if k in _HYDRO_MEMO}
+        return keys, {k: _library.memoised(k) or Deferred(s) for k, s in first.items()}, errors
+    models: dict[str, HydroModel] = {k: m for k in first if (m := _library.memoised(k)) is not None}
     for k in (k for k in first if k not in models):
         try:
             models[k] = hydro_for_spec(first[k])
         except Exception as exc:  # noqa: BLE001 - reported in the rows of that geometry
             errors[k] = f"{type(exc).__name__}: {exc}"
-            LOG.warning("hydrodynamic model failed for %s: %s", first[k].label or first[k].device.name, exc)
+            logger.warning("hydrodynamic model failed for %s: %s", first[k].label or first[k].device.name, exc)
     return keys, models, errors
 
 
@@ -429,7 +416,7 @@ def iter_batch(specs: Sequence[RecordSpec], *, n_workers: int, keys: list[str], 
         if not broken:
             return
         restarts += 1
-        LOG.warning("worker pool broke (%s); %s", broken,
+        logger.warning("worker pool broke (%s); %s", broken,
                     "restarting it" if restarts <= MAX_POOL_RESTARTS else "giving up on the remaining records")
         if restarts > MAX_POOL_RESTARTS:
             for chunk in [*carry, *held, *tasks]:
@@ -564,7 +551,7 @@ def simulate_batch(
     # one hydrodynamic model per distinct geometry, built before the records run
     keys, models, errors = prepare_hydro(specs, n_workers=n_workers, mp_context=mp_context)
     hydro_seconds = time.perf_counter() - t_start
-    LOG.info("batch: %d records, %d geometries, %d workers", len(specs), len(models) + len(errors), n_workers)
+    logger.info("batch: %d records, %d geometries, %d workers", len(specs), len(models) + len(errors), n_workers)
 
     rows: list[dict | None] = [None] * len(specs)
     series: list | None = [None] * len(specs) if keep_timeseries else None
@@ -598,7 +585,7 @@ def simulate_batch(
         parent_rss_MB=parent,
         worker_rss_MB=max(worker_rss.values(), default=0.0),
     )
-    LOG.info("batch: %d records in %.2f s (%d failed)", len(specs), wall, result.n_failed if len(frame) else 0)
+    logger.info("batch: %d records in %.2f s (%d failed)", len(specs), wall, result.n_failed if len(frame) else 0)
     return result
 
 
