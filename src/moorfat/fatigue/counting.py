@@ -77,6 +77,13 @@ def turning_points(signal) -> np.ndarray:
     -------
     numpy.ndarray
         Turning-point values, shape (n_turning,), alternating peak / valley.
+
+    Examples
+    --------
+    The plateaus ``1, 1`` and ``0, 0`` collapse and the rising ``0, 1, 2`` keeps its ends:
+
+    >>> turning_points([0.0, 1.0, 1.0, 2.0, 1.0, 0.0, 0.0, 3.0])
+    array([0., 2., 0., 3.])
     """
     x = np.asarray(signal, dtype=float).ravel()
     if x.size < 2:
@@ -111,6 +118,15 @@ def rainflow_cycles(signal) -> pd.DataFrame:
     ----------
     .. [1] ASTM E1049-85 (reapproved 2011), Standard practices for cycle counting in fatigue
        analysis, section 5.4.4 (rainflow counting).
+
+    Examples
+    --------
+    The standard's own example history (its figure 6) and the counts of its table 4:
+    ranges 3, 4, 6, 8, 9 with 0.5, 1.5, 0.5, 1.0, 0.5 cycles.
+
+    >>> cycles = rainflow_cycles([-2, 1, -3, 5, -1, 3, -4, 4, -2])
+    >>> cycles.groupby("range")["count"].sum().to_dict()
+    {3.0: 0.5, 4.0: 1.5, 6.0: 0.5, 8.0: 1.0, 9.0: 0.5}
     """
     import rainflow
 

@@ -153,6 +153,16 @@ def damage_equivalent_load(ranges, counts, *, m: float, n_ref: float) -> float:
     -------
     float
         Equivalent *range* [unit of ranges].
+
+    Examples
+    --------
+    One cycle of 2 and one of 4 equal two cycles of ``(36)**(1/3)`` for ``m = 3``
+    (``(2**3 + 4**3) / 2 = 36``); applied once, the range of their ``m``-norm:
+
+    >>> round(damage_equivalent_load([2.0, 4.0], [1, 1], m=3, n_ref=2), 4)
+    3.3019
+    >>> round(damage_equivalent_load([2.0, 4.0], [1, 1], m=3, n_ref=1), 4)
+    4.1602
     """
     if m <= 0 or n_ref <= 0:
         raise InputError("m and n_ref must be > 0", key="m/n_ref", value=(m, n_ref))

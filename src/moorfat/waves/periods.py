@@ -47,6 +47,16 @@ def spectrum_periods(
     -------
     dict
         ``tp``, ``te``, ``t01``, ``t02`` [s] and ``hm0`` [m] (as integrated).
+
+    Examples
+    --------
+    The Pierson-Moskowitz shape's period ratios, ``Te / Tp = 0.857``,
+    ``T01 / Tp = 0.772`` and ``T02 / Tp = 0.710``, the closed forms of its spectral
+    moments (``m_n`` proportional to ``Gamma(1 - n/4)``, so ``T02 / Tp = (5 pi / 4)**(-1/4)``):
+
+    >>> p = spectrum_periods(kind="pierson-moskowitz", hm0=2.0, tp=10.0)
+    >>> {k: round(v, 3) for k, v in sorted(p.items())}
+    {'hm0': 2.0, 't01': 7.718, 't02': 7.104, 'te': 8.572, 'tp': 10.0}
     """
     return dict(_spectrum_periods_cached(kind, float(hm0), float(tp), None if gamma is None else float(gamma),
                                          normalisation))
