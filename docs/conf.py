@@ -76,7 +76,7 @@ nitpick_ignore_regex = [
 # ---------------------------------------------------------------- autodoc and numpydoc
 autodoc_member_order = "bysource"
 autodoc_typehints = "none"  # the types are in the numpydoc sections
-autodoc_preserve_defaults = True
+autodoc_preserve_defaults = False  # True: Sphinx 9.0 fails to format some keyword-only signatures
 autodoc_inherit_docstrings = True
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
@@ -85,6 +85,12 @@ numpydoc_xref_param_type = False
 numpydoc_validation_checks = {"GL08"}
 numpydoc_validation_exclude = {r"\.__init__$", r"\.__post_init__$", r"\.__repr__$", r"\.__call__$",
                                r"\.__getattr__$"}
+# numpydoc's validation cannot read a module whose source holds no def or class (a package
+# that only re-exports: numpydoc 1.9-1.11 raise StopIteration); those modules' docstrings are
+# checked by docs/check_site.py instead
+import moorfat_api  # noqa: E402
+
+numpydoc_validation_exclude |= {rf"^{m.replace('.', chr(92) + '.')}$" for m in moorfat_api.modules_without_definitions()}
 
 # ---------------------------------------------------------------- MyST pages
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist"]
@@ -126,6 +132,8 @@ html_theme_options = {
     "secondary_sidebar_items": ["page-toc"],
 }
 html_show_sourcelink = False
+# keys, values and messages are shown as typed: no curly quotes, no ellipsis character
+smartquotes = False
 html_sidebars = {"index": [], "installation": [], "changelog": []}
 
 # A module's References list its sources even where the module text cites none of them

@@ -86,6 +86,17 @@ def _top_level_names(module) -> list[str]:
     return seen
 
 
+def modules_without_definitions() -> list[str]:
+    """The modules whose source defines no function or class (packages that only re-export)."""
+    out = []
+    for modname in package_modules():
+        path = getattr(importlib.import_module(modname), "__file__", None) or ""
+        if path.endswith(".py") and not any(isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef))
+                                            for n in ast.walk(ast.parse(Path(path).read_text(encoding="utf-8")))):
+            out.append(modname)
+    return out
+
+
 def public_names(modname: str) -> list[str]:
     """The public names of a module: its ``__all__``, else its top-level names without ``_``."""
     module = importlib.import_module(modname)
@@ -102,6 +113,16 @@ def kind_of(obj) -> str:
     if inspect.isroutine(obj) or hasattr(obj, "py_func"):  # numba dispatchers keep the Python function
         return "function"
     return "data"
+
+
+def kind_at(modname: str, name: str) -> str:
+    """:func:`kind_of` the object ``modname.name``; a class or function bound under another
+    name than its own (``IrregularSea = SeaState``, an old name) is ``"data"``: an alias."""
+    obj = getattr(importlib.import_module(modname), name)
+    kind = kind_of(obj)
+    if kind != "data" and getattr(obj, "__name__", name) != name:
+        return "data"
+    return kind
 
 
 def definition(modname: str, name: str) -> str:
@@ -126,7 +147,7 @@ def documented_objects() -> dict[str, str]:
         for name in public_names(modname):
             path = definition(modname, name)
             if path == f"{modname}.{name}":
-                out[path] = kind_of(getattr(module, name))
+                out[path] = kind_at(modname, name)
     return out
 
 
@@ -168,7 +189,7 @@ def _module_block(modname: str) -> list[str]:
             elsewhere.append((name, path))
             continue
         obj = getattr(module, name)
-        kind = kind_of(obj)
+        kind = kind_at(modname, name)
         if kind in ("class", "exception"):
             lines += [f".. auto{kind}:: {path}", "   :members:", "   :undoc-members:", "   :show-inheritance:", ""]
         elif kind == "function":

@@ -99,7 +99,7 @@ def configuration_page(path: Path) -> None:
         rows = []
         for k in keys:
             name = f"``{k.key}``" + (" (required)" if k.required else "")
-            rows.append([name, k.kind, _esc(k.unit) if k.unit else " ", _range(k.range),
+            rows.append([name, k.kind, (_esc(k.unit) if k.unit != "-" else "\\-") if k.unit else " ", _range(k.range),
                          f"``{k.default}``" if k.default else " ", k.meaning])
         lines += _table(["key", "type", "unit", "range", "default", "meaning"], rows, "14 7 7 20 10 42")
     _write(path, "\n".join(lines) + "\n")
@@ -169,21 +169,26 @@ def rules_in_code() -> dict[str, dict]:
 
 
 def rules_described() -> dict[str, str]:
-    """``rule -> description`` from the rule list of :mod:`moorfat.inputs.validation`'s docstring."""
-    from docutils.core import publish_doctree
-    from docutils import nodes
-
+    """``rule -> description`` (reStructuredText) from the rule list of
+    :mod:`moorfat.inputs.validation`'s docstring (a definition list: the rule names in
+    literals, the description indented under them); its roles are made absolute."""
     from moorfat.inputs import validation
 
-    tree = publish_doctree(inspect.getdoc(validation) or "", settings_overrides={"report_level": 5})
     out: dict[str, str] = {}
-    for item in tree.findall(nodes.definition_list_item):
-        term = item.next_node(nodes.term)
-        names = [n.astext() for n in term.findall(nodes.literal)]
-        text = " ".join(item.next_node(nodes.definition).astext().split())
-        for n in names:
-            out[n] = text
-    return out
+    names: list[str] = []
+    for line in (inspect.getdoc(validation) or "").splitlines():
+        term = re.fullmatch(r"  (``[^`]+``(?:, ``[^`]+``)*)\s*", line)
+        if term:
+            names = re.findall(r"``([^`]+)``", term.group(1))
+            for n in names:
+                out[n] = ""
+        elif names and line.startswith("      ") and line.strip():
+            for n in names:
+                out[n] = (out[n] + " " + line.strip()).strip()
+        else:
+            names = []
+    return {k: re.sub(r":(data|func|class|mod):`([A-Za-z_]\w*)`", r":\1:`~moorfat.inputs.validation.\2`", v)
+            for k, v in out.items() if v}
 
 
 #: Wrong values the command line is run on for the examples: (command line, expected rule).

@@ -1,36 +1,29 @@
-"""The one place the documentation reads the configuration schema from.
+"""The configuration reference's rows, read from the one schema (:mod:`moorfat.inputs.schema`).
 
 :func:`schema_keys` returns every key of a run configuration (``moorfat simulate``, a
-study's base) and of a study file, each with its type, unit, range, default and meaning.
-The configuration reference (``docs/generated/configuration-keys.md``) is generated from
-it and ``docs/check_site.py`` checks the built page against it.
+study's base) and of a study file, each with its type, unit, range, default and meaning,
+by a loop over the schema's tables: :func:`moorfat.inputs.schema.run_schema`,
+:func:`~moorfat.inputs.schema.component_fields`, :func:`~moorfat.inputs.schema.study_fields`,
+:func:`~moorfat.inputs.schema.extremes_fields` and :func:`~moorfat.inputs.schema.uls_fields`.
 
-Today the schema is spread over the code, and this function gathers it:
+* type, required, unit (in brackets in the allowed text), range (the bounds), choices:
+  the key's :class:`moorfat.inputs.schema.Field`;
+* default: the field's own default where it has one, else the dataclass its table becomes
+  (``Device``, ``Floater``, ``Environment``, ``BemSettings``, the wave types,
+  ``SimulationSettings``, ``Component``), the schema module's rule;
+* meaning: the numpydoc ``Parameters`` of those dataclasses, else the field's allowed text.
 
-* types, required keys, the allowed text (units in brackets) and ranges:
-  :func:`moorfat.inputs.validation.run_schema` (from :data:`moorfat.inputs.config.SCHEMA`
-  and :data:`moorfat.inputs.validation.RANGES`) and
-  :func:`moorfat.inputs.validation.component_fields`;
-* defaults: the dataclasses that are the only defaults (``Device``, ``Floater``,
-  ``SimulationSettings``, the wave types, ``Component``, ``HYDRO_DEFAULTS``); a study's
-  defaults from a minimal study parsed by :func:`moorfat.studies.spec.parse_study`;
-  ``[extremes]`` from :data:`moorfat.studies.loads.EXTREMES_DEFAULTS`;
-* meaning: the numpydoc ``Parameters`` of those dataclasses, else the allowed text;
-* the ``[study]`` keys: :data:`moorfat.studies.spec.STUDY_KEYS`; the ``[extremes]`` and
-  ``[uls]`` checks live in code (:func:`moorfat.studies.loads.check_extremes`,
-  :func:`moorfat.extremes.uls.uls_factors_from_config`): their allowed text is the
-  message each check gives for a wrong value, their meaning the text of
-  :data:`_MEANING` below (the only words written here, checked to cover every key).
-
-When the schema is one module (``moorfat.inputs.schema``), this function becomes a loop
-over it; nothing else in the docs changes.
+The configuration reference (``docs/generated/configuration-keys.rst``) is generated from
+it and ``docs/check_site.py`` checks the built page against it. The only words written
+here are the meaning of the two tables whose keys are the base configuration's own
+(``[sweep]``, ``[configurations]``).
 """
 
 from __future__ import annotations
 
 import math
 import re
-from dataclasses import MISSING, dataclass, fields
+from dataclasses import MISSING, dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -50,31 +43,12 @@ class Key:
     meaning: str
 
 
-#: Meaning of the keys whose checks are code only (see the module docstring).
+#: Meaning of the tables whose keys are the base configuration's dotted keys.
 _MEANING = {
-    ("extremes", "storm_duration"): "duration of the short-term storm whose maximum is estimated",
-    ("extremes", "n_parameters"): "Weibull fit of the peaks: 3 parameters, or 2 with the location at the mean level",
-    ("extremes", "method"): "Weibull estimator: maximum likelihood (mle) or probability-weighted moments (pwm)",
-    ("extremes", "tail_quantile"): "fit only the peaks above this quantile of each cell's peaks (2-parameter MLE "
-                                   "of the upper tail: stop and slack snatch mixtures)",
-    ("extremes", "n_bootstrap"): "bootstrap resamples of the peaks for the MPM's interval (0: none)",
-    ("extremes", "return_periods"): "return periods of the long-term tension (the design one is added)",
-    ("extremes", "design_return_period"): "return period of the design tension (ULS, configurations.csv "
-                                          "return_tension_{N}y_N)",
-    ("extremes", "low_tension_threshold_N"): "count the time per year the tension spends below it",
-    ("extremes", "contour"): "also simulate the IFORM environmental contour's design sea states",
-    ("extremes", "contour_points"): "design points taken on the contour",
-    ("uls", "factor_set"): "a bundled, cited set of partial factors (sn_curves/uls_factors.toml); "
-                           "or give gamma_mean, gamma_dyn, consequence_class and source",
-    ("uls", "gamma_mean"): "partial factor of the mean tension",
-    ("uls", "gamma_dyn"): "partial factor of the dynamic tension",
-    ("uls", "consequence_class"): "consequence class the factors are for",
-    ("uls", "source"): "where the factors come from (required with user factors: moorfat has no default)",
-    ("uls", "return_period_years"): "read by the study's extremes, not by the factors",
-    ("sweep", "SECTION.KEY"): "full factorial sweep: every combination of the values of every entry is a "
-                              "configuration (a dotted key of the base configuration)",
-    ("configurations", "SECTION.KEY"): "an explicit list of configurations instead of a [sweep]: each table "
-                                       "overrides keys of the base configuration",
+    "sweep": "full factorial sweep: every combination of the values of every entry is a configuration "
+             "(a dotted key of the base configuration, checked against its schema)",
+    "configurations": "an explicit list of configurations instead of a [sweep]: each table overrides dotted "
+                      "keys of the base configuration",
 }
 
 _UNIT = re.compile(r"\[([^\[\]]+)\]")
@@ -141,120 +115,77 @@ def _parameters(*classes) -> dict[str, str]:
     return out
 
 
+def _row(file: str, section: str, key: str, field, defaults: dict, meanings: dict) -> Key:
+    """One key's row from its schema field."""
+    allowed = field.allowed or field.kind
+    parts = []
+    if field.low is not None or field.high is not None:
+        parts.append(field.range_text())
+    if field.choices:
+        words = ", ".join(f"``{c}``" for c in field.choices)
+        parts.append(f"or {words}" if parts else f"one of {words}")
+    if field.kind == "list" and field.items is not None and (field.items.low is not None or
+                                                           field.items.high is not None):
+        parts.append(f"each item {field.items.range_text()}")
+    rng = "; ".join(parts) or allowed
+    value = field.default if field.default is not None else defaults.get(key)
+    default = "" if field.required else _show(value)
+    unit = _unit(allowed, field.kind if field.kind != "list" else
+                 (field.items.kind if field.items is not None else "list"))
+    return Key(file, section, key, field.kind, field.required, unit, rng, default, meanings.get(key) or allowed)
+
+
 def _run_keys() -> list[Key]:
     from moorfat.fatigue.curves import Component
-    from moorfat.inputs.validation import component_fields, run_schema
+    from moorfat.hydro.library import BemSettings
+    from moorfat.inputs.schema import OLD_NAMES, component_fields, run_schema
     from moorfat.model.devices import Device
+    from moorfat.model.environment import Environment
     from moorfat.model.geometry import FileHull, Floater
-    from moorfat.sim.record import HYDRO_DEFAULTS, IrregularSea, MeasuredRecord, RegularWave
     from moorfat.sim.simulation import SimulationSettings
-
-    from moorfat.hydro.bem import solve_bem
-    from moorfat.hydro.io import read_bem_file
+    from moorfat.waves.specs import CalmWater, MeasuredRecord, RegularWave
+    from moorfat.waves.spectra import SeaState
 
     classes = {
         "device": (Device, Floater, FileHull),
-        "hydrodynamics": (solve_bem, read_bem_file),
-        "waves": (IrregularSea, RegularWave, MeasuredRecord),
+        "environment": (Environment,),
+        "hydrodynamics": (BemSettings,),
+        "waves": (SeaState, RegularWave, MeasuredRecord, CalmWater),
         "simulation": (SimulationSettings,),
         "fatigue": (),
         "fatigue.components": (Component,),
     }
-    extra_defaults = {"hydrodynamics": dict(HYDRO_DEFAULTS), "waves": {}, "fatigue.components":
-                      {"signal": "tension_fairlead"}}
     schema = dict(run_schema())
     schema["fatigue.components"] = component_fields()
     out = []
     for section, table in schema.items():
-        defaults = {**_dataclass_defaults(*classes.get(section, ())), **extra_defaults.get(section, {})}
+        defaults = _dataclass_defaults(*classes.get(section, ()))
         meanings = _parameters(*classes.get(section, ()))
         for key, field in table.items():
-            allowed = field.allowed or field.kind
-            parts = []
-            if field.low is not None or field.high is not None:
-                parts.append(field.range_text())
-            if field.choices:
-                words = ", ".join(f"``{c}``" for c in field.choices)
-                parts.append(f"or {words}" if parts else f"one of {words}")
-            rng = "; ".join(parts) or allowed
-            default = "" if field.required else _show(defaults.get(key))
-            meaning = meanings.get(key) or allowed
-            out.append(Key("run", section, key, field.kind, field.required, _unit(allowed, field.kind), rng,
-                           default, meaning))
+            row = _row("run", section, key, field, defaults, meanings)
+            new = OLD_NAMES.get(f"{section}.{key}")
+            if new is not None:  # an old name: its meaning is the new key's
+                row = replace(row, default="", meaning=f"old name of ``{new}``, accepted for one release; "
+                                                       "a file gives the value once")
+            out.append(row)
     return out
 
 
-def _minimal_study():
-    """A study file of the bundled examples with nothing but what it must give."""
-    from moorfat.datafiles import examples_folder
-    from moorfat.studies.spec import parse_study
-
-    source = str(examples_folder() / "docs-minimal-study.toml")  # never written: names the base's folder
-    return parse_study({"study": {"base": "cylinder-irregular.toml", "site": "douro"}}, source=source)
-
-
-def _probe(check, section: str, key: str, value: Any = "?") -> str:
-    """The allowed text a check gives for a wrong value of one key."""
-    from moorfat.errors import InputError
-
-    try:
-        check({key: value})
-    except InputError as exc:
-        if exc.key in (f"{section}.{key}", key):
-            return _allowed(exc.reason)
-        return ""
-    return ""
-
-
 def _study_keys() -> list[Key]:
-    from moorfat.extremes.uls import ULS_KEYS, uls_factors_from_config
-    from moorfat.studies.loads import EXTREMES_DEFAULTS, check_extremes
-    from moorfat.studies.spec import STUDY_KEYS, StudySpec
+    from moorfat.inputs.schema import extremes_fields, study_fields, uls_fields
+    from moorfat.studies.spec import StudySpec
 
-    spec: StudySpec = _minimal_study()
-    attribute = {"name": None, "description": "", "seeds": None, "n_seeds": len(spec.seeds),
-                 "peak_threshold_N": spec.peak_threshold, "base": None, "site": None}
-    meanings = _parameters(StudySpec)
     out = []
-    for key, (types, allowed) in STUDY_KEYS.items():
-        kinds = types if isinstance(types, tuple) else (types,)
-        kind = ("number" if float in kinds else "integer" if int in kinds else "bool" if bool in kinds else
-                "list" if list in kinds and str not in kinds else "string")
-        value = attribute[key] if key in attribute else getattr(spec, key, None)
-        meaning = meanings.get(key) or allowed
-        if key == "name":
-            meaning, value = "the study's name (default: the study file's name)", None
-        out.append(Key("study", "study", key, kind, key == "site", _unit(allowed, kind), allowed, _show(value),
-                       meaning))
+    meanings = _parameters(StudySpec)
+    for key, field in study_fields().items():
+        out.append(_row("study", "study", key, field, {}, meanings))
     for section in ("sweep", "configurations"):
         out.append(Key("study", section, "SECTION.KEY", "list" if section == "sweep" else "table", False, "",
                        "a list of values, or { base = X, multipliers = [...] }" if section == "sweep" else
-                       "tables of dotted keys ([[configurations]])", "", _MEANING[(section, "SECTION.KEY")]))
-
-    def extremes(table):
-        return check_extremes(table, source="")
-
-    for key, default in EXTREMES_DEFAULTS.items():
-        allowed = _probe(extremes, "extremes", key)
-        kind = ("bool" if isinstance(default, bool) else "integer" if isinstance(default, int) else
-                "list" if isinstance(default, list) else "string" if isinstance(default, str) else "number")
-        out.append(Key("study", "extremes", key, kind, False, _unit(allowed, kind) if kind != "list" else "years",
-                       allowed, _show(default), _MEANING[("extremes", key)]))
-
-    def uls(table):
-        full = {"gamma_mean": 1.0, "gamma_dyn": 1.0, "consequence_class": "1", "source": "x", **table}
-        if "factor_set" in table:
-            full = dict(table)
-        return uls_factors_from_config(full, source="")
-
-    for key in (*ULS_KEYS, "return_period_years"):
-        allowed = _probe(uls, "uls", key) if key not in ("consequence_class", "source", "return_period_years") \
-            else "a text"
-        if key == "return_period_years":
-            allowed = "ignored by the factors"
-        kind = "number" if key.startswith("gamma") else "string"
-        out.append(Key("study", "uls", key, kind, False, "-" if kind == "number" else "", allowed, "",
-                       _MEANING[("uls", key)]))
+                       "tables of dotted keys ([[configurations]])", "", _MEANING[section]))
+    for section, table in (("extremes", extremes_fields()), ("uls", uls_fields())):
+        for key, field in table.items():
+            out.append(_row("study", section, key, field, {}, {}))
     return out
 
 

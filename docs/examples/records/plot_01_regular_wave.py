@@ -18,7 +18,7 @@ from moorfat.cli import main
 # a working directory (the docs build keeps its own between builds)
 work = Path(os.environ.get("MOORFAT_DOCS_OUT", "moorfat-out"))
 work.mkdir(parents=True, exist_ok=True)
-os.chdir(work)
+os.chdir(work)  # every block below starts with this: the gallery runs each in its own folder
 main(["examples", "--copy", "examples"])  # the bundled configurations and studies
 print(Path("examples/sphere-regular.toml").read_text())
 
@@ -26,10 +26,12 @@ print(Path("examples/sphere-regular.toml").read_text())
 # Run it: one command, ``moorfat simulate examples/sphere-regular.toml --out
 # sphere-regular``. It prints the summary (power, tension statistics) and writes
 # ``timeseries.nc`` and ``summary.json``.
+os.chdir(work)
 main(["simulate", "examples/sphere-regular.toml", "--out", "sphere-regular"])
 
 # %%
 # The time series are an xarray Dataset with SI units in the attributes.
+os.chdir(work)
 import xarray as xr
 
 ds = xr.load_dataset("sphere-regular/timeseries.nc")
@@ -39,6 +41,7 @@ ds
 # :func:`moorfat.report.plots.plot_record` draws the free surface, the floater's heave and
 # surge, the PTO stroke, the fairlead tension and the absorbed power. The forcing ramps up
 # over four wave periods (a half cosine); the response is steady well before the end.
+os.chdir(work)
 from moorfat.report.plots import plot_record
 
 fig = plot_record(ds)

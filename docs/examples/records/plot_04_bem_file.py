@@ -18,11 +18,12 @@ from moorfat.hydro.io import read_bem_file
 
 work = Path(os.environ.get("MOORFAT_DOCS_OUT", "moorfat-out"))
 work.mkdir(parents=True, exist_ok=True)
-os.chdir(work)
+os.chdir(work)  # every block below starts with this: the gallery runs each in its own folder
 main(["examples", "--copy", "examples"])
 
 # %%
 # The coefficients as moorfat reads them (SI, ``exp(+i w t)``, surge and heave).
+os.chdir(work)
 bem = read_bem_file("examples/box-barge.nc")
 fig, axes = plt.subplots(1, 3, figsize=(10, 3))
 for dof in ("surge", "heave"):
@@ -38,4 +39,5 @@ fig.tight_layout()
 
 # %%
 # The record runs from the file's coefficients exactly as from a BEM solve.
+os.chdir(work)
 main(["simulate", "examples/box-barge.toml", "--out", "box-barge"])

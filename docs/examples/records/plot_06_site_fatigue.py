@@ -17,7 +17,7 @@ from moorfat.cli import main
 
 work = Path(os.environ.get("MOORFAT_DOCS_OUT", "moorfat-out"))
 work.mkdir(parents=True, exist_ok=True)
-os.chdir(work)
+os.chdir(work)  # every block below starts with this: the gallery runs each in its own folder
 main(["examples", "--copy", "examples"])
 main(["site-fatigue", "examples/cylinder-irregular.toml", "--site", "douro", "--tp-method", "ratio",
       "--set", "simulation.duration=600", "--out", "site-fatigue"])
@@ -25,6 +25,7 @@ main(["site-fatigue", "examples/cylinder-irregular.toml", "--site", "douro", "--
 # %%
 # Each component's share of the annual damage over the sea-state bins
 # (:func:`moorfat.report.plots.site_damage_figure` on the run's ``damage.nc``).
+os.chdir(work)
 import xarray as xr
 
 from moorfat.report.plots import site_damage_figure

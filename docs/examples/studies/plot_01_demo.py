@@ -23,13 +23,14 @@ from moorfat.cli.study import print_study
 
 work = Path(os.environ.get("MOORFAT_DOCS_OUT", "moorfat-out"))
 work.mkdir(parents=True, exist_ok=True)
-os.chdir(work)
+os.chdir(work)  # every block below starts with this: the gallery runs each in its own folder
 main(["examples", "--copy", "examples"])
 print(Path("examples/demo.toml").read_text())
 
 # %%
 # Run the study (with the report's evidence: the verification checks, the counted ranges
 # of the governing records) and print its summary as ``moorfat study`` does.
+os.chdir(work)
 result = moorfat.Study.from_toml("examples/demo.toml").run(out="demo", evidence=True)
 print_study(result, "demo")
 
@@ -38,6 +39,7 @@ print_study(result, "demo")
 # effective annual energy, efficiency, the tether's annual damage and fatigue life, the
 # largest tension, the 3-hour MPM of the governing sea state, the 50-year tension and the
 # ULS utilisation.
+os.chdir(work)
 import pandas as pd
 
 conf = result.configurations
@@ -49,6 +51,7 @@ designs[["configuration", "device.immersion", "device.pto_damping", "device.cont
 # %%
 # Efficiency (absorbed annual energy / available energy per metre of crest x the 15 m
 # diameter) by damping, for each immersion and control.
+os.chdir(work)
 import matplotlib.pyplot as plt
 
 fig, ax = plt.subplots(figsize=(7, 3.5))
@@ -63,6 +66,7 @@ ax.grid(alpha=0.3)
 # %%
 # Annual damage against energy: the Pareto front (most energy for the least damage) and
 # the recommended design (:func:`moorfat.report.figures.plot_tradeoff`).
+os.chdir(work)
 from moorfat.report.figures import plot_tradeoff
 
 rec = (result.meta.get("recommended") or {}).get("configuration")
@@ -73,6 +77,7 @@ ax = plot_tradeoff(designs["aep_MWh"], designs["annual_damage"], labels=designs[
 # %%
 # The tether's annual damage of the most powerful no-control design over the sea states
 # (``damage_by_sea_state.csv``), as a share of its total, on the scatter table's bins.
+os.chdir(work)
 import numpy as np
 
 from moorfat.report.figures import plot_sea_state_values
@@ -92,6 +97,7 @@ ax = plot_sea_state_values(table.heights, table.periods, grid, label="share of t
 # %%
 # Extremes of the same design: the MPM of the 3-hour maximum per sea state
 # (``extremes.csv``) and the ULS check per component (``uls.csv``).
+os.chdir(work)
 from moorfat.report.figures import plot_mpm
 
 e = result.extremes[result.extremes["configuration"].astype(str) == str(best)]
@@ -101,6 +107,7 @@ result.uls[["configuration", "component", "T_mean_N", "T_dyn_N", "T_design_N", "
 # %%
 # The verification checks the study ran on its base device (``verification.json``; all
 # of them, with their references, on :doc:`/generated/verification`):
+os.chdir(work)
 import json
 
 checks = json.loads(Path("demo/verification.json").read_text())["checks"]
@@ -111,4 +118,5 @@ pd.DataFrame(checks)[["name", "value", "expected", "relative_error", "tolerance"
 # ------------------
 # ``moorfat report demo --no-pdf`` writes the self-contained ``report.html`` (``moorfat
 # report demo`` the PDF beside it): `the demo's report <../../reports/demo/report.html>`_.
+os.chdir(work)
 main(["report", "demo", "--no-pdf"])

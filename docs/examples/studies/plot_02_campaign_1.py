@@ -21,7 +21,7 @@ from moorfat.cli.study import print_study
 
 work = Path(os.environ.get("MOORFAT_DOCS_OUT", "moorfat-out"))
 work.mkdir(parents=True, exist_ok=True)
-os.chdir(work)
+os.chdir(work)  # every block below starts with this: the gallery runs each in its own folder
 main(["examples", "--copy", "examples"])
 
 # the reductions of .ci/run, as --set options of `moorfat study`
@@ -32,6 +32,7 @@ print_study(result, "case-study-1")
 
 # %%
 # Efficiency by immersion, damping and control (the study's first table):
+os.chdir(work)
 import pandas as pd
 
 conf = result.configurations
@@ -44,11 +45,13 @@ designs.pivot_table(index="device.immersion", columns=["device.control", "dampin
 # Effective annual energy and the tether's fatigue life of every design, and the damping
 # steps: step 0 the best single damping, step 1 the best damping per sea state, step 2
 # the same without peaks of ``T - F_p`` above the threshold where it can.
+os.chdir(work)
 conf[["configuration", "device.immersion", "device.pto_damping", "device.control", "aep_MWh", "efficiency",
       "fatigue_life_years", "max_tension_N", "peaks_over_threshold_per_year", "pareto"]].round(4)
 
 # %%
 # The trade-off of damage against energy, with the Pareto front:
+os.chdir(work)
 from moorfat.report.figures import plot_tradeoff
 
 ax = plot_tradeoff(designs["aep_MWh"], designs["annual_damage"], labels=designs["configuration"].astype(str),
@@ -56,6 +59,7 @@ ax = plot_tradeoff(designs["aep_MWh"], designs["annual_damage"], labels=designs[
 
 # %%
 # The study's sea states on the Douro table: the 18 simulated cells outlined.
+os.chdir(work)
 import numpy as np
 
 from moorfat.report.figures import plot_scatter_occurrence
@@ -70,4 +74,5 @@ ax = plot_scatter_occurrence(table.heights, table.periods, 100.0 * table.probabi
 
 # %%
 # `The study's report <../../reports/case-study-1/report.html>`_:
+os.chdir(work)
 main(["report", "case-study-1", "--no-pdf"])

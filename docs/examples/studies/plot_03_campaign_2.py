@@ -21,7 +21,7 @@ from moorfat.cli.study import print_study
 
 work = Path(os.environ.get("MOORFAT_DOCS_OUT", "moorfat-out"))
 work.mkdir(parents=True, exist_ok=True)
-os.chdir(work)
+os.chdir(work)  # every block below starts with this: the gallery runs each in its own folder
 main(["examples", "--copy", "examples"])
 
 reduced = ["study.min_probability=1.4", "sweep.device.pto_damping=[4e5, 1.8e6, 3e6]"]  # as .ci/run
@@ -31,18 +31,21 @@ print_study(result, "case-study-2")
 # %%
 # Effective and absorbed annual energy, efficiency, the tide loss and the end-stop hits
 # per year of each damping, and the damping steps 0-2:
+os.chdir(work)
 result.configurations[["configuration", "device.pto_damping", "aep_MWh", "aep_absorbed_MWh", "efficiency",
                        "tide_loss", "end_stop_hits_per_year", "peaks_over_threshold_per_year"]].round(4)
 
 # %%
 # The tide cases of every configuration: the translator's static position moves with
 # the level against stops fixed in the power unit (``tides.csv``).
+os.chdir(work)
 result.tides.round(3)
 
 # %%
 # Extreme loads: the MPM of the governing cell, the 50-year tension long term and on the
 # IFORM contour, and the ULS utilisation. The study's damper stop makes every contact a
 # tension spike of stop damping x stroke rate, so no chain passes.
+os.chdir(work)
 result.configurations[["configuration", "device.pto_damping", "max_tension_N", "mpm_tension_N",
                        "return_tension_50y_N", "contour_tension_50y_N", "uls_utilisation"]].dropna(
     subset=["mpm_tension_N"])
@@ -51,6 +54,7 @@ result.configurations[["configuration", "device.pto_damping", "max_tension_N", "
 # The largest snatch event of the weighted records, from the study's evidence
 # (``excerpt.nc``): the tension, the stroke and the stop contacts
 # (:func:`moorfat.report.figures.plot_tension_excerpt`).
+os.chdir(work)
 import xarray as xr
 
 from moorfat.report.figures import plot_tension_excerpt
@@ -61,6 +65,7 @@ ax = plot_tension_excerpt(ex["time"], ex["tension_fairlead"], stroke=ex["stroke"
 
 # %%
 # Step 1's damping per sea state at each tide case (``optimal_damping.csv``):
+os.chdir(work)
 import numpy as np
 import pandas as pd
 
@@ -84,4 +89,5 @@ fig.tight_layout()
 
 # %%
 # `The study's report <../../reports/case-study-2/report.html>`_:
+os.chdir(work)
 main(["report", "case-study-2", "--no-pdf"])

@@ -74,7 +74,7 @@ def register(subparsers) -> None:
     p.add_argument("--kind", default="torsethaugen", help="jonswap, pierson-moskowitz (pm) or torsethaugen")
     p.add_argument("--hs", type=number_option(low=0.0, high=1e3, low_open=True, what="a positive wave height [m]"), required=True, help="significant wave height Hm0 [m]")
     p.add_argument("--tp", type=number_option(low=0.0, high=1e3, low_open=True, what="a positive period [s]"), default=None, help="peak period [s]")
-    p.add_argument("--te", type=number_option(low=0.0, high=1e3, low_open=True, what="a positive period [s]"), default=None, help="energy period T_-1,0 [s]")
+    p.add_argument("--te", type=number_option(low=0.0, high=1e3, low_open=True, what="a positive period [s]"), default=None, help="energy period Tm-1,0 [s]")
     p.add_argument("--tz", type=number_option(low=0.0, high=1e3, low_open=True, what="a positive period [s]"), default=None, help="zero-crossing period T02 [s]")
     p.add_argument("--t01", type=number_option(low=0.0, high=1e3, low_open=True, what="a positive period [s]"), default=None, help="mean period T01 [s]")
     p.add_argument("--gamma", type=number_option(low=1.0, high=20.0, what="a peak enhancement factor"), default=None, help="JONSWAP peak enhancement (default DNV-RP-C205 3.5.5.5)")

@@ -92,7 +92,7 @@ def narrow_band_damage(frequency, psd, *, curve: Any, duration: float) -> float:
 
 
 def dirlik_damage(frequency, psd, *, curve: Any, duration: float) -> float:
-    """Dirlik's broad-band spectral fatigue damage [2]_.
+    """Dirlik's broad-band spectral fatigue damage [1]_.
 
     Cycles occur at the peak rate ``nu_p = sqrt(m4 / m2)``; the rainflow *range*
     density is Dirlik's mixture of one exponential and two Rayleigh terms in

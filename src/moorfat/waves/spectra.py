@@ -141,7 +141,7 @@ class SeaState:
     hs : float
         Spectral significant wave height Hm0 = 4 sqrt(m0) [m].
     tp, te, t02, t01 : float or None
-        Exactly one: peak, energy (T_-1,0), zero-crossing or mean period [s].
+        Exactly one: peak, energy (``T_-1,0``), zero-crossing or mean period [s].
     spectrum : str
         Shape: ``jonswap`` (default), ``pierson-moskowitz`` or ``torsethaugen`` (see
         :func:`spectral_density`).
