@@ -136,6 +136,12 @@ def rules_in_code() -> dict[str, dict]:
         if not path.endswith(".py"):
             continue
         tree = ast.parse(Path(path).read_text(encoding="utf-8"))
+        assigned: dict[str, list[ast.Assign]] = {}  # name -> its assignments (a message held in a variable)
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Assign):
+                for t in node.targets:
+                    if isinstance(t, ast.Name):
+                        assigned.setdefault(t.id, []).append(node)
         for node in ast.walk(tree):
             if not isinstance(node, ast.Call):
                 continue
@@ -154,9 +160,12 @@ def rules_in_code() -> dict[str, dict]:
             entry = found.setdefault(rule, {"modules": [], "messages": []})
             if modname not in entry["modules"]:
                 entry["modules"].append(modname)
-            msg = _template(node.args[0]) if node.args else None
-            if msg and msg not in entry["messages"]:
-                entry["messages"].append(msg)
+            msgs = [_template(node.args[0])] if node.args else []
+            if node.args and isinstance(node.args[0], ast.Name):  # a message chosen earlier: its texts
+                msgs = [_template(a.value) for a in assigned.get(node.args[0].id, [])]
+            for msg in msgs:
+                if msg and msg not in entry["messages"]:
+                    entry["messages"].append(msg)
     # rules given as defaults of the exception types themselves
     from moorfat import errors
 

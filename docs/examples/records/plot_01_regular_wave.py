@@ -19,7 +19,7 @@ from moorfat.cli import main
 work = Path(os.environ.get("MOORFAT_DOCS_OUT", "moorfat-out"))
 work.mkdir(parents=True, exist_ok=True)
 os.chdir(work)  # every block below starts with this: the gallery runs each in its own folder
-main(["examples", "--copy", "examples"])  # the bundled configurations and studies
+assert main(["examples", "--copy", "examples"]) == 0  # the bundled configurations and studies
 print(Path("examples/sphere-regular.toml").read_text())
 
 # %%
@@ -27,7 +27,7 @@ print(Path("examples/sphere-regular.toml").read_text())
 # sphere-regular``. It prints the summary (power, tension statistics) and writes
 # ``timeseries.nc`` and ``summary.json``.
 os.chdir(work)
-main(["simulate", "examples/sphere-regular.toml", "--out", "sphere-regular"])
+assert main(["simulate", "examples/sphere-regular.toml", "--out", "sphere-regular"]) == 0
 
 # %%
 # The time series are an xarray Dataset with SI units in the attributes.

@@ -17,21 +17,21 @@ from moorfat.cli import main
 work = Path(os.environ.get("MOORFAT_DOCS_OUT", "moorfat-out"))
 work.mkdir(parents=True, exist_ok=True)
 os.chdir(work)  # every block below starts with this: the gallery runs each in its own folder
-main(["examples", "--copy", "examples"])
-main(["simulate", "examples/sphere-irregular.toml", "--out", "seed1"])
-main(["simulate", "examples/sphere-irregular.toml", "--out", "seed2", "--set", "waves.seed=2"])
+assert main(["examples", "--copy", "examples"]) == 0
+assert main(["simulate", "examples/sphere-irregular.toml", "--out", "seed1"]) == 0
+assert main(["simulate", "examples/sphere-irregular.toml", "--out", "seed2", "--set", "waves.seed=2"]) == 0
 
 # %%
 # Rainflow fatigue of the two records (mean and spread over the seeds):
 os.chdir(work)
-main(["fatigue", "seed1", "seed2", "--curve", "dnv-studless-chain", "--diameter", "0.076", "--grade", "R4"])
+assert main(["fatigue", "seed1", "seed2", "--curve", "dnv-studless-chain", "--diameter", "0.076", "--grade", "R4"]) == 0
 
 # %%
 # Short-term extremes of the pooled peaks: Weibull of the peaks between mean up-crossings,
 # the Gumbel of the storm maximum, its 37 % quantile (the MPM) and the Rayleigh value of a
 # linear response beside it.
 os.chdir(work)
-main(["extremes", "seed1", "seed2"])
+assert main(["extremes", "seed1", "seed2"]) == 0
 
 # %%
 # The tension of the first record and the rainflow range histogram of the record after

@@ -19,8 +19,8 @@ from moorfat.cli import main
 work = Path(os.environ.get("MOORFAT_DOCS_OUT", "moorfat-out"))
 work.mkdir(parents=True, exist_ok=True)
 os.chdir(work)  # every block below starts with this: the gallery runs each in its own folder
-main(["examples", "--copy", "examples"])
-main(["simulate", "examples/cylinder-endstops.toml", "--out", "endstops"])
+assert main(["examples", "--copy", "examples"]) == 0
+assert main(["simulate", "examples/cylinder-endstops.toml", "--out", "endstops"]) == 0
 
 # %%
 # The summary counts the stop hits and slack events and keeps the largest snatch peak.

@@ -19,7 +19,7 @@ from moorfat.hydro.io import read_bem_file
 work = Path(os.environ.get("MOORFAT_DOCS_OUT", "moorfat-out"))
 work.mkdir(parents=True, exist_ok=True)
 os.chdir(work)  # every block below starts with this: the gallery runs each in its own folder
-main(["examples", "--copy", "examples"])
+assert main(["examples", "--copy", "examples"]) == 0
 
 # %%
 # The coefficients as moorfat reads them (SI, ``exp(+i w t)``, surge and heave).
@@ -40,4 +40,4 @@ fig.tight_layout()
 # %%
 # The record runs from the file's coefficients exactly as from a BEM solve.
 os.chdir(work)
-main(["simulate", "examples/box-barge.toml", "--out", "box-barge"])
+assert main(["simulate", "examples/box-barge.toml", "--out", "box-barge"]) == 0

@@ -15,7 +15,7 @@ from moorfat.report.figures import plot_scatter_occurrence
 from moorfat.waves.scatter import load_scatter_table
 from moorfat.waves.spectra import spectral_density
 
-main(["site", "douro"])
+assert main(["site", "douro"]) == 0
 
 # %%
 # The table as a heat map; the cells above 0.5 % (the selection campaign 1 simulates)

@@ -18,9 +18,9 @@ from moorfat.cli import main
 work = Path(os.environ.get("MOORFAT_DOCS_OUT", "moorfat-out"))
 work.mkdir(parents=True, exist_ok=True)
 os.chdir(work)  # every block below starts with this: the gallery runs each in its own folder
-main(["examples", "--copy", "examples"])
-main(["site-fatigue", "examples/cylinder-irregular.toml", "--site", "douro", "--tp-method", "ratio",
-      "--set", "simulation.duration=600", "--out", "site-fatigue"])
+assert main(["examples", "--copy", "examples"]) == 0
+assert main(["site-fatigue", "examples/cylinder-irregular.toml", "--site", "douro", "--tp-method", "ratio",
+      "--set", "simulation.duration=600", "--out", "site-fatigue"]) == 0
 
 # %%
 # Each component's share of the annual damage over the sea-state bins

@@ -24,7 +24,7 @@ from moorfat.cli.study import print_study
 work = Path(os.environ.get("MOORFAT_DOCS_OUT", "moorfat-out"))
 work.mkdir(parents=True, exist_ok=True)
 os.chdir(work)  # every block below starts with this: the gallery runs each in its own folder
-main(["examples", "--copy", "examples"])
+assert main(["examples", "--copy", "examples"]) == 0
 print(Path("examples/demo.toml").read_text())
 
 # %%
@@ -119,4 +119,4 @@ pd.DataFrame(checks)[["name", "value", "expected", "relative_error", "tolerance"
 # ``moorfat report demo --no-pdf`` writes the self-contained ``report.html`` (``moorfat
 # report demo`` the PDF beside it): `the demo's report <../../reports/demo/report.html>`_.
 os.chdir(work)
-main(["report", "demo", "--no-pdf"])
+assert main(["report", "demo", "--no-pdf"]) == 0

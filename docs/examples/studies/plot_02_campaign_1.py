@@ -22,7 +22,7 @@ from moorfat.cli.study import print_study
 work = Path(os.environ.get("MOORFAT_DOCS_OUT", "moorfat-out"))
 work.mkdir(parents=True, exist_ok=True)
 os.chdir(work)  # every block below starts with this: the gallery runs each in its own folder
-main(["examples", "--copy", "examples"])
+assert main(["examples", "--copy", "examples"]) == 0
 
 # the reductions of .ci/run, as --set options of `moorfat study`
 reduced = ["study.min_probability=1.4", "simulation.duration=600", "sweep.device.immersion=[0.0, 3.75]",
@@ -75,4 +75,4 @@ ax = plot_scatter_occurrence(table.heights, table.periods, 100.0 * table.probabi
 # %%
 # `The study's report <../../reports/case-study-1/report.html>`_:
 os.chdir(work)
-main(["report", "case-study-1", "--no-pdf"])
+assert main(["report", "case-study-1", "--no-pdf"]) == 0

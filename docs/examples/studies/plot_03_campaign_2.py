@@ -22,7 +22,7 @@ from moorfat.cli.study import print_study
 work = Path(os.environ.get("MOORFAT_DOCS_OUT", "moorfat-out"))
 work.mkdir(parents=True, exist_ok=True)
 os.chdir(work)  # every block below starts with this: the gallery runs each in its own folder
-main(["examples", "--copy", "examples"])
+assert main(["examples", "--copy", "examples"]) == 0
 
 reduced = ["study.min_probability=1.4", "sweep.device.pto_damping=[4e5, 1.8e6, 3e6]"]  # as .ci/run
 result = moorfat.Study.from_toml("examples/case-study-2.toml", reduced).run(out="case-study-2", evidence=True)
@@ -90,4 +90,4 @@ fig.tight_layout()
 # %%
 # `The study's report <../../reports/case-study-2/report.html>`_:
 os.chdir(work)
-main(["report", "case-study-2", "--no-pdf"])
+assert main(["report", "case-study-2", "--no-pdf"]) == 0
