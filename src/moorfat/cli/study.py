@@ -1,7 +1,7 @@
 """``moorfat study STUDY.toml --out DIR``: a design study over a site, resumable, local or on dask.
 
 Prints the configuration table (energy, efficiency, damage, life, pass) and writes the
-study's tables into DIR (see README "Design studies"); rerunning with the same DIR runs
+study's tables into DIR (see the user guide, "Design studies"); rerunning with the same DIR runs
 only what is missing, and a rerun of an unchanged finished study keeps its tables and
 report. One process at a time writes DIR: a second one exits with status 2 at once.
 """
@@ -145,7 +145,7 @@ def register(subparsers) -> None:
                     "Pareto front and (damping sweeps) the control steps 0-2. Resumable and extendable: finished "
                     "records are journaled in OUT/records.jsonl under the hash of their inputs.",
     )
-    p.add_argument("study", help="study file (TOML; see README 'Design studies')")
+    p.add_argument("study", help="study file (TOML; see the user guide, 'Design studies')")
     p.add_argument("--out", required=True, help="output directory (result store and tables)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override study.KEY=VALUE, a base configuration key (section.key=value) or the values of a "

@@ -16,7 +16,8 @@ Conventions
   ``m1`` holds for ``N <= n_switch`` and the second for ``N > n_switch``.
 * Tension-ratio curves may let ``K`` depend on the mean load ratio
   ``Lm = mean tension / MBS``: ``log10 K = log10_K - mean_load_slope * Lm`` (the form API
-  RP 2SK uses for wire rope). No such coefficients ship with moorfat (see the README).
+  RP 2SK uses for wire rope). No such coefficients ship with moorfat (see the user guide,
+  "Sites, spectra and fatigue").
 * Chain nominal stress uses the two-leg cross-section ``A = 2 * pi * d**2 / 4``; the
   diameter may be reduced by a fraction of the corrosion allowance.
 

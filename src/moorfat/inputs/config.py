@@ -1,6 +1,6 @@
 """Run configuration files (TOML) into the typed record: overrides, the tables' builders, the run.
 
-A configuration has these tables (all keys SI, see README "Configuration")::
+A configuration has these tables (all keys SI, see the configuration reference of the documentation)::
 
     [device]         floater, mooring and PTO       -> moorfat.model.devices.Device
     [environment]    water depth, density, gravity  -> moorfat.model.environment.Environment

@@ -22,7 +22,7 @@ Surge ``x`` and heave ``z`` of the floater (model.md sections 3-4)::
   stops (buffer contact or the study's damper) and latching locks act on it.
 
 Classic fixed-step RK4, compiled with numba (the loop is scalar code over a handful of
-states; see README "Performance"). The simulator takes the device at its operating point
+states; see the documentation's performance page). The simulator takes the device at its operating point
 (:class:`moorfat.model.statics.OperatingPoint`: mass, equilibrium immersion, pretension,
 tether length and the stops placed against the translator's static position, in the
 water of its level). Every run is a pure function of its inputs: the same operating

@@ -185,7 +185,7 @@ class Study:
         Parameters
         ----------
         out : path, optional
-            Output directory: the result store and every table (see the README).
+            Output directory: the result store and every table (see the user guide, "Design studies").
         executor : str or Executor
             ``"local"`` (process pool), ``"dask"`` (``LocalCluster`` of ``n_workers``, or
             ``scheduler``), or an executor object.
