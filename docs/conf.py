@@ -86,7 +86,7 @@ numpydoc_validation_checks = {"GL08"}
 numpydoc_validation_exclude = {r"\.__init__$", r"\.__post_init__$", r"\.__repr__$", r"\.__call__$",
                                r"\.__getattr__$"}
 # numpydoc's validation cannot read a module whose source holds no def or class (a package
-# that only re-exports: numpydoc 1.9-1.11 raise StopIteration); those modules' docstrings are
+# that only re-exports: numpydoc 1.11 raises StopIteration); those modules' docstrings are
 # checked by docs/check_site.py instead
 import moorfat_api  # noqa: E402
 
