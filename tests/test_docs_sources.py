@@ -17,7 +17,7 @@ import pytest
 EXT = Path(__file__).resolve().parents[1] / "docs" / "_ext"
 if not EXT.is_dir():  # pragma: no cover - an installed package without its docs
     pytest.skip("docs/_ext is not in this checkout", allow_module_level=True)
-pytest.importorskip("docutils")
+pytest.importorskip("numpydoc")  # the docs extra (.ci/run runs this file after installing it)
 sys.path.insert(0, str(EXT))
 
 import moorfat_api  # noqa: E402
