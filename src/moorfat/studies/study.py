@@ -19,7 +19,7 @@ result store makes it resumable and extendable), one fold of every record
 for all configurations at once (:func:`moorfat.studies.postprocess.site_numbers`, the same
 numbers as ``moorfat site-fatigue`` gives a configuration; the linear frequency-domain
 screening for the first configuration only, the cross-check of the rainflow result the
-report shows), the tables (:mod:`.tables`), the control steps and the Pareto front
+report shows), the tables (:mod:`moorfat.studies.tables`), the control steps and the Pareto front
 (:mod:`.tradeoffs`), the extreme loads (:mod:`.loads`) and ``study.json`` (:mod:`.meta`).
 """
 
@@ -67,6 +67,10 @@ class StudyResult:
     damage : xarray.Dataset
         The annual damage of every cell (:attr:`moorfat.studies.postprocess.SiteNumbers.damage`:
         ``damage_per_year`` over configuration, sea_state, tide, component, ...).
+    steps : pandas.DataFrame or None
+        The control steps 0-2 of a damping sweep
+        (:func:`moorfat.studies.tradeoffs.control_steps`), ``steps.csv``; ``None`` when the
+        damping is not swept.
     """
 
     configurations: pd.DataFrame
@@ -78,8 +82,6 @@ class StudyResult:
     dataset: Any
     meta: dict
     damage: Any
-    #: The control steps 0-2 of a damping sweep (:func:`moorfat.studies.tradeoffs.control_steps`),
-    #: ``steps.csv``; ``None`` when the damping is not swept.
     steps: pd.DataFrame | None = None
     extremes: pd.DataFrame | None = None
     return_tension: pd.DataFrame | None = None
