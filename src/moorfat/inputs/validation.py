@@ -13,37 +13,49 @@ Layers
 * **Rules** across the fields of one record (:func:`check_record`, on the typed
   :class:`moorfat.sim.record.RecordSpec`), each written once, named by ``rule``:
 
-  ``statics``            the device has a design point and an operating point in its
-                         water (:func:`moorfat.model.statics.equilibrium`)
-  ``seabed-clearance``   the floater bottom above the seabed unit
-  ``out-of-water``       the floater not entirely out of the water
-  ``tether-length``      the line spans the water column: seabed unit + tether + fairlead
-                         offset + immersion equals the depth (from above and below)
-  ``hydro-band``         ``0 < hydrodynamics.omega_min < omega_max``
-  ``wave-band``          ``waves.omega_min < omega_max``
-  ``dt-waves``           at least :data:`STEPS_PER_WAVE_PERIOD` steps per period of the
-                         highest wave frequency that forces the body
-  ``dt-stability``       every linear pole (heave and surge oscillators with the PTO
-                         damping, the radiation state-space poles when the hydrodynamic
-                         model is known) inside the RK4 stability region
-                         (:mod:`moorfat.inputs.stability`)
-  ``contact-sampling``   at least :data:`SAMPLES_PER_CONTACT_PERIOD` output samples per
-                         period of the stiffest contact (end-stop buffer, elastic tether;
-                         :mod:`moorfat.inputs.stability`)
-  ``record-window``      ramp and summary start inside the record, at least
-                         :data:`MIN_WINDOW_SAMPLES` samples analysed after them
-  ``spectrum-band``      the synthesised record's Hm0 within :data:`HM0_TOLERANCE` of
-                         the asked ``hs`` (spectrum inside ``waves.omega_min..omega_max``,
-                         frequency grid fine enough)
-  ``spectrum-bem-band``  the same inside the BEM range (above it the excitation is zero)
-  ``wave-bem-band``      a regular wave's frequency inside the BEM range
-  ``record-length``      a measured record at least as long as the simulation
-  ``record-bem-band``    a measured record's variance inside the BEM range (with
-                         ``hydrodynamics.file``, the BEM range is the file's grid and the
-                         three ``*-bem-band`` rules name the file)
-  ``elastic-tether-damping``, ``convolution-contact``  model combinations the
-                         integrator does not support (:func:`moorfat.sim.simulation.model_problems`,
-                         the simulator's own rule, reported here before a run)
+  ``statics``
+      the device has a design point and an operating point in its water
+      (:func:`moorfat.model.statics.equilibrium`)
+  ``seabed-clearance``
+      the floater bottom above the seabed unit
+  ``out-of-water``
+      the floater not entirely out of the water
+  ``tether-length``
+      the line spans the water column: seabed unit + tether + fairlead offset + immersion
+      equals the depth (from above and below)
+  ``hydro-band``
+      ``0 < hydrodynamics.omega_min < omega_max``
+  ``wave-band``
+      ``waves.omega_min < omega_max``
+  ``dt-waves``
+      at least :data:`STEPS_PER_WAVE_PERIOD` steps per period of the highest wave frequency
+      that forces the body
+  ``dt-stability``
+      every linear pole (heave and surge oscillators with the PTO damping, the radiation
+      state-space poles when the hydrodynamic model is known) inside the RK4 stability
+      region (:mod:`moorfat.inputs.stability`)
+  ``contact-sampling``
+      at least :data:`SAMPLES_PER_CONTACT_PERIOD` output samples per period of the stiffest
+      contact (end-stop buffer, elastic tether; :mod:`moorfat.inputs.stability`)
+  ``record-window``
+      ramp and summary start inside the record, at least :data:`MIN_WINDOW_SAMPLES` samples
+      analysed after them
+  ``spectrum-band``
+      the synthesised record's Hm0 within :data:`HM0_TOLERANCE` of the asked ``hs``
+      (spectrum inside ``waves.omega_min..omega_max``, frequency grid fine enough)
+  ``spectrum-bem-band``
+      the same inside the BEM range (above it the excitation is zero)
+  ``wave-bem-band``
+      a regular wave's frequency inside the BEM range
+  ``record-length``
+      a measured record at least as long as the simulation
+  ``record-bem-band``
+      a measured record's variance inside the BEM range (with ``hydrodynamics.file``, the
+      BEM range is the file's grid and the three ``*-bem-band`` rules name the file)
+  ``elastic-tether-damping``, ``convolution-contact``
+      model combinations the integrator does not support
+      (:func:`moorfat.sim.simulation.model_problems`, the simulator's own rule, reported
+      here before a run)
 * **File hulls and BEM files** (:func:`file_hull_problems`, rules ``file-hull``,
   ``bem-file-keys``): across ``[device]`` and ``[hydrodynamics]``, on the tables.
 * **Study table** (:func:`check_study_table`): the ``[study]`` keys' rules.
