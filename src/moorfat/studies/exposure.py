@@ -22,11 +22,12 @@ factor), so the tables stay bit for bit what they were. Energies convert with
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 import xarray as xr
 
 from ..constants import SECONDS_PER_YEAR
 
-__all__ = ["exposure_table"]
+__all__ = ["exposure_table", "case_exposure", "cell_exposure", "per_year"]
 
 
 def exposure_table(ds: xr.Dataset) -> xr.Dataset:
@@ -57,9 +58,42 @@ def exposure_table(ds: xr.Dataset) -> xr.Dataset:
     if not (np.array_equal(p, np.broadcast_to(p_ss[None, :, None, None], p.shape))
             and np.array_equal(t, np.broadcast_to(p_tide[None, None, :, None], t.shape))):
         raise ValueError("the configurations of a study weight their cells differently")
-    p_sea_state = xr.DataArray(p_ss, dims="sea_state", coords={"sea_state": ds["sea_state"].values},
+    return cell_exposure(p_ss, p_tide, sea_states=ds["sea_state"].values, tides=ds["tide"].values)
+
+
+def case_exposure(cases: pd.DataFrame) -> xr.Dataset:
+    """:func:`exposure_table` of one configuration's case table (``sea_state``, ``tide``,
+    ``probability``, ``tide_fraction`` per record: :func:`moorfat.studies.sweep.site_cases`)."""
+    ss = cases.drop_duplicates("sea_state").sort_values("sea_state")
+    td = cases.drop_duplicates("tide").sort_values("tide")
+    return cell_exposure(ss["probability"].to_numpy(dtype=float), td["tide_fraction"].to_numpy(dtype=float),
+                         sea_states=ss["sea_state"].to_numpy(), tides=td["tide"].to_numpy())
+
+
+def cell_exposure(p_sea_state: np.ndarray, p_tide: np.ndarray, *, sea_states=None, tides=None) -> xr.Dataset:
+    """The exposure table of the cells (sea state x tide case): the one place the weight is made.
+
+    Parameters
+    ----------
+    p_sea_state : numpy.ndarray
+        Occurrence of each sea state, shape (n_sea_state,) [-].
+    p_tide : numpy.ndarray
+        Fraction of time at each tide case, shape (n_tide,) [-] (0 for a reference case).
+    sea_states, tides : array_like, optional
+        Their indices (default ``0..n-1``).
+
+    Returns
+    -------
+    xarray.Dataset
+        As :func:`exposure_table`.
+    """
+    p_ss = np.asarray(p_sea_state, dtype=float)
+    p_td = np.asarray(p_tide, dtype=float)
+    sea_states = np.arange(p_ss.size) if sea_states is None else np.asarray(sea_states)
+    tides = np.arange(p_td.size) if tides is None else np.asarray(tides)
+    p_sea_state = xr.DataArray(p_ss, dims="sea_state", coords={"sea_state": sea_states},
                                attrs={"units": "1", "long_name": "occurrence of the sea state"})
-    p_tide = xr.DataArray(p_tide, dims="tide", coords={"tide": ds["tide"].values},
+    p_tide = xr.DataArray(p_td, dims="tide", coords={"tide": tides},
                           attrs={"units": "1", "long_name": "fraction of time at the tide case"})
     fraction = p_sea_state * p_tide
     out = xr.Dataset({
@@ -69,3 +103,26 @@ def exposure_table(ds: xr.Dataset) -> xr.Dataset:
     })
     out.attrs["seconds_per_year"] = SECONDS_PER_YEAR
     return out
+
+
+def per_year(amount, exposure: xr.Dataset, duration):
+    """A per-record amount as its rate over the cell's year: ``amount p_ss p_tide year / T``.
+
+    The factors of the exposure table multiplied in this order, the order the seed spread
+    and the DEL's load moment have always had (so their tables stay bit for bit).
+
+    Parameters
+    ----------
+    amount : xarray.DataArray
+        Per record (over ``sea_state``, ``tide`` and any other dims) [any unit].
+    exposure : xarray.Dataset
+        :func:`exposure_table`.
+    duration : xarray.DataArray or float
+        Record length the amount refers to [s].
+
+    Returns
+    -------
+    xarray.DataArray
+        ``[unit]/year`` per cell.
+    """
+    return amount * exposure["p_sea_state"] * exposure["p_tide"] * exposure.attrs["seconds_per_year"] / duration

@@ -78,14 +78,17 @@ def spectral_site_damage(spec: RecordSpec, table: ScatterTable, *, cells: Sequen
 
 
 def _spectral_damage(spec: RecordSpec, records: Sequence[RecordSpec], cases: pd.DataFrame, *,
-                     n_omega: int = 800) -> xr.Dataset:
+                     exposure: xr.Dataset | None = None, n_omega: int = 800) -> xr.Dataset:
     """:func:`spectral_site_damage` on the records of :func:`site_cases` (any seeds: one
-    record per sea state and tide case is used)."""
+    record per sea state and tide case is used), weighted by the exposure table
+    (:func:`moorfat.studies.exposure.exposure_table`; default that of ``cases``)."""
+    from .exposure import case_exposure
     from .pool import hydro_for_spec
     from ..fatigue.damage import dirlik_damage, narrow_band_damage
     from ..sim.frequency_domain import response
     from ..waves.spectra import spectral_density
 
+    fraction = (case_exposure(cases) if exposure is None else exposure)["fraction"]
     first_seed = cases["seed"] == cases["seed"].iloc[0]
     records = [r for r, keep in zip(records, first_seed) if keep]
     cases = cases[first_seed]
@@ -108,7 +111,7 @@ def _spectral_damage(spec: RecordSpec, records: Sequence[RecordSpec], cases: pd.
         kw = {} if gamma is None else {"gamma": float(gamma)}
         s_eta = spectral_density(w, kind=kind, hm0=float(case["hm0"]), tp=float(case["tp"]), **kw)
         f, psd = w / (2.0 * np.pi), np.abs(rao) ** 2 * s_eta * 2.0 * np.pi  # [Hz], [N^2/Hz]
-        weight = float(case["probability"]) * float(case["tide_fraction"])
+        weight = float(fraction.sel(sea_state=i, tide=k))
         for j, (comp, _) in enumerate(spec.fatigue):
             if comp.curve.mean_load_slope:
                 continue
@@ -354,6 +357,7 @@ def site_numbers(ds: xr.Dataset, exposure: xr.Dataset, specs: Sequence[RecordSpe
     SiteNumbers
     """
     from ..fatigue.damage import fatigue_life, site_annual_damage
+    from .exposure import per_year
 
     configs = [int(c) for c in ds["configuration"].values]
     n_ss = ds.sizes["sea_state"]
@@ -371,14 +375,14 @@ def site_numbers(ds: xr.Dataset, exposure: xr.Dataset, specs: Sequence[RecordSpe
     # spread over seeds: standard error of each weighted cell, summed in quadrature
     n_seeds = ds.sizes["seed"]
     if n_seeds > 1:
-        se = out["damage_std"] / math.sqrt(n_seeds) * p_ss * p_tide * SECONDS_PER_YEAR / duration
+        se = per_year(out["damage_std"] / math.sqrt(n_seeds), exposure, duration)
         se_total = np.sqrt((se ** 2).sum(("sea_state", "tide")))
     else:
         se_total = xr.full_like(out["total_damage_per_year"], np.nan)
     # DEL of one year of operation: the year's load moment sum mean_seeds(M) p_ss p_tide
     # year / T over n_ref cycles (fatigue.n_ref, default 1 Hz x one year)
     moment = ds["load_moment"].transpose(*record.dims)
-    moment_year = (moment.mean("seed") * p_ss * p_tide * SECONDS_PER_YEAR / duration).sum(("sea_state", "tide"))
+    moment_year = per_year(moment.mean("seed"), exposure, duration).sum(("sea_state", "tide"))
     failed = ds["failed"].values.reshape(len(configs), -1).any(axis=1)
     total = out["total_damage_per_year"].transpose("configuration", "component").values
     se_total = se_total.transpose("configuration", "component").values
@@ -469,7 +473,8 @@ def fold_site(spec: RecordSpec, table: ScatterTable, records: Sequence[RecordSpe
     dff_value = 1.0 if dff is None else resolve_dff(dff)
     results = [None if r.get("error") else RecordResult.from_dict(r) for r in rows]
     ds = fold_records(cases, results, components=[comp.name for comp, _ in spec.fatigue])
-    numbers = site_numbers(ds, exposure_table(ds), [spec], dff=dff_value)
+    exposure = exposure_table(ds)
+    numbers = site_numbers(ds, exposure, [spec], dff=dff_value)
     frame = pd.DataFrame([flat_row(r) for r in rows])
     frame = pd.concat([cases, frame.drop(columns=[c for c in frame if c in cases or c == "index"])], axis=1)
     frame["key"] = keys
@@ -494,7 +499,7 @@ def fold_site(spec: RecordSpec, table: ScatterTable, records: Sequence[RecordSpe
     })
     annual = numbers.annual.drop(columns="configuration").set_index("component")
     if spectral:
-        fd = _spectral_damage(spec, records, cases)
+        fd = _spectral_damage(spec, records, cases, exposure=exposure)
         annual["damage_per_year_dirlik"] = fd["total_dirlik"].values
         annual["damage_per_year_narrow_band"] = fd["total_narrow_band"].values
         damage["damage_per_year_dirlik"] = fd["dirlik"].assign_coords(damage["damage_per_year"].coords)

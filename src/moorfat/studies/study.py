@@ -259,7 +259,8 @@ class Study:
         # the linear frequency-domain screening of the first configuration: the rainflow's cross-check
         first = (cases["configuration"] == 0).to_numpy()
         fd = _spectral_damage(specs[0], [r for r, keep in zip(records, first) if keep],
-                              cases[first].drop(columns=["configuration", *spec.swept_keys]).reset_index(drop=True))
+                              cases[first].drop(columns=["configuration", *spec.swept_keys]).reset_index(drop=True),
+                              exposure=exposure)
         annual = numbers.annual.copy()
         for column, total in (("damage_per_year_dirlik", "total_dirlik"),
                               ("damage_per_year_narrow_band", "total_narrow_band")):
@@ -282,7 +283,7 @@ class Study:
         complete = not loads.pop("n_failed_contour") and not meta["n_failed"]  # (a rerun retries failed records)
         meta["extremes"] = spec.extremes
         result = StudyResult(configurations=configurations, cases=frame, tides=numbers.tides, annual=annual,
-                             damage_by_sea_state=damage_by_sea_state(numbers, ds), optimal_damping=optimal,
+                             damage_by_sea_state=damage_by_sea_state(numbers, ds, exposure), optimal_damping=optimal,
                              dataset=ds, meta=meta, damage=numbers.damage, steps=steps, **loads)
         if out is not None:
             from .cache import fold_key, save_fold

@@ -174,12 +174,13 @@ def configuration_table(ds: xr.Dataset, exposure: xr.Dataset, numbers, specs, sp
     return pd.DataFrame(rows)
 
 
-def damage_by_sea_state(numbers, ds: xr.Dataset) -> pd.DataFrame:
+def damage_by_sea_state(numbers, ds: xr.Dataset, exposure: xr.Dataset) -> pd.DataFrame:
     """``damage_by_sea_state.csv``: per configuration, sea state and component the damage per year
-    [1/year] (over the tide cases) and the tide-weighted mean power [W]."""
+    [1/year] (over the tide cases) and the mean power weighted by the tide cases' fractions
+    (the exposure table's ``p_tide``) [W]."""
     out = []
     d = numbers.damage
-    w = ds["tide_fraction"].values[0, 0, :, 0]
+    w = exposure["p_tide"].values
     for i, c in enumerate(ds["configuration"].values):
         per = d["damage_per_year"].isel(configuration=i).transpose("sea_state", "tide", "component").sum("tide")
         power = (d["mean_power"].values[i] * w[None, :]).sum(axis=1)
