@@ -119,3 +119,19 @@ def test_the_fold_refuses_records_that_do_not_fill_the_grid():
     cases = cases.iloc[1:]
     with pytest.raises(ValueError, match="grid"):
         fold_records(cases, [None] * len(cases))
+
+
+def test_one_configurations_case_table_gives_the_same_exposure_and_per_year_keeps_the_factor_order():
+    from moorfat.studies.exposure import case_exposure, per_year
+
+    cases, p_ss, p_tide = _cases(n_conf=1)
+    ds = fold_records(cases, [_result(peaks=False)] * len(cases), components=["tether", "shackle"])
+    a, b = exposure_table(ds), case_exposure(cases)
+    for name in ("p_sea_state", "p_tide", "fraction", "seconds"):
+        assert np.array_equal(a[name].values, b[name].values), name
+    # the rate of a per-record amount over the cell's year: amount p_ss p_tide year / T, in that order
+    amount = ds["damage_per_record"].mean("seed")
+    rate = per_year(amount, a, 1500.0)
+    expected = (amount.values * p_ss[None, :, None, None] * p_tide[None, None, :, None] * SECONDS_PER_YEAR
+                / 1500.0)
+    assert np.array_equal(rate.transpose(*amount.dims).values, expected, equal_nan=True)
