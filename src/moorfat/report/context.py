@@ -424,7 +424,9 @@ def _extremes(raw: dict, config: str) -> dict[str, Any] | None:
     out: dict[str, Any] = {"configuration": config, "mpm": None, "mpm_points": None, "return": None, "uls": None,
                            "excerpt": None, "assessment": None}
     if ext is not None and "assessable" in ext:
-        out["assessment"] = _assessment(ext, config)
+        from .assessment import cell_assessment
+
+        out["assessment"] = cell_assessment(ext, config)
     if ext is not None and (ext["configuration"].astype(str) == config).any():  # else: no row of it
         e = ext[ext["configuration"].astype(str) == config].sort_values("mpm_N", ascending=False)
         cols = [column("sea_state", "sea state", kind="int"), column("tide", "tide", kind="int"),
@@ -478,26 +480,6 @@ def _extremes(raw: dict, config: str) -> dict[str, Any] | None:
             "attrs": {k: plain(ds.attrs.get(k)) for k in ("configuration", "sea_state", "tide", "seed")},
         }
     return out
-
-
-def _assessment(ext, config: str) -> dict[str, Any]:
-    """The verdict's cells: how many are assessable, by which method, and why the others are not."""
-    import pandas as pd
-
-    from ..extremes.cells import reason_counts
-
-    ok = ext["assessable"].astype(str).str.lower() == "true"
-    mine = ext["configuration"].astype(str) == config
-    methods = ext.loc[ok, "verdict_method"].astype(str).value_counts()
-    rows = [{"reason": text, "cells": n} for text, n in reason_counts(
-        [str(r) for r in ext.loc[~ok & ext["not_assessable_reason"].notna(), "not_assessable_reason"]])[:8]]
-    remedies = [str(r) for r in ext.loc[~ok & mine, "remedy"].dropna().unique()[:3]]
-    return {"n_cells": int(len(ext)), "n_assessable": int(ok.sum()), "n_config": int(mine.sum()),
-            "n_config_assessable": int((ok & mine).sum()), "methods": {str(k): int(v) for k, v in methods.items()},
-            "reasons": table_of([column("reason", "why not assessable (numbers as #)", kind="text"),
-                                 column("cells", "cells", kind="int")], pd.DataFrame(rows))
-            if rows else None,
-            "remedies": remedies}
 
 
 def _pivot(conf, row_key: str, col_key: str, metric: str) -> dict[str, Any]:

@@ -15,11 +15,27 @@ import logging
 import numpy as np
 import pandas as pd
 
-from .loads import MAX_GOVERNING_SEEDS, assess_cell_samples
+#: Most seeds the ``mpm_interval`` search runs per governing cell.
+MAX_GOVERNING_SEEDS: int = 200
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["governing_cells", "governing_records", "refine_governing_cells"]
+__all__ = ["MAX_GOVERNING_SEEDS", "assess_cell_samples", "governing_cells", "governing_records",
+           "refine_governing_cells"]
+
+
+def assess_cell_samples(samples: list, opts: dict, *, max_relative_width: float | None = None):
+    """The verdict of one cell (:func:`moorfat.extremes.cells.assess_samples`) with the ``[extremes]`` choices.
+
+    The ordinary peaks get the Weibull of ``n_parameters`` and ``method`` over all of them:
+    ``tail_quantile``, the Weibull route's remedy for a sample that mixes wave peaks with
+    snatch spikes, is not applied, since the verdict takes the spikes out by their labels
+    (an upper-tail fit of the ordinary peaks alone would throw away nine tenths of them).
+    """
+    from ..extremes.cells import assess_samples
+
+    return assess_samples(samples, storm_duration=float(opts["storm_duration"]), n_parameters=int(opts["n_parameters"]),
+                          method=opts["method"], tail_quantile=None, max_relative_width=max_relative_width)
 
 
 def governing_cells(table: pd.DataFrame, returns: pd.DataFrame, opts: dict) -> dict:

@@ -47,6 +47,7 @@ import numpy as np
 import pandas as pd
 
 from ..constants import SECONDS_PER_HOUR, SECONDS_PER_YEAR
+from .governing import MAX_GOVERNING_SEEDS, assess_cell_samples
 from ..errors import InputError
 
 if TYPE_CHECKING:
@@ -65,8 +66,7 @@ EXTREMES_DEFAULTS: dict[str, Any] = {
     "return_periods": [1.0, 50.0, 100.0], "design_return_period": 50.0, "low_tension_threshold_N": None,
     "contour": False, "contour_points": 5, "governing_seeds": None, "mpm_interval": None,
 }
-#: Most seeds the ``mpm_interval`` search runs per governing cell (:mod:`moorfat.studies.governing`).
-MAX_GOVERNING_SEEDS: int = 200
+
 
 
 def fit_cell(sample: PeakSample, opts: dict) -> ShortTermExtremes:
@@ -100,20 +100,6 @@ def _fit(samples: list, opts: dict):
     from ..extremes.short_term import pool_peaks
 
     return fit_cell(pool_peaks(samples), opts)
-
-
-def assess_cell_samples(samples: list, opts: dict, *, max_relative_width: float | None = None):
-    """The verdict of one cell (:func:`moorfat.extremes.cells.assess_samples`) with the ``[extremes]`` choices.
-
-    The ordinary peaks get the Weibull of ``n_parameters`` and ``method`` over all of them:
-    ``tail_quantile``, the Weibull route's remedy for a sample that mixes wave peaks with
-    snatch spikes, is not applied, since the verdict takes the spikes out by their labels
-    (an upper-tail fit of the ordinary peaks alone would throw away nine tenths of them).
-    """
-    from ..extremes.cells import assess_samples
-
-    return assess_samples(samples, storm_duration=float(opts["storm_duration"]), n_parameters=int(opts["n_parameters"]),
-                          method=opts["method"], tail_quantile=None, max_relative_width=max_relative_width)
 
 
 def _fit_job(job):
