@@ -494,7 +494,32 @@ def run_fatigue_rows(ds: xr.Dataset, components: Sequence[tuple[Component, str]]
     return rows
 
 
-def components_from_config(section: Mapping[str, Any], *, source: str | None = None) -> list[tuple[Component, str]]:
+def _tether_component(item: Mapping[str, Any], key: str, tether: Any, source: str | None, i: int) -> Component:
+    """The ``line = "tether"`` component: the device's described line (its diameter, grade, MBS, curve)."""
+    from ..lines.materials import fatigue_component
+
+    if item["line"] != "tether":
+        raise InputError('allowed: "tether" (the device\'s described tether)', source=source, key=f"{key}.line",
+                         value=item["line"])
+    if tether is None:
+        raise InputError('line = "tether" needs the device\'s tether described (device.tether_material, '
+                         'tether_diameter, tether_grade)', source=source, key=f"{key}.line", value=item["line"],
+                         rule="missing")
+    clash = sorted({"diameter", "grade", "mbs", "kind", "area"} & set(item))
+    if clash:
+        raise InputError(f"{clash} come from the tether's description with line = \"tether\": leave them out",
+                         source=source, key=f"{key}.{clash[0]}", value=item[clash[0]], rule="line-component")
+    try:
+        return fatigue_component(tether, curve=item.get("curve"), name=item.get("name", f"component{i}"),
+                                 corrosion_allowance=item.get("corrosion_allowance", 0.0),
+                                 corroded_fraction=item.get("corroded_fraction", 0.0), source=source)
+    except InputError as exc:
+        field = "curve" if exc.key in (None, "curve", "line") else exc.key.rsplit(".", 1)[-1]
+        raise InputError(exc.reason, source=source, key=f"{key}.{field}", value=exc.value) from None
+
+
+def components_from_config(section: Mapping[str, Any], *, source: str | None = None,
+                           tether: Any = None) -> list[tuple[Component, str]]:
     """Components of a study config's ``fatigue`` section.
 
     Expected layout (TOML)::
@@ -509,12 +534,22 @@ def components_from_config(section: Mapping[str, Any], *, source: str | None = N
         corrosion_allowance = 0.0       # optional [m]
         corroded_fraction = 0.0         # optional [-]
 
+    or, for the device's described tether (``device.tether_material``: diameter, grade,
+    MBS and the material's bundled curve from the same description as its stiffness,
+    :func:`moorfat.lines.materials.fatigue_component`)::
+
+        [[fatigue.components]]
+        name = "tether"
+        line = "tether"                 # curve optional (wire rope: name one)
+
     Parameters
     ----------
     section : mapping
         The ``fatigue`` table.
     source : str, optional
         Config file name for error messages.
+    tether : moorfat.lines.materials.LineType, optional
+        The device's described tether (``line = "tether"`` needs it).
 
     Returns
     -------
@@ -525,13 +560,16 @@ def components_from_config(section: Mapping[str, Any], *, source: str | None = N
     if not isinstance(items, list) or not items:
         raise InputError("needs a non-empty [[fatigue.components]] list", source=source, key="fatigue.components")
     allowed = {"name", "curve", "diameter", "grade", "mbs", "signal", "corrosion_allowance", "corroded_fraction",
-               "kind", "area"}
+               "kind", "area", "line"}
     out = []
     for i, item in enumerate(items):
         key = f"fatigue.components[{i}]"
         unknown = set(item) - allowed
         if unknown:
             raise InputError(f"unknown keys {sorted(unknown)}; allowed: {sorted(allowed)}", source=source, key=key)
+        if "line" in item:
+            out.append((_tether_component(item, key, tether, source, i), item.get("signal", "tension_fairlead")))
+            continue
         for req in ("curve", "diameter"):
             if req not in item:
                 raise InputError("missing", source=source, key=f"{key}.{req}")

@@ -276,8 +276,12 @@ def build_bem(section: Mapping[str, Any], point: Any, *, source: str = "<config>
     return BemSettings(**section)
 
 
-def build_fatigue(section: Mapping[str, Any] | None, *, source: str = "<config>") -> tuple[tuple, dict]:
+def build_fatigue(section: Mapping[str, Any] | None, *, source: str = "<config>",
+                  tether: Any = None) -> tuple[tuple, dict]:
     """Components and options of a ``[fatigue]`` table (empty without one).
+
+    ``tether`` is the device's described line (:attr:`moorfat.model.devices.Device.tether_line`),
+    the component of a ``line = "tether"`` table.
 
     Returns
     -------
@@ -290,7 +294,7 @@ def build_fatigue(section: Mapping[str, Any] | None, *, source: str = "<config>"
         return (), {"n_ref": None, "del_m": None}
     from ..fatigue.damage import components_from_config
 
-    components = tuple(components_from_config(section, source=source))
+    components = tuple(components_from_config(section, source=source, tether=tether))
     names = [comp.name for comp, _ in components]
     if len(set(names)) != len(names):
         raise InputError("component names must be unique", source=source, key="fatigue.components.name", value=names,
@@ -299,10 +303,10 @@ def build_fatigue(section: Mapping[str, Any] | None, *, source: str = "<config>"
     return components, options
 
 
-def _assessment(section: Mapping[str, Any] | None, source: str):
+def _assessment(section: Mapping[str, Any] | None, source: str, tether: Any = None):
     from ..sim.record import Assessment
 
-    components, options = build_fatigue(section, source=source)
+    components, options = build_fatigue(section, source=source, tether=tether)
     return Assessment(fatigue=components, n_ref=options["n_ref"], del_m=options["del_m"])
 
 
@@ -340,7 +344,7 @@ def validate(data: dict, *, source: str = "<config>") -> RunConfig:
         waves = waves_from_section(data["waves"], source=source)
         spec = RecordSpec(device=device, environment=environment, waves=waves, settings=settings, source=source)
         bem = build_bem(data.get("hydrodynamics", {}), spec.operating_point, source=source)
-        spec = replace(spec, bem=bem, assessment=_assessment(data.get("fatigue"), source))
+        spec = replace(spec, bem=bem, assessment=_assessment(data.get("fatigue"), source, device.tether_line))
         check_inputs(spec, schema=False)  # rules and memory, nothing built
     except InputError as exc:
         raise _as_written(exc.in_source(source), data) from None

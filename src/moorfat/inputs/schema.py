@@ -200,6 +200,7 @@ def run_schema() -> dict[str, dict[str, Field]]:
     """
     from ..hydro.io import FORMATS
     from ..model.devices import CONTROLS, END_STOP_LAWS, HYDROSTATICS_MODELS, LOCK_MODELS, TETHER_MODELS
+    from ..lines.materials import MATERIALS as LINE_MATERIALS
     from ..model.geometry import HULL_KINDS
     from ..sim.simulation import RADIATION_METHODS
     from ..waves.specs import WAVE_KINDS
@@ -238,9 +239,9 @@ def run_schema() -> dict[str, dict[str, Field]]:
             "spring_stiffness": f("number", True, allowed="a stiffness >= 0 [N/m]", low=0.0, high=1e12),
             "pto_damping": f("number", True, allowed="a damping >= 0 [N s/m]", low=0.0, high=1e12),
             "pto_exponent": f("number", allowed="an exponent > 0 (1 = linear PTO)", low=0.0, high=10.0, low_open=True),
-            "tether_model": f("string", allowed="coupled or decoupled", choices=TETHER_MODELS),
+            "tether_model": f("string", allowed="coupled, decoupled or moordyn", choices=TETHER_MODELS),
             "hydrostatics": f("string", allowed="nonlinear or linear", choices=HYDROSTATICS_MODELS),
-            "end_stop_law": f("string", allowed="none, spring_damper or damper", choices=END_STOP_LAWS),
+            "end_stop_law": f("string", allowed="none, spring_damper, damper or progressive", choices=END_STOP_LAWS),
             "stroke_up": f("number", allowed="a positive free travel above the static position [m]", low=0.0,
                            high=1e3, low_open=True),
             "stroke_down": f("number", allowed="a positive free travel below the static position [m]", low=0.0,
@@ -253,6 +254,21 @@ def run_schema() -> dict[str, dict[str, Field]]:
             "contact_stiffness": f("number", allowed="a stiffness >= 0 [N/m]", low=0.0, high=1e13),
             "contact_damping_ratio": f("number", allowed="a fraction of critical damping >= 0", low=0.0, high=1e2),
             "tether_stiffness": f("number", allowed="an axial stiffness EA > 0 [N]", low=0.0, high=1e13, low_open=True),
+            # issue 22: the tether as a line (moorfat.lines.materials) and the progressive stop's table
+            "tether_material": f("string", allowed=f"one of {', '.join(LINE_MATERIALS)}", choices=LINE_MATERIALS),
+            "tether_diameter": f("number", allowed="a positive nominal line diameter [m]", low=0.0, high=10.0,
+                                 low_open=True),
+            "tether_grade": f("string", allowed="a chain grade (R3, R3S, R4, R4S, R5)"),
+            "tether_mbs": f("number", allowed="a positive breaking strength [N]", low=0.0, high=1e10, low_open=True),
+            "tether_mass": f("number", allowed="a positive mass per length in air [kg/m]", low=0.0, high=1e5,
+                             low_open=True),
+            "translator_mass": f("number", allowed="a positive translator mass [kg] (the MoorDyn tether)", low=0.0,
+                                 high=1e8, low_open=True),
+            "tether_segments": f("integer", allowed="an integer from 2 to 1000 (the MoorDyn line's segments)", low=2,
+                                 high=1000),
+            "end_stop_table": f("string", allowed="a key of sn_curves/end_stops.toml (uu-wec-moody) or path#key"),
+            "end_stop_table_damping": f("number", allowed="a damping >= 0 of the progressive stop [N s/m]", low=0.0,
+                                        high=1e12),
             "loss_factor": f("number", allowed="a factor in (0, 1]", low=0.0, high=1.0, low_open=True),
             "rated_power": f("number", allowed="a positive power [W]", low=0.0, high=1e10, low_open=True),
             "control": f("string", allowed="none or latching", choices=CONTROLS),
@@ -324,8 +340,12 @@ def component_fields() -> dict[str, Field]:
 
     return {
         "name": Field("string", allowed="a label"),
-        "curve": Field("string", True, "a curve short name or a .toml/.csv file[#key]"),
-        "diameter": Field("number", True, "a positive nominal diameter [m]", 0.0, 10.0, True),
+        "curve": Field("string", allowed="a curve short name or a .toml/.csv file[#key] (required unless line = "
+                                         "\"tether\" and the line's material has a bundled curve)"),
+        "diameter": Field("number", allowed="a positive nominal diameter [m] (required unless line = \"tether\")",
+                          low=0.0, high=10.0, low_open=True),
+        "line": Field("string", allowed="tether: the component is the device's described tether (diameter, grade, "
+                                        "MBS and default curve from device.tether_*)", choices=("tether",)),
         "grade": Field("string", allowed="a chain grade (R3, R3S, R4, R4S, R5)"),
         "mbs": Field("number", allowed="a positive breaking strength [N]", low=0.0, high=1e10, low_open=True),
         "signal": Field("string", allowed="the tension signal that loads it", choices=tuple(SIGNALS)),

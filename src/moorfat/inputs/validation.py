@@ -477,9 +477,8 @@ def _contact_sampling(point: Any, sample: float, key: str, source: str | None, h
     springs = []
     if device.end_stop_law == "spring_damper" and device.contact_stiffness > 0:
         springs.append(("end-stop buffer (device.contact_stiffness)", float(device.contact_stiffness)))
-    if device.tether_stiffness is not None:
-        springs.append(("elastic tether (device.tether_stiffness / tether_length)",
-                        float(device.tether_stiffness) / float(point.tether_length)))
+    if device.tether_ea is not None:
+        springs.append(("elastic tether (EA / tether_length)", float(device.tether_ea) / float(point.tether_length)))
     if not springs:
         return []
     name, k = max(springs, key=lambda s: s[1])

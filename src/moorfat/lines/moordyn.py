@@ -38,7 +38,7 @@ from ..errors import InputError, SimulationError
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["MoorDynLine", "LineModel", "line_statics", "travel_time", "moordyn_available"]
+__all__ = ["MoorDynLine", "LineModel", "line_statics", "travel_time", "moordyn_available", "moordyn_line"]
 
 
 def moordyn_available() -> bool:
@@ -133,6 +133,42 @@ class MoorDynLine:
     def wave_speed(self, *, rho: float = RHO) -> float:
         """Axial (longitudinal) wave speed ``sqrt(EA / (w + rho A Ca_axial))`` [m/s]."""
         return math.sqrt(self.ea / self.axial_mass(rho=rho))
+
+
+def moordyn_line(line, *, ea: float | None = None, n_segments: int = 20) -> MoorDynLine:
+    """The MoorDyn line of a described line (:class:`moorfat.lines.materials.LineType`).
+
+    Mass per length, volume-equivalent diameter and the drag and added-mass coefficients
+    of the description (the cited line-materials data); ``ea`` the axial stiffness the
+    spring line uses (default the line's static EA), so both tether models see one line.
+
+    Parameters
+    ----------
+    line : moorfat.lines.materials.LineType
+    ea : float, optional
+        Axial stiffness [N].
+    n_segments : int
+        Segments [-].
+
+    Returns
+    -------
+    MoorDynLine
+
+    Raises
+    ------
+    InputError
+        The description has no drag or added-mass coefficient (a ``"user"`` line).
+    """
+    coefficients = {}
+    for mine, theirs in (("cd_normal", "drag_coefficient"), ("cd_axial", "axial_drag_coefficient"),
+                         ("ca_normal", "added_mass_coefficient"), ("ca_axial", "axial_added_mass_coefficient")):
+        value = getattr(line, theirs)
+        if value is None:
+            raise InputError(f"the {line.material} line has no {theirs} in the data: the MoorDyn tether needs it",
+                             key="device.tether_material", value=line.material, rule="moordyn-line")
+        coefficients[mine] = float(value)
+    return MoorDynLine(ea=float(line.ea if ea is None else ea), mass_per_length=float(line.mass),
+                       diameter=float(line.hydrodynamic_diameter), n_segments=int(n_segments), **coefficients)
 
 
 def _positive(value, key: str) -> None:

@@ -21,15 +21,16 @@ without a travel).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import asdict, dataclass, field, replace
 
 from ..errors import InputError
 from .geometry import FileHull, Floater
 
-TETHER_MODELS = ("coupled", "decoupled")
+TETHER_MODELS = ("coupled", "decoupled", "moordyn")
 HYDROSTATICS_MODELS = ("nonlinear", "linear")
-END_STOP_LAWS = ("none", "spring_damper", "damper")
+END_STOP_LAWS = ("none", "spring_damper", "damper", "progressive")
 CONTROLS = ("none", "latching")
 LOCK_MODELS = ("kinematic", "damper")
 
@@ -67,14 +68,21 @@ class Device:
         Distance of the fairlead below the floater centre [m] (the line is attached at the
         bottom of a cylinder). Translation-only model: it only enters the depth check.
     tether_model : str
-        ``"coupled"`` (exact geometry, default) or ``"decoupled"`` (the study's linear
-        form: heave ``K z + C z'``, surge pendulum ``F_p x / L``).
+        ``"coupled"`` (exact geometry, default), ``"decoupled"`` (the study's linear
+        form: heave ``K z + C z'``, surge pendulum ``F_p x / L``) or ``"moordyn"`` (the
+        described tether as a MoorDyn lumped-mass line coupled to the floater and to a
+        translator of mass ``translator_mass``, :func:`moorfat.sim.moordyn.simulate_moordyn`;
+        needs ``tether_material`` and the optional extra ``moorfat[moordyn]``).
     hydrostatics : str
         ``"nonlinear"`` (instantaneous submerged volume, default) or ``"linear"``
         (``rho g S z``).
     end_stop_law : str
-        ``"none"`` (default), ``"spring_damper"`` (stiff buffer contact, the recommended
-        law) or ``"damper"`` (the study's very large damper while past the stop).
+        ``"none"`` (default), ``"spring_damper"`` (stiff linear buffer contact),
+        ``"damper"`` (the study's very large damper while past the stop) or
+        ``"progressive"`` (a built stop: the force-compression table ``end_stop_table``,
+        with the optional damping ``end_stop_table_damping``). Every law acts in series
+        with the line's compliance when the line is elastic (``tether_stiffness`` or a
+        ``tether_material``).
     stroke_up, stroke_down : float or None
         Free PTO travel above and below the static position before a stop engages [m]
         (their sum, the travel, must be positive; one of them <= 0 means the static
@@ -96,12 +104,39 @@ class Device:
         within the 0.15 m stop height).
     contact_damping_ratio : float
         Damping of the contact as a fraction of critical for the heave mass [-] (0.1).
+    end_stop_table : str or None
+        The ``"progressive"`` stop's force-compression law: a key of the bundled
+        ``sn_curves/end_stops.toml`` (``"uu-wec-moody"``, the Uppsala WEC's stop) or a
+        TOML file ``path#key`` of the same layout (:mod:`moorfat.lines.end_stops`).
+    end_stop_table_damping : float or None
+        Damping of the ``"progressive"`` stop while compressed [N s/m]; ``None`` = the
+        table's own (0 for the Uppsala stop).
     tether_stiffness : float or None
         Axial stiffness ``EA`` of the tether [N], in series with the power unit: tension
         ``T = F_p + (EA / L)(ell - s)`` (never negative), the massless translator ``s``
         moving so that spring + PTO + stops balance ``T`` (needs ``pto_damping > 0``).
         Snatch peaks (stop contact and re-tightening) are then set by the line's real
-        stiffness. ``None`` = inextensible (the study, default).
+        stiffness. ``None`` = inextensible (the study, default) unless a
+        ``tether_material`` is given; given with one, it is the user's EA.
+    tether_material : str or None
+        The tether described as a line (:func:`moorfat.lines.materials.line_type`):
+        ``"studless-chain"``, ``"studlink-chain"``, ``"wire-rope"``, ``"polyester"``,
+        ``"nylon"``, ``"hmpe"`` or ``"user"``; its EA (synthetic ropes: the dynamic EA at
+        the design pretension), mass per length and MBS come from the cited data file
+        ``sn_curves/line_materials.toml`` and a ``[[fatigue.components]]`` table with
+        ``line = "tether"`` is its fatigue component. ``None``: no line description.
+    tether_diameter : float or None
+        Nominal diameter of the described tether [m].
+    tether_grade : str or None
+        Chain grade (``"R3"`` ... ``"R5"``) of a chain tether.
+    tether_mbs, tether_mass : float or None
+        User values where the data has none (``"user"`` lines, or to override): MBS [N],
+        mass per length in air [kg/m].
+    translator_mass : float or None
+        Moving mass of the power unit's translator [kg]; only the MoorDyn tether uses it
+        (moorfat's own line has a massless translator). Required with ``"moordyn"``.
+    tether_segments : int
+        Segments of the MoorDyn line [-] (default 20).
     loss_factor : float
         Effective / absorbed PTO power [-] (1 = lossless; the study: 0.5).
     rated_power : float
@@ -147,7 +182,16 @@ class Device:
     end_stop_damping: float = 5.0e7
     contact_stiffness: float = 1.0e8
     contact_damping_ratio: float = 0.1
+    end_stop_table: str | None = None
+    end_stop_table_damping: float | None = None
     tether_stiffness: float | None = None
+    tether_material: str | None = None
+    tether_diameter: float | None = None
+    tether_grade: str | None = None
+    tether_mbs: float | None = None
+    tether_mass: float | None = None
+    translator_mass: float | None = None
+    tether_segments: int = 20
     loss_factor: float = 1.0
     rated_power: float = math.inf
     control: str = "none"
@@ -167,6 +211,57 @@ class Device:
                                  rule="choice")
         if self.end_stop_law != "none":
             self.stroke_limits  # raises if the travel is not defined
+        if self.end_stop_law == "progressive":
+            self.stop_table  # raises if the table is missing or malformed
+        if self.tether_material is not None:
+            self.tether_line  # raises if the description is incomplete
+        elif self.tether_diameter is not None or self.tether_grade is not None:
+            raise InputError("a tether diameter or grade needs device.tether_material", key="device.tether_material",
+                             rule="missing")
+        if self.tether_model == "moordyn":
+            if self.tether_material is None:
+                raise InputError('tether_model = "moordyn" needs the tether described as a line (device.'
+                                 'tether_material, tether_diameter, tether_grade)', key="device.tether_material",
+                                 rule="missing")
+            if self.translator_mass is None:
+                raise InputError('tether_model = "moordyn" needs the translator\'s moving mass [kg]',
+                                 key="device.translator_mass", rule="missing")
+
+    @property
+    def tether_line(self):
+        """The described tether, :class:`moorfat.lines.materials.LineType`, or ``None`` (no ``tether_material``)."""
+        if self.tether_material is None:
+            return None
+        return _line(self.tether_material, self.tether_diameter, self.tether_grade, self.tether_mbs,
+                     self.tether_stiffness, self.tether_mass)
+
+    @property
+    def tether_ea(self) -> float | None:
+        """Axial stiffness EA the simulation uses [N]; ``None`` = inextensible (rigid) line.
+
+        ``tether_stiffness`` where given (the user's value), else the described line's EA
+        (synthetic ropes: the dynamic EA ``alpha MBS + beta F_p`` at the design
+        pretension, :meth:`moorfat.lines.materials.LineType.dynamic_ea`).
+        """
+        if self.tether_stiffness is not None:
+            return float(self.tether_stiffness)
+        line = self.tether_line
+        if line is None:
+            return None
+        return float(line.dynamic_ea(min(max(self.pretension, 0.0), line.mbs)))
+
+    @property
+    def stop_table(self):
+        """The ``"progressive"`` stop's :class:`moorfat.lines.end_stops.StopTable` (None for the other laws)."""
+        if self.end_stop_law != "progressive":
+            return None
+        if self.end_stop_table is None:
+            raise InputError('the progressive stop needs its force-compression table: a key of '
+                             'sn_curves/end_stops.toml (e.g. "uu-wec-moody") or path#key',
+                             key="device.end_stop_table", rule="missing")
+        from ..lines.end_stops import load_stop_table
+
+        return load_stop_table(self.end_stop_table, key="device.end_stop_table")
 
     @property
     def stroke_limits(self) -> tuple[float, float]:
@@ -227,3 +322,19 @@ class Device:
         d = asdict(self)
         d["floater"] = self.floater.key()
         return d
+
+
+@functools.lru_cache(maxsize=64)
+def _line(material, diameter, grade, mbs, ea, mass):
+    from ..lines.materials import line_type
+
+    if diameter is None:
+        raise InputError("the described tether needs its nominal diameter [m]", key="device.tether_diameter",
+                         rule="missing")
+    extra = {"hydrodynamic_diameter": diameter} if material == "user" else {}
+    try:
+        return line_type(material, diameter, grade, mbs=mbs, ea=ea, mass=mass, **extra)
+    except InputError as exc:
+        key = {"material": "tether_material", "diameter": "tether_diameter", "grade": "tether_grade",
+               "mbs": "tether_mbs", "ea": "tether_stiffness", "mass": "tether_mass"}.get(exc.key or "", "tether_material")
+        raise InputError(exc.reason, key=f"device.{key}", value=exc.value, rule=exc.rule) from None

@@ -195,10 +195,20 @@ def _copy(d: dict) -> dict:
     return {k: (_copy(v) if isinstance(v, dict) else list(v) if isinstance(v, list) else v) for k, v in d.items()}
 
 
+#: Device fields that a record's key and echo hold only when set.
+_UNSET_LEFT_OUT = ("end_stop_table", "end_stop_table_damping", "tether_material", "tether_diameter", "tether_grade",
+                   "tether_mbs", "tether_mass", "translator_mass")
+
+
 def _device_dict(op: OperatingPoint) -> dict:
     device, env = op.device, op.environment
     d = asdict(device)
     d["floater"] = device.floater.key()
+    for key in _UNSET_LEFT_OUT:
+        if d[key] is None:
+            del d[key]  # keys added with issue 22: left out unset, so earlier records keep their keys
+    if device.tether_model != "moordyn":
+        del d["tether_segments"]
     d.update(water_depth=env.depth, rho=env.rho, g=env.g)
     if not op.at_design_point:
         d.update(immersion=op.nominal_immersion, pretension=op.pretension, tether_length=op.tether_length,

@@ -28,7 +28,7 @@ import numba
 P_MX, P_MZ, P_K, P_C, P_N, P_FP, P_L, P_TETHER, P_HYD, P_RHOG, P_V0, P_SLIN, P_H0 = range(13)
 P_HLO, P_DH, P_ZMAX, P_SUM_FROM = 13, 14, 15, 16
 P_DX, P_DZ = 17, 18  # direct (passivity) damping of the radiation models [N s/m]
-# end stops: law 0 none, 1 damper (the study's), 2 spring-damper contact
+# end stops: law 0 none, 1 damper (the study's), 2 spring-damper contact, 3 progressive spring
 P_STOP_LAW, P_Q_UP, P_Q_LO, P_C_STOP, P_K_CONTACT, P_C_CONTACT = 19, 20, 21, 22, 23, 24
 P_DT_FINE = 25  # sub-step used near and during contact, slack and damper locks [s]
 P_LOCK_MODE, P_C_LOCK = 26, 27  # latching: 0 none, 1 damper lock, 2 kinematic lock
@@ -36,7 +36,11 @@ P_LOSS, P_RATED = 28, 29  # effective power = min(loss * P, rated) [-], [W]
 P_EVENT_AFTER = 30  # snatch peak window after an event ends [s]
 P_Q_BOTTOM = 31  # the lower stop fully compressed: the translator cannot go below [m]
 P_KT = 32  # elastic tether: axial stiffness EA / L [N/m]; 0 = inextensible
-N_PARAMS = 33
+# law 3, the progressive stop: its force-compression table (n rows; compressions [m], then
+# forces [N]); P_K_CONTACT holds its last slope and P_C_CONTACT its damping
+P_STOP_N, P_STOP_TABLE = 33, 34
+STOP_TABLE_ROWS = 8
+N_PARAMS = P_STOP_TABLE + 2 * STOP_TABLE_ROWS
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -48,14 +52,34 @@ def pto_force(p, qd):
 
 
 @numba.njit(cache=True, error_model="numpy")
+def stop_spring(p, d):
+    """Spring force of a compressed stop [N] at compression ``d > 0`` [m] (laws 2 and 3).
+
+    Law 2: ``k_c d``. Law 3: the progressive table (piecewise linear, the last slope
+    beyond its last row).
+    """
+    if p[P_STOP_LAW] != 3.0:
+        return p[P_K_CONTACT] * d
+    n = int(p[P_STOP_N])
+    c0 = P_STOP_TABLE
+    f0 = P_STOP_TABLE + STOP_TABLE_ROWS
+    for i in range(1, n):
+        if d <= p[c0 + i] or i == n - 1:
+            w = (d - p[c0 + i - 1]) / (p[c0 + i] - p[c0 + i - 1])
+            return p[f0 + i - 1] + w * (p[f0 + i] - p[f0 + i - 1])
+    return 0.0
+
+
+@numba.njit(cache=True, error_model="numpy")
 def stop_force(p, q, qd, contact):
     """End-stop force on the translator (adds to the line tension) and engaged flag.
 
     The damper law (``P_STOP_LAW`` 1) switches a force of order 100 MN on and off at the
     stop: its engagement is the integrator's held ``contact`` state (+1 upper, -1 lower,
     0 none), switched only at located stop crossings, so that no RK4 stage straddles the
-    switch. The spring-damper contact is continuous in the penetration and is decided by
-    the position ``q`` itself.
+    switch. The spring-damper contact and the progressive stop are continuous in the
+    penetration and decided by the position ``q`` itself (:func:`stop_spring`, with the
+    damping ``P_C_CONTACT``; the contact never pulls).
     """
     law = p[P_STOP_LAW]
     if law == 0.0:
@@ -65,10 +89,10 @@ def stop_force(p, q, qd, contact):
             return p[P_C_STOP] * qd, contact
         return 0.0, 0
     if q > p[P_Q_UP]:
-        f = p[P_K_CONTACT] * (q - p[P_Q_UP]) + p[P_C_CONTACT] * qd
+        f = stop_spring(p, q - p[P_Q_UP]) + p[P_C_CONTACT] * qd
         return (f if f > 0.0 else 0.0), 1
     if q < p[P_Q_LO]:
-        f = -p[P_K_CONTACT] * (p[P_Q_LO] - q) + p[P_C_CONTACT] * qd
+        f = -stop_spring(p, p[P_Q_LO] - q) + p[P_C_CONTACT] * qd
         return (f if f < 0.0 else 0.0), -1
     return 0.0, 0
 
@@ -102,10 +126,10 @@ def slack_rate(p, s, lock, tension, contact):
         if law == 0.0 or (p[P_Q_LO] <= s <= p[P_Q_UP]):
             return r / c
         if s > p[P_Q_UP]:
-            pen = p[P_K_CONTACT] * (s - p[P_Q_UP])
+            pen = stop_spring(p, s - p[P_Q_UP])
             v = (r - pen) / (c + p[P_C_CONTACT])
             return v if pen + p[P_C_CONTACT] * v >= 0.0 else r / c
-        pen = p[P_K_CONTACT] * (p[P_Q_LO] - s)
+        pen = stop_spring(p, p[P_Q_LO] - s)
         v = (r + pen) / (c + p[P_C_CONTACT])
         return v if -pen + p[P_C_CONTACT] * v <= 0.0 else r / c
     lo, hi = -100.0, 100.0

@@ -7,7 +7,7 @@ Equations of model.md section 2 in the exp(+i w t) convention::
 
 The PTO is taken linear (``pto_exponent`` is ignored here: the frequency domain is the
 linear limit the time-domain solver must reproduce for small waves). An elastic tether
-(``tether_stiffness`` EA) puts ``EA / L`` in series with the power unit's ``K + i w C``.
+(``tether_stiffness`` or a described line's EA, :attr:`moorfat.model.devices.Device.tether_ea`) puts ``EA / L`` in series with the power unit's ``K + i w C``.
 """
 
 from __future__ import annotations
@@ -75,8 +75,8 @@ def response(point: OperatingPoint, hydro: HydroModel, omega: np.ndarray) -> Fre
     c = device.pto_damping
     k1 = point.surge_stiffness
     unit = device.spring_stiffness + 1j * w * c  # power-unit impedance (spring + damper)
-    if device.tether_stiffness is not None:
-        kt = device.tether_stiffness / point.tether_length
+    if device.tether_ea is not None:
+        kt = device.tether_ea / point.tether_length
         line = kt * unit / (kt + unit)  # in series with the elastic tether
         stroke_per_heave = kt / (kt + unit)
     else:

@@ -319,7 +319,7 @@ def _auto_coupling_step(p: np.ndarray, line: MoorDynLine, *, length: float, mass
     ba = line.internal_damping
     if ba is None:
         ba = line.damping_ratio * length / n * math.sqrt(line.ea * line.mass_per_length)
-    contact = p[P_STOP_LAW] == 2.0
+    contact = p[P_STOP_LAW] >= 2.0  # buffer or progressive stop (P_K_CONTACT: its stiffest slope)
     k = k_end + p[P_K] + (p[P_K_CONTACT] if contact else 0.0)
     c = (p[P_C] * max(p[P_N], 1.0)) + (p[P_C_CONTACT] if contact else 0.0) + ba * n / length
     return min(0.2 / math.sqrt(k / mass), 0.5 * mass / c if c > 0 else math.inf, dt)
@@ -401,7 +401,9 @@ def simulate_moordyn(point, hydro, waves, line: MoorDynLine, *, translator_mass:
     n_steps = settings.n_steps
     fex, eta_half, ramp, summary_from, _ = record_forcing(point, hydro, waves, settings)
     ss_a, ss_b, ss_c, nsx = _state_space_arrays(hydro)
-    spring_free = replace(point, device=device.with_(tether_stiffness=None, tether_model="coupled"))
+    spring_free = replace(point, device=device.with_(tether_stiffness=None, tether_material=None, tether_diameter=None,
+                                                     tether_grade=None, tether_mbs=None, tether_mass=None,
+                                                     tether_model="coupled"))
     p, vol = _parameters(spring_free, hydro, settings, summary_from)
     for key, value in (("coupling_step", coupling_step), ("internal_step", internal_step)):
         if value is not None and not (value > 0 and math.isfinite(value)):
@@ -510,8 +512,9 @@ def _check_supported(point, line: MoorDynLine, settings, translator_mass: float)
     device = point.device
     if not (isinstance(translator_mass, (int, float)) and math.isfinite(translator_mass) and translator_mass > 0):
         raise InputError("must be a positive mass [kg]", key="translator_mass", value=translator_mass, rule="range")
-    if device.end_stop_law not in ("none", "spring_damper"):
-        raise InputError("the MoorDyn tether supports end_stop_law none or spring_damper (the damper law acting on "
+    if device.end_stop_law not in ("none", "spring_damper", "progressive"):
+        raise InputError("the MoorDyn tether supports end_stop_law none, spring_damper or progressive (the damper "
+                         "law acting on "
                          "a translator with mass needs an implicit step)", key="end_stop_law",
                          value=device.end_stop_law, rule="moordyn-stop-law")
     if device.control != "none":

@@ -141,7 +141,7 @@ def model_problems(point: OperatingPoint, settings: SimulationSettings, *, sourc
     """
     device = point.device
     out = []
-    if device.tether_stiffness is not None and device.pto_damping <= 0:
+    if device.tether_ea is not None and device.pto_damping <= 0:
         out.append(Problem("an elastic tether needs pto_damping > 0 (the translator is massless)",
                            "device.pto_damping", device.pto_damping, "elastic-tether-damping", source))
     if settings.radiation == "convolution" and (device.end_stop_law != "none" or device.control != "none"):
@@ -212,7 +212,7 @@ def _parameters(point: OperatingPoint, hydro: HydroModel, settings: SimulationSe
     p[integrator.P_N] = device.pto_exponent
     p[integrator.P_FP] = point.pretension
     p[integrator.P_L] = point.tether_length
-    p[integrator.P_TETHER] = 0.0 if device.tether_model == "coupled" else 1.0
+    p[integrator.P_TETHER] = 1.0 if device.tether_model == "decoupled" else 0.0
     p[integrator.P_HYD] = 0.0 if device.hydrostatics == "nonlinear" else 1.0
     p[integrator.P_RHOG] = point.rho * point.g
     p[integrator.P_V0] = fl.submerged_volume(h0)
@@ -232,12 +232,23 @@ def _contact_parameters(p: np.ndarray, point: OperatingPoint, settings: Simulati
     """End stops (placed against the point's static position), locks, losses and the sub-step that resolves them."""
     from . import integrator
     device = point.device
-    law = {"none": 0.0, "damper": 1.0, "spring_damper": 2.0}[device.end_stop_law]
+    law = {"none": 0.0, "damper": 1.0, "spring_damper": 2.0, "progressive": 3.0}[device.end_stop_law]
     lo, up = point.stroke_limits
     m_eff = p[integrator.P_MZ]
     k_c = device.contact_stiffness
-    k_t = device.tether_stiffness / point.tether_length if device.tether_stiffness is not None else 0.0
     c_c = 2.0 * device.contact_damping_ratio * math.sqrt(k_c * m_eff)
+    if law == 3.0:
+        # the progressive stop: its table in the parameter vector; k_c its stiffest (last) slope
+        table = device.stop_table
+        n = len(table.compression)
+        p[integrator.P_STOP_N] = n
+        p[integrator.P_STOP_TABLE:integrator.P_STOP_TABLE + n] = table.compression
+        p[integrator.P_STOP_TABLE + integrator.STOP_TABLE_ROWS:integrator.P_STOP_TABLE + integrator.STOP_TABLE_ROWS
+          + n] = table.force
+        k_c = table.final_stiffness
+        c_c = table.damping if device.end_stop_table_damping is None else float(device.end_stop_table_damping)
+    ea = device.tether_ea
+    k_t = ea / point.tether_length if ea is not None else 0.0
     p[integrator.P_STOP_LAW] = law
     p[integrator.P_Q_UP] = up if math.isfinite(up) else 1e300
     p[integrator.P_Q_LO] = lo if math.isfinite(lo) else -1e300
@@ -251,14 +262,14 @@ def _contact_parameters(p: np.ndarray, point: OperatingPoint, settings: Simulati
         # integrator locates each crossing and holds the contact state between them, so the
         # sub-step only has to follow the engaged motion (time constant m / (C_stop + C_pto))
         rates.append(DAMPER_STOP_RATE * (device.end_stop_damping + device.pto_damping) / m_eff)
-    if law == 2.0:
+    if law >= 2.0:
         rates.append(40.0 * math.sqrt(k_c / m_eff) / (2 * math.pi))
         rates.append(4.0 * (c_c + device.pto_damping) / m_eff)
     if k_t > 0.0:
         # elastic tether: the massless translator relaxes with rate (EA/L + K [+ k_c]) / C
         # (C > 0: model_problems)
         rates.append(4.0 * (k_t + device.spring_stiffness) / device.pto_damping)
-        if law == 2.0:
+        if law >= 2.0:
             rates.append(4.0 * (k_t + device.spring_stiffness + k_c) / (device.pto_damping + c_c))
     lock_mode = 0.0
     if device.control == "latching":
@@ -502,6 +513,8 @@ def simulate(
     if not isinstance(point, OperatingPoint):
         raise TypeError(f"simulate takes an OperatingPoint (moorfat.model.statics.equilibrium(device, environment)), "
                         f"not {type(point).__name__}")
+    if point.device.tether_model == "moordyn":
+        return _simulate_moordyn(point, hydro, waves, settings)
     raise_problems(model_problems(point, settings))
     n_steps = settings.n_steps
     dt = settings.dt
@@ -512,6 +525,10 @@ def simulate(
     y0 = np.zeros(5 + len(ss_b))
     y0[0] = settings.initial_surge
     y0[1] = settings.initial_heave
+    if p[integrator.P_KT] > 0.0:
+        # elastic tether: an initial offset starts with the line at its static tension (the
+        # translator follows the offset; a calm-water release), as the MoorDyn tether does
+        y0[4] = integrator.elongation(y0, p)[0]
     n_out = n_steps // out_every + 1
     out = np.zeros((n_out, integrator.N_OUT))
     stats = np.zeros(integrator.N_STATS)
@@ -553,6 +570,21 @@ def simulate(
     ds.attrs["tension_note"] = (
         "massless power unit and inextensible tether: tension after the PTO equals the fairlead tension"
     )
+    return ds
+
+
+def _simulate_moordyn(point: OperatingPoint, hydro: HydroModel, waves, settings: SimulationSettings):
+    """``tether_model = "moordyn"``: the described tether as a MoorDyn line (:func:`moorfat.sim.moordyn.simulate_moordyn`)."""
+    from ..lines.moordyn import moordyn_available, moordyn_line
+
+    device = point.device
+    if not moordyn_available():
+        raise InputError('tether_model = "moordyn" needs the optional MoorDyn package: pip install "moorfat[moordyn]"',
+                         key="device.tether_model", value="moordyn", rule="optional-dependency")
+    from .moordyn import simulate_moordyn
+
+    line = moordyn_line(device.tether_line, ea=device.tether_ea, n_segments=device.tether_segments)
+    ds = simulate_moordyn(point, hydro, waves, line, translator_mass=float(device.translator_mass), settings=settings)
     return ds
 
 
@@ -620,7 +652,35 @@ def _summary_from_stats(stats, *, point, events) -> dict:
         "pretension_N": float(point.pretension),
         "end_stop_law": point.device.end_stop_law,
         "control": point.device.control,
+        "warnings": contact_warnings(point, stats[S.S_HITS_UP] + stats[S.S_HITS_LO], stats[S.S_SLACK_EVENTS]),
     }
+
+
+#: The warning a record with stop or slack contacts on a rigid (inextensible) line carries.
+RIGID_CONTACT_WARNING = (
+    "rigid line with {what}: its tension peaks are set by the contact model alone (stop law and time step), not "
+    "by a line; describe the tether (device.tether_material, or tether_stiffness = EA) for peaks a line can have")
+
+
+def contact_warnings(point: OperatingPoint, stop_hits: float, slack_events: float) -> list[str]:
+    """Warnings of a record: stop or slack contacts on a rigid line (:data:`RIGID_CONTACT_WARNING`).
+
+    Parameters
+    ----------
+    point : OperatingPoint
+    stop_hits, slack_events : float
+        Counts of stop contacts and slack events of the record [-].
+
+    Returns
+    -------
+    list of str
+        Empty without a warning.
+    """
+    if point.device.tether_ea is not None or not (stop_hits > 0 or slack_events > 0):
+        return []
+    what = " and ".join(t for t, n in ((f"{int(stop_hits)} stop contact(s)", stop_hits),
+                                        (f"{int(slack_events)} slack event(s)", slack_events)) if n > 0)
+    return [RIGID_CONTACT_WARNING.format(what=what)]
 
 
 def summarize(ds) -> dict:
