@@ -156,3 +156,47 @@ def test_peaks_converge_with_the_step_for_each_stop_law_on_a_chain(cylinder_poin
     assert s[0]["max_tension_N"] < 2.0e7  # a line's peak, not a rigid contact's
     assert abs(s[0]["max_tension_N"] / s[1]["max_tension_N"] - 1) < 0.02
     assert abs(s[0]["max_snatch_tension_N"] / s[1]["max_snatch_tension_N"] - 1) < 0.02
+
+
+def _chain_spec(*overrides):
+    from moorfat.datafiles import examples_folder
+    from moorfat.inputs.config import load
+
+    return load(examples_folder() / "cylinder-endstops.toml",
+                ['device.tether_material="studless-chain"', "device.tether_diameter=0.076", 'device.tether_grade="R4"',
+                 "device.translator_mass=1.0e4", *overrides]).spec
+
+
+def test_moordyn_tether_model_dispatches_to_the_coupled_line(cylinder_hydro, monkeypatch):
+    pytest.importorskip("moordyn")
+    import json
+
+    spec = _chain_spec('device.tether_model="moordyn"', "simulation.duration=120.0")
+    from moorfat.sim.reducers import run_record
+
+    ds = run_record(spec, cylinder_hydro)
+    info = json.loads(ds.attrs["moordyn"])
+    assert info["translator_mass_kg"] == 1.0e4 and info["line"]["ea"] == pytest.approx(spec.device.tether_ea)
+    assert info["line"]["mass_per_length"] == pytest.approx(spec.device.tether_line.mass)
+    with pytest.raises(InputError) as exc:
+        _chain_spec('device.tether_model="moordyn"', "device.translator_mass=0.0")
+    assert exc.value.key == "device.translator_mass"
+    import moorfat.lines.moordyn as lm
+
+    monkeypatch.setattr(lm, "moordyn_available", lambda: False)
+    with pytest.raises(InputError) as exc:
+        run_record(spec, cylinder_hydro)
+    assert exc.value.rule == "optional-dependency" and "moorfat[moordyn]" in str(exc.value)
+
+
+def test_moordyn_verification_check_on_the_realistic_device(cylinder_hydro):
+    """Hm0 4.25 m, the realistic device on a 76 mm chain: MoorDyn and the spring line agree on the
+    largest tension and the damage within 10 % (the chain's travel time, 0.03 s, is far below the
+    stop contact's rise, 0.6 s)."""
+    pytest.importorskip("moordyn")
+    from moorfat.studies.verification import check_moordyn
+
+    checks = check_moordyn(_chain_spec(), cylinder_hydro, hm0=4.25, tp=13.3, duration=120.0)
+    assert [c["name"] for c in checks] == ["moordyn.max_tension", "moordyn.damage.tether"]
+    assert all(c["pass"] for c in checks), checks
+    assert "axial travel time" in checks[0]["what"] and "rise time" in checks[0]["what"]

@@ -598,7 +598,8 @@ def compare_with_spring_line(point, hydro, waves, line: MoorDynLine, *, translat
                         for c in a["damage"]}
     k_line = line.ea / point.tether_length
     m_eff = point.mass + hydro.added_mass_inf[1]
-    k_s = k_line if device.end_stop_law == "none" else 1.0 / (1.0 / k_line + 1.0 / device.contact_stiffness)
+    k_stop = device.stop_table.final_stiffness if device.end_stop_law == "progressive" else device.contact_stiffness
+    k_s = k_line if device.end_stop_law == "none" else 1.0 / (1.0 / k_line + 1.0 / k_stop)
     times = {"travel_time": travel_time(line, point.tether_length, rho=point.rho),
              "stop_rise_time": 0.5 * math.pi * math.sqrt(m_eff / k_s),
              "slack_maxwell_time": device.pto_damping / k_line,

@@ -25,6 +25,13 @@ The checks
   frequency-domain Dirlik estimate of the annual damage against the time-domain rainflow
   result, both read from the study's ``annual.csv`` table (valid for a linear response
   only: end-stop contact and slack make them differ, which this check then shows).
+* MoorDyn against the spring line (:func:`check_moordyn`): a device whose tether is a
+  described line (``device.tether_material``) with a ``translator_mass`` runs one record
+  both ways, moorfat's massless spring line and the MoorDyn lumped-mass line
+  (:func:`moorfat.sim.moordyn.compare_with_spring_line`): largest tension and damage per
+  component within 10 %, with the line's axial travel time against the snatch rise times
+  stated (when the travel time approaches a rise time the line's own dynamics explain a
+  difference). Skipped without the optional ``moordyn`` package.
 
 All of it takes a few seconds once the BEM results are cached.
 """
@@ -47,8 +54,14 @@ from ..output import plain_json
 logger = logging.getLogger(__name__)
 
 __all__ = ["verify", "check_bem_hulme", "check_time_vs_frequency", "check_step_convergence",
-           "check_spectral_vs_rainflow", "make_check", "hulme_table"]
+           "check_spectral_vs_rainflow", "check_moordyn", "make_check", "hulme_table"]
 
+
+
+def _moordyn_available() -> bool:
+    from ..lines.moordyn import moordyn_available
+
+    return moordyn_available()
 
 
 def _num(value: Any) -> float | None:
@@ -323,6 +336,83 @@ def check_step_convergence(spec, hydro=None, *, hm0: float, tp: float, duration:
     return checks
 
 
+# ============================================================================ MoorDyn vs spring line
+def check_moordyn(spec, hydro=None, *, hm0: float, tp: float, duration: float = 600.0,
+                  tolerance: float = 0.10) -> list[dict[str, Any]]:
+    """The spring line against the MoorDyn lumped-mass line on one record of the base device.
+
+    Parameters
+    ----------
+    spec : moorfat.sim.record.RecordSpec
+        The study's base record; its device's tether must be a described line
+        (``tether_material``) and have a ``translator_mass`` [kg].
+    hydro : moorfat.hydro.radiation.HydroModel, optional
+        Its hydrodynamic model.
+    hm0, tp : float
+        Sea state of the record [m], [s].
+    duration : float
+        Record length [s].
+    tolerance : float
+        Relative tolerance [-] (10 %).
+
+    Returns
+    -------
+    list of dict
+        ``moordyn.max_tension`` [N] and ``moordyn.damage.<component>`` [-]: ``value`` the
+        MoorDyn line's, ``expected`` the spring line's; ``what`` states the line's axial
+        travel time, the stop contact's and the slack snatch's rise times, and, where a
+        check fails, the dynamics that make them differ. Empty (the family is skipped)
+        without a described line, a translator mass or the ``moordyn`` package.
+    """
+    from dataclasses import replace
+
+    from ..lines.moordyn import moordyn_available, moordyn_line
+    from ..sim.moordyn import compare_with_spring_line
+    from ..waves.specs import wave_components
+    from .pool import hydro_for_spec
+
+    device = spec.device
+    if device.tether_line is None or device.translator_mass is None or not moordyn_available():
+        return []
+    hydro = hydro if hydro is not None else hydro_for_spec(spec)
+    base = spec.with_waves(hs=float(hm0), tp=float(tp)).with_settings(duration=float(duration))
+    point = base.operating_point
+    if device.tether_model == "moordyn":
+        point = replace(point, device=device.with_(tether_model="coupled"))
+    settings = base.settings
+    waves = wave_components(base.run_waves, duration=settings.n_steps * settings.dt, source=base.source)
+    line = moordyn_line(device.tether_line, ea=device.tether_ea, n_segments=device.tether_segments)
+    out = compare_with_spring_line(point, hydro, waves, line, translator_mass=float(device.translator_mass),
+                                   settings=settings, components=[c for c, _ in spec.fatigue])
+    t = out["times"]
+    cond = (f"Hm0 = {hm0:g} m, Tp = {tp:.2f} s, seed {spec.effective_seed}, {duration:g} s record, "
+            f"{line.n_segments}-segment {device.tether_material} line, translator {device.translator_mass:g} kg; "
+            f"axial travel time {t['travel_time']:.3g} s against the stop-contact rise time "
+            f"{t['stop_rise_time']:.3g} s and the slack snatch's {t['slack_maxwell_time']:.3g} s (PTO on the line) / "
+            f"{t['slack_translator_time']:.3g} s (translator on the line)")
+    reference = "MoorDyn lumped-mass line (moorfat.sim.moordyn) against moorfat's massless spring line"
+
+    def why(value: float, expected: float) -> str:
+        if expected and abs(value / expected - 1.0) <= tolerance:
+            return ""
+        slow = t["travel_time"] >= 0.2 * min(t["slack_maxwell_time"], t["slack_translator_time"])
+        return ("; differs: " + ("the line's axial travel time is of the order of the slack snatch's rise, so the "
+                                 "line's own wave dynamics and the translator's mass shape that peak" if slow else
+                                 "the translator's mass, the line's weight, drag and internal damping act in the "
+                                 "MoorDyn record and not in the spring line"))
+
+    a, b = out["moordyn"], out["spring"]
+    checks = [make_check("moordyn.max_tension", what=f"largest fairlead tension; {cond}{why(a['max_tension_N'], b['max_tension_N'])}",
+                         reference=reference, value=a["max_tension_N"], expected=b["max_tension_N"],
+                         tolerance=tolerance, units="N")]
+    for comp, signal in spec.fatigue:
+        da, db = a["damage"][comp.name][signal], b["damage"][comp.name]["tension_fairlead"]
+        checks.append(make_check(f"moordyn.damage.{comp.name}", what=f"rainflow damage of {comp.name} ({signal}); "
+                                 f"{cond}{why(da, db)}", reference=reference, value=da, expected=db,
+                                 tolerance=tolerance, units="1"))
+    return checks
+
+
 # ============================================================================ spectral vs rainflow
 def check_spectral_vs_rainflow(annual, *, configuration: Any = None, tolerance: float = 0.10) -> list[dict[str, Any]]:
     """Dirlik (linear frequency domain) against rainflow (time domain) annual damage.
@@ -400,7 +490,7 @@ def verify(spec, *, annual=None, sea_state: tuple[float, float] | None = None, h
         Length of the step-convergence record [s].
     tolerances : mapping, optional
         Override the relative tolerances by family: ``"bem"``, ``"td_vs_fd"``,
-        ``"step"``, ``"spectral"`` [-].
+        ``"step"``, ``"spectral"``, ``"moordyn"`` [-].
     cache_dir : str, optional
         BEM cache directory for the Hulme check (default the spec's, else the default).
     skip : sequence of str
@@ -414,7 +504,7 @@ def verify(spec, *, annual=None, sea_state: tuple[float, float] | None = None, h
     from .pool import hydro_for_spec
 
     t0 = time.perf_counter()
-    tol = {"bem": 0.05, "td_vs_fd": 0.03, "step": 0.05, "spectral": 0.10, **(tolerances or {})}
+    tol = {"bem": 0.05, "td_vs_fd": 0.03, "step": 0.05, "spectral": 0.10, "moordyn": 0.10, **(tolerances or {})}
     checks: list[dict] = []
     skipped: list[dict] = []
     bem = spec.hydro_section
@@ -462,6 +552,16 @@ def verify(spec, *, annual=None, sea_state: tuple[float, float] | None = None, h
     else:
         run("step", lambda: check_step_convergence(spec, hydro_model(), hm0=sea_state[0], tp=sea_state[1],
                                                    duration=record_duration, tolerance=tol["step"]))
+        if spec.device.tether_line is None:
+            skipped.append({"name": "moordyn", "reason": "the tether is not a described line (device.tether_material)"})
+        elif not _moordyn_available():
+            skipped.append({"name": "moordyn", "reason": "the optional MoorDyn package is not installed "
+                                                         "(pip install \"moorfat[moordyn]\")"})
+        elif spec.device.translator_mass is None:
+            skipped.append({"name": "moordyn", "reason": "no device.translator_mass for the MoorDyn line's translator"})
+        else:
+            run("moordyn", lambda: check_moordyn(spec, hydro_model(), hm0=sea_state[0], tp=sea_state[1],
+                                                 duration=record_duration, tolerance=tol["moordyn"]))
     if annual is None:
         skipped.append({"name": "spectral", "reason": "no annual damage table given"})
     else:
