@@ -250,6 +250,11 @@ def _verdict(raw: dict, config: str, why: str, keys: list[str]) -> dict[str, Any
     if int(study.get("n_clipped_cells") or 0):
         warnings.append(f"{study['n_clipped_cells']} cell(s) ({(as_number(study.get('clipped_probability')) or 0) * 100:.2f}"
                         " % of the time) had their peak period clipped by the Tp method.")
+    if int(study.get("n_rigid_contact_records") or 0):
+        warnings.append(f"{study['n_rigid_contact_records']} of {study.get('n_records', '–')} record(s) have end-stop "
+                        "or slack contacts on a rigid (inextensible) line: their tension peaks are set by the contact "
+                        "model alone (stop law and time step), not by a line; describe the tether "
+                        "(device.tether_material) for peaks a line can have.")
     if design_life is None:
         warnings.append("No design life was given: the fatigue life is reported without a pass or fail.")
     if study.get("dff_source") in (None, ""):

@@ -36,9 +36,10 @@ P_LOSS, P_RATED = 28, 29  # effective power = min(loss * P, rated) [-], [W]
 P_EVENT_AFTER = 30  # snatch peak window after an event ends [s]
 P_Q_BOTTOM = 31  # the lower stop fully compressed: the translator cannot go below [m]
 P_KT = 32  # elastic tether: axial stiffness EA / L [N/m]; 0 = inextensible
+P_DT_LINE = 33  # elastic tether away from contacts: the sub-step of the line's own stiff mode [s]
 # law 3, the progressive stop: its force-compression table (n rows; compressions [m], then
 # forces [N]); P_K_CONTACT holds its last slope and P_C_CONTACT its damping
-P_STOP_N, P_STOP_TABLE = 33, 34
+P_STOP_N, P_STOP_TABLE = 34, 35
 STOP_TABLE_ROWS = 8
 N_PARAMS = P_STOP_TABLE + 2 * STOP_TABLE_ROWS
 

@@ -31,7 +31,8 @@ import numpy as np
 from .dynamics import (  # noqa: F401  (re-exported: P_* slots and forces are used by simulation)
     N_PARAMS, P_C, P_C_CONTACT, P_C_LOCK, P_C_STOP, P_DH, P_DT_FINE, P_DX, P_DZ, P_EVENT_AFTER, P_FP, P_H0, P_HLO,
     P_HYD, P_K, P_K_CONTACT, P_KT, P_L, P_LOCK_MODE, P_LOSS, P_MX, P_MZ, P_N, P_Q_BOTTOM, P_Q_LO, P_Q_UP, P_RATED,
-    P_RHOG, P_SLIN, P_STOP_LAW, P_STOP_N, P_STOP_TABLE, P_SUM_FROM, P_TETHER, P_V0, P_ZMAX, STOP_TABLE_ROWS,
+    P_DT_LINE, P_RHOG, P_SLIN, P_STOP_LAW, P_STOP_N, P_STOP_TABLE, P_SUM_FROM, P_TETHER, P_V0, P_ZMAX,
+    STOP_TABLE_ROWS,
     derivative, effective_power, elongation, force_rate, forces, line_resistance, plastic_stop, pto_force, rk4_step,
     slack_rate, stage_quadrature, stop_force, stop_spring, stroke_state,
 )
@@ -210,7 +211,7 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
         if dt_fine < dt:
             # the damper law locates its slack onsets and re-tightenings, and a slack line
             # is not stiff: only its engaged stops (and locks) are sub-stepped
-            near = (extra[5] != 0.0 or lock == 1 or p[P_KT] > 0.0
+            near = (extra[5] != 0.0 or lock == 1
                     or (not locate and (slack == 1 or extra[2] < 0.25 * fp)))
             if p[P_STOP_LAW] >= 2.0:
                 reach = 2.0 * abs(qd) * dt + 0.02
@@ -220,6 +221,10 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                 near = True
             if near:
                 n_sub = int(math.ceil(dt / dt_fine))
+            elif p[P_KT] > 0.0 and p[P_DT_LINE] < dt:
+                # an elastic tether away from contacts: only its own stiff translator mode
+                # (rate (EA/L + K) / C) needs sub-steps, not the stops' contact rates
+                n_sub = int(math.ceil(dt / p[P_DT_LINE]))
         h = dt / n_sub
         # the step as a sequence of intervals [u0, u1] (fractions of the step): the regular
         # grid of n_sub sub-steps, or, after a located switch, the rest of the step re-planned

@@ -265,10 +265,12 @@ def _contact_parameters(p: np.ndarray, point: OperatingPoint, settings: Simulati
     if law >= 2.0:
         rates.append(40.0 * math.sqrt(k_c / m_eff) / (2 * math.pi))
         rates.append(4.0 * (c_c + device.pto_damping) / m_eff)
+    p[integrator.P_DT_LINE] = settings.dt
     if k_t > 0.0:
         # elastic tether: the massless translator relaxes with rate (EA/L + K [+ k_c]) / C
-        # (C > 0: model_problems)
+        # (C > 0: model_problems); away from contacts only this rate is sub-stepped
         rates.append(4.0 * (k_t + device.spring_stiffness) / device.pto_damping)
+        p[integrator.P_DT_LINE] = 1.0 / max(settings.dt ** -1, rates[-1])
         if law >= 2.0:
             rates.append(4.0 * (k_t + device.spring_stiffness + k_c) / (device.pto_damping + c_c))
     lock_mode = 0.0

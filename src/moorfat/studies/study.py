@@ -451,6 +451,8 @@ class Study:
             "n_configurations": len(spec.configurations), "n_records": len(run.rows),
             "n_computed": run.n_computed, "n_reused": run.n_reused,
             "n_failed": int(sum(1 for r in run.rows if r.get("error"))),
+            # records with stop or slack contacts on a rigid line (their peaks: the contact model's)
+            "n_rigid_contact_records": int(sum(1 for r in run.rows if r.get("warnings"))),
             "wall_seconds": wall, "bem_seconds": run.hydro_seconds,
             "records_seconds": max(run.wall_seconds - run.hydro_seconds, 0.0),
             "governing": gov, "recommended": _recommended(configurations, spec),
