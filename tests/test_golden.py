@@ -32,6 +32,8 @@ REDUCED = {
     "case-study-1": ["study.min_probability=2.5", "simulation.duration=300", "sweep.device.immersion=[0.0, 3.75]",
                      "sweep.device.pto_damping=[1.25e5, 3.75e5]"],
     "case-study-2": ["study.min_probability=2.5", "sweep.device.pto_damping=[4e5, 1.8e6, 3e6]"],
+    # the study's own set-up (damper stops on a rigid line): the tables case-study-2 had before issue 22
+    "case-study-2-study": ["study.min_probability=2.5", "sweep.device.pto_damping=[4e5, 1.8e6, 3e6]"],
 }
 #: the tables compared: every table a study writes (``scatter.csv`` is the site's file, copied)
 TABLES = ("cases.csv", "configurations.csv", "steps.csv", "tides.csv", "annual.csv", "damage_by_sea_state.csv",
