@@ -58,6 +58,10 @@ __all__ = ["verify", "check_bem_hulme", "check_time_vs_frequency", "check_step_c
 
 
 
+#: Longest record of the MoorDyn check [s] (its record runs at about 15 x real time).
+MOORDYN_RECORD_SECONDS = 300.0
+
+
 def _moordyn_available() -> bool:
     from ..lines.moordyn import moordyn_available
 
@@ -560,8 +564,10 @@ def verify(spec, *, annual=None, sea_state: tuple[float, float] | None = None, h
         elif spec.device.translator_mass is None:
             skipped.append({"name": "moordyn", "reason": "no device.translator_mass for the MoorDyn line's translator"})
         else:
+            # at most 300 s: the MoorDyn record runs at about 15 x real time (moorfat bench)
             run("moordyn", lambda: check_moordyn(spec, hydro_model(), hm0=sea_state[0], tp=sea_state[1],
-                                                 duration=record_duration, tolerance=tol["moordyn"]))
+                                                 duration=min(record_duration, MOORDYN_RECORD_SECONDS),
+                                                 tolerance=tol["moordyn"]))
     if annual is None:
         skipped.append({"name": "spectral", "reason": "no annual damage table given"})
     else:
