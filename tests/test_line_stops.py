@@ -20,7 +20,8 @@ import pytest
 from moorfat.errors import InputError
 from moorfat.lines.end_stops import load_stop_table
 from moorfat.lines.materials import line_type
-from moorfat.sim.simulation import RIGID_CONTACT_WARNING, SimulationSettings, simulate, summarize
+from moorfat.sim.record_warnings import RIGID_CONTACT_WARNING
+from moorfat.sim.simulation import SimulationSettings, simulate, summarize
 from moorfat.waves import irregular_wave
 from moorfat.waves.spectra import spectral_density
 

@@ -1,2 +1,2 @@
-"""The tether as a line: materials, stiffness and line dynamics.
+"""The tether as a line: materials, stiffness and line dynamics; the built end stops' laws (end_stops).
 """

@@ -71,6 +71,7 @@ OUTPUT_VARIABLES = {
 
 
 from ..errors import InputError, Problem, SimulationError, raise_problems  # noqa: E402  (SimulationError re-exported)
+from .record_warnings import RIGID_CONTACT_WARNING, contact_warnings  # noqa: E402,F401  (re-exported)
 
 
 @dataclass(frozen=True)
@@ -656,33 +657,6 @@ def _summary_from_stats(stats, *, point, events) -> dict:
         "control": point.device.control,
         "warnings": contact_warnings(point, stats[S.S_HITS_UP] + stats[S.S_HITS_LO], stats[S.S_SLACK_EVENTS]),
     }
-
-
-#: The warning a record with stop or slack contacts on a rigid (inextensible) line carries.
-RIGID_CONTACT_WARNING = (
-    "rigid line with {what}: its tension peaks are set by the contact model alone (stop law and time step), not "
-    "by a line; describe the tether (device.tether_material, or tether_stiffness = EA) for peaks a line can have")
-
-
-def contact_warnings(point: OperatingPoint, stop_hits: float, slack_events: float) -> list[str]:
-    """Warnings of a record: stop or slack contacts on a rigid line (:data:`RIGID_CONTACT_WARNING`).
-
-    Parameters
-    ----------
-    point : OperatingPoint
-    stop_hits, slack_events : float
-        Counts of stop contacts and slack events of the record [-].
-
-    Returns
-    -------
-    list of str
-        Empty without a warning.
-    """
-    if point.device.tether_ea is not None or not (stop_hits > 0 or slack_events > 0):
-        return []
-    what = " and ".join(t for t, n in ((f"{int(stop_hits)} stop contact(s)", stop_hits),
-                                        (f"{int(slack_events)} slack event(s)", slack_events)) if n > 0)
-    return [RIGID_CONTACT_WARNING.format(what=what)]
 
 
 def summarize(ds) -> dict:
