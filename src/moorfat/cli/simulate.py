@@ -140,4 +140,6 @@ def format_summary(summary: dict) -> str:
         ("std tension", summary["std_tension_N"] / 1e3, "kN"),
         ("slack fraction", summary["slack_fraction"] * 100, "%"),
     ]
-    return "\n".join(f"  {name:<16} {value:12.2f} {unit}" for name, value, unit in rows)
+    lines = [f"  {name:<16} {value:12.2f} {unit}" for name, value, unit in rows]
+    lines += [f"  warning: {text}" for text in summary.get("warnings", [])]
+    return "\n".join(lines)
