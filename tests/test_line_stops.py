@@ -201,3 +201,22 @@ def test_moordyn_verification_check_on_the_realistic_device(cylinder_hydro):
     assert [c["name"] for c in checks] == ["moordyn.max_tension", "moordyn.damage.tether"]
     assert all(c["pass"] for c in checks), checks
     assert "axial travel time" in checks[0]["what"] and "rise time" in checks[0]["what"]
+
+
+def test_rope_uses_its_dynamic_ea_at_the_pretension_and_missing_values_name_the_key(cylinder_point):
+    device = cylinder_point.device
+    rope = device.with_(tether_material="polyester", tether_diameter=0.15)
+    line = rope.tether_line
+    # synthetic rope: EA_d = alpha MBS + beta T_mean at the design pretension (not the static EA)
+    expected = line.dynamic_stiffness_ratio * line.mbs + line.dynamic_stiffness_slope * device.pretension
+    assert rope.tether_ea == pytest.approx(expected) and rope.tether_ea != pytest.approx(line.ea)
+    with pytest.raises(InputError) as exc:  # no cited EA for studless R4S: the user's EA is asked for
+        device.with_(tether_material="studless-chain", tether_diameter=0.1, tether_grade="R4S")
+    assert exc.value.key == "device.tether_stiffness"
+    r4s = device.with_(tether_material="studless-chain", tether_diameter=0.1, tether_grade="R4S",
+                       tether_stiffness=8.0e8)
+    assert r4s.tether_ea == 8.0e8 and r4s.tether_line.mbs > line_type("studless-chain", 0.1, "R4").mbs
+    with pytest.raises(InputError) as exc:
+        device.with_(tether_model="moordyn", tether_material="studless-chain", tether_diameter=0.1,
+                     tether_grade="R4")
+    assert exc.value.key == "device.translator_mass"
