@@ -165,7 +165,11 @@ def test_demo_runs_the_default_study_to_its_report(tmp_path):
     sel = cases[(cases["configuration"] == gov["configuration"]) & (cases["sea_state"] == gov["sea_state"])
                 & (cases["tide"] == gov["tide"])]
     ranges = pd.read_csv(out / "ranges_governing.csv")
-    (comp, _), = components_from_config(tomllib.loads((examples_folder() / "demo.toml").read_text())["fatigue"])
+    from moorfat.inputs.config import build_device
+
+    demo = tomllib.loads((examples_folder() / "demo.toml").read_text())
+    # the demo's component is its described tether (line = "tether")
+    (comp, _), = components_from_config(demo["fatigue"], tether=build_device(demo["device"]).tether_line)
     for _, rec in sel.iterrows():
         r = ranges[(ranges["component"] == comp.name) & (ranges["seed"] == rec["seed"])]
         assert miner_sum(r["range_N"], r["count"], curve=comp) == pytest.approx(

@@ -477,6 +477,9 @@ def _contact_sampling(point: Any, sample: float, key: str, source: str | None, h
     springs = []
     if device.end_stop_law == "spring_damper" and device.contact_stiffness > 0:
         springs.append(("end-stop buffer (device.contact_stiffness)", float(device.contact_stiffness)))
+    if device.end_stop_law == "progressive":
+        springs.append(("progressive end stop, fully compressed (device.end_stop_table)",
+                        float(device.stop_table.final_stiffness)))
     if device.tether_ea is not None:
         springs.append(("elastic tether (EA / tether_length)", float(device.tether_ea) / float(point.tether_length)))
     if not springs:
