@@ -335,6 +335,7 @@ def _line(material, diameter, grade, mbs, ea, mass):
     try:
         return line_type(material, diameter, grade, mbs=mbs, ea=ea, mass=mass, **extra)
     except InputError as exc:
-        key = {"material": "tether_material", "diameter": "tether_diameter", "grade": "tether_grade",
-               "mbs": "tether_mbs", "ea": "tether_stiffness", "mass": "tether_mass"}.get(exc.key or "", "tether_material")
+        keys = {"material": "tether_material", "diameter": "tether_diameter", "grade": "tether_grade",
+                "mbs": "tether_mbs", "ea": "tether_stiffness", "mass": "tether_mass"}
+        key = keys.get(exc.key or "", "tether_material")
         raise InputError(exc.reason, key=f"device.{key}", value=exc.value, rule=exc.rule) from None

@@ -7,7 +7,8 @@ Equations of model.md section 2 in the exp(+i w t) convention::
 
 The PTO is taken linear (``pto_exponent`` is ignored here: the frequency domain is the
 linear limit the time-domain solver must reproduce for small waves). An elastic tether
-(``tether_stiffness`` or a described line's EA, :attr:`moorfat.model.devices.Device.tether_ea`) puts ``EA / L`` in series with the power unit's ``K + i w C``.
+(``tether_stiffness`` or a described line's EA,
+:attr:`moorfat.model.devices.Device.tether_ea`) puts ``EA / L`` in series with the power unit's ``K + i w C``.
 """
 
 from __future__ import annotations

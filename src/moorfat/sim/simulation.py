@@ -577,7 +577,11 @@ def simulate(
 
 
 def _simulate_moordyn(point: OperatingPoint, hydro: HydroModel, waves, settings: SimulationSettings):
-    """``tether_model = "moordyn"``: the described tether as a MoorDyn line (:func:`moorfat.sim.moordyn.simulate_moordyn`)."""
+    """``tether_model = "moordyn"``: the described tether as a MoorDyn line.
+
+    :func:`moorfat.sim.moordyn.simulate_moordyn` with :func:`moorfat.lines.moordyn.moordyn_line`
+    of the device's line and its ``translator_mass``.
+    """
     from ..lines.moordyn import moordyn_available, moordyn_line
 
     device = point.device

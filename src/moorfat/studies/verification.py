@@ -406,9 +406,9 @@ def check_moordyn(spec, hydro=None, *, hm0: float, tp: float, duration: float = 
                                  "MoorDyn record and not in the spring line"))
 
     a, b = out["moordyn"], out["spring"]
-    checks = [make_check("moordyn.max_tension", what=f"largest fairlead tension; {cond}{why(a['max_tension_N'], b['max_tension_N'])}",
-                         reference=reference, value=a["max_tension_N"], expected=b["max_tension_N"],
-                         tolerance=tolerance, units="N")]
+    differ = why(a["max_tension_N"], b["max_tension_N"])
+    checks = [make_check("moordyn.max_tension", what=f"largest fairlead tension; {cond}{differ}", reference=reference,
+                         value=a["max_tension_N"], expected=b["max_tension_N"], tolerance=tolerance, units="N")]
     for comp, signal in spec.fatigue:
         da, db = a["damage"][comp.name][signal], b["damage"][comp.name]["tension_fairlead"]
         checks.append(make_check(f"moordyn.damage.{comp.name}", what=f"rainflow damage of {comp.name} ({signal}); "
