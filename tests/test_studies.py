@@ -182,7 +182,8 @@ def test_record_key_changes_with_every_physical_input():
     key = record_key(spec)
     d = spec.device
     seen = set()
-    skip = {"name", "description", "floater"}
+    # tether_segments only acts on the MoorDyn tether (checked below with it)
+    skip = {"name", "description", "floater", "tether_segments"}
     for f in fields(d):
         if f.name in skip:
             continue
@@ -208,6 +209,16 @@ def test_record_key_changes_with_every_physical_input():
         seen.add(f.name)
     assert {"pretension", "spring_stiffness", "pto_damping", "immersion", "tether_length",
             "loss_factor", "rated_power", "stroke_total", "contact_stiffness", "control"} <= seen
+    # the tether as a line and the progressive stop (issue 22): each description key enters the key
+    chain = spec.with_device(tether_material="studless-chain", tether_diameter=0.076, tether_grade="R4")
+    moordyn = chain.with_device(tether_model="moordyn", translator_mass=1.0e4)
+    progressive = spec.with_device(end_stop_law="progressive", end_stop_table="uu-wec-moody")
+    variants = [chain, chain.with_device(tether_diameter=0.078), chain.with_device(tether_grade="R5"),
+                chain.with_device(tether_mbs=7.0e6), chain.with_device(tether_mass=120.0), moordyn,
+                moordyn.with_device(translator_mass=2.0e4), moordyn.with_device(tether_segments=30), progressive,
+                progressive.with_device(end_stop_table_damping=1.0e5)]
+    line_keys = [record_key(s) for s in variants]
+    assert len(set(line_keys + [key])) == len(variants) + 1
     env = spec.environment
     others = [spec.with_device(floater=replace(d.floater, radius=d.floater.radius * 1.01)),
               spec.with_environment(water_depth=env.water_depth * 1.01), spec.with_environment(rho=1030.0),
