@@ -1,7 +1,8 @@
 """The result store: an append-only journal of finished records, keyed by their inputs.
 
 ``DIR/records.jsonl`` holds one JSON line ``{"key": record_key, "row": {...}}`` per finished
-record, written, flushed and synced the moment the record is done, so a run killed at any
+record (the row: the run's keys and the record's :meth:`moorfat.sim.reducers.RecordResult.to_dict`;
+rows of earlier versions, flat, are read by the same :meth:`~moorfat.sim.reducers.RecordResult.from_dict`), written, flushed and synced the moment the record is done, so a run killed at any
 moment (SIGKILL included) loses only the records in flight. Reading keeps the rows of the
 wanted keys that did not fail (the last line of a key wins); a line cut short by a crash
 is skipped and the next append starts on a fresh line. Tables, NetCDF files and the
@@ -28,8 +29,8 @@ JOURNAL = "records.jsonl"
 
 
 def json_safe(row: dict) -> dict:
-    """A row with numpy scalars as Python numbers and NaN/inf as None (plain JSON: the ``"null"``
-    rule of :func:`moorfat.output.plain_json`)."""
+    """A row with numpy scalars as Python numbers and NaN/inf as None, at any depth (plain JSON: the
+    ``"null"`` rule of :func:`moorfat.output.plain_json`)."""
     return plain_json(row, nonfinite="null")
 
 
