@@ -90,9 +90,9 @@ def record_index(cases: pd.DataFrame) -> tuple[tuple[np.ndarray, ...], dict[str,
 def _array(values: Sequence[Any], codes, shape) -> np.ndarray | None:
     """A per-record list on the grid: bool or int where every record has one, else float with NaN.
 
-    ``None`` for text (not a number of the grid)."""
+    ``None`` for text or lists (a record's warnings: not a number of the grid)."""
     present = [v for v in values if v is not None]
-    if any(isinstance(v, str) for v in present):
+    if any(isinstance(v, (str, list, tuple, dict)) for v in present):
         return None
     complete = len(present) == len(values)
     if complete and present and all(isinstance(v, (bool, np.bool_)) for v in present):
