@@ -24,7 +24,8 @@ from moorfat.sim import integrator as integrator
 from moorfat.fatigue.counting import tension_history  # noqa: E402
 from moorfat.fatigue.curves import make_component  # noqa: E402
 from moorfat.errors import InputError  # noqa: E402
-from moorfat.sim.moordyn import compare_with_spring_line, simulate_moordyn  # noqa: E402
+from moorfat.sim.line_reference import compare_with_spring_line  # noqa: E402
+from moorfat.sim.moordyn import simulate_moordyn  # noqa: E402
 from moorfat.lines.moordyn import LineModel, MoorDynLine, line_statics, travel_time  # noqa: E402
 from moorfat.sim.simulation import (OUTPUT_VARIABLES, SimulationSettings, _parameters, _state_space_arrays,  # noqa: E402
                                 record_forcing, simulate, summarize)

@@ -13,6 +13,7 @@ from moorfat import cli
 from moorfat.inputs import config as config
 from moorfat.fatigue import counting as counting
 from moorfat.sim import simulation as simulation
+from moorfat.sim import assembly as assembly
 from moorfat.sim import tracking as tracking
 from moorfat.cli.simulate import record_fatigue
 from moorfat.datafiles import examples_folder
@@ -232,7 +233,7 @@ def test_damper_stops_with_located_crossings_match_a_fine_reference(monkeypatch)
     power, peak tension and damage (measured: the same event counts; power 2e-5, peak
     1e-6, entry tension 2e-6, damage 1e-5, energy balance 1.00653 against 1.00634)."""
     run = _damper(0.1)
-    monkeypatch.setattr(simulation, "DAMPER_STOP_RATE", 32.0)
+    monkeypatch.setattr(assembly, "DAMPER_STOP_RATE", 32.0)
     ref = _damper(0.025)
     assert run["end_stop_hits_upper"] > 20 and run["slack_events"] > 20
     for key in ("end_stop_hits_upper", "end_stop_hits_lower", "slack_events"):

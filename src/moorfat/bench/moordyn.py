@@ -2,7 +2,7 @@
 
 The bundled ``cylinder-endstops.toml`` record (the realistic chamfered cylinder, buffer
 stops, Torsethaugen Hm0 4.25 m) run both ways side by side
-(:func:`moorfat.sim.moordyn.compare_with_spring_line`): moorfat's spring line with
+(:func:`moorfat.sim.line_reference.compare_with_spring_line`): moorfat's spring line with
 ``tether_stiffness = EA`` and the MoorDyn line of a 76 mm R4 studless chain with the same
 ``EA`` and a 10 t translator. The figures are the coupled record's speed (simulated
 seconds per wall second, one core) and its wall-time ratio to the spring-line record; the
@@ -52,7 +52,7 @@ def measure_moordyn(spec, hydro, *, duration: float) -> tuple[dict[str, Any], di
     figures : dict
         ``None`` values (and a note in the details) without the optional package.
     details : dict
-        The comparison of :func:`moorfat.sim.moordyn.compare_with_spring_line`.
+        The comparison of :func:`moorfat.sim.line_reference.compare_with_spring_line`.
     """
     from dataclasses import replace
 
@@ -63,7 +63,7 @@ def measure_moordyn(spec, hydro, *, duration: float) -> tuple[dict[str, Any], di
         return ({"moordyn_realtime_factor": None, "moordyn_slowdown": None},
                 {"note": "moordyn not installed (pip install 'moorfat[moordyn]')"})
     from ..fatigue.curves import make_component
-    from ..sim.moordyn import compare_with_spring_line
+    from ..sim.line_reference import compare_with_spring_line
 
     settings = replace(spec.settings, duration=float(duration))
     waves = wave_components(spec.run_waves, duration=settings.n_steps * settings.dt, source=spec.source)

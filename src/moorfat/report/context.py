@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
+from .assessment import study_warnings
 from .crosstabs import optimal_damping_table, tide_table
 from .designs import design_of as _design_of, designs as _designs, steps_table as _steps_table, verdict_design
 from .tables import (as_bool, as_number, column, configuration_label, device_rows, key_columns, key_label, plain,
@@ -229,27 +230,7 @@ def _verdict(raw: dict, config: str, why: str, keys: list[str]) -> dict[str, Any
                 item["uls_utilisation"] = as_number(u.iloc[0].get("utilisation"))
                 item["uls_pass"] = as_bool(u.iloc[0].get("pass"))
         comps.append(item)
-    warnings = []
-    if int(study.get("n_failed") or 0):
-        warnings.append(f"{study['n_failed']} record(s) failed: the results are incomplete (rerun the study to "
-                        "compute only those).")
-    site = study.get("site") or {}
-    cov = as_number(site.get("covered_probability"))
-    if cov is not None and cov < 1.0 - 1e-9:
-        warnings.append(f"The simulated sea states cover {cov * 100:.2f} % of the time; the cells left out count "
-                        "as no damage and no energy.")
-    if int(study.get("n_clipped_cells") or 0):
-        warnings.append(f"{study['n_clipped_cells']} cell(s) ({(as_number(study.get('clipped_probability')) or 0) * 100:.2f}"
-                        " % of the time) had their peak period clipped by the Tp method.")
-    if int(study.get("n_rigid_contact_records") or 0):
-        warnings.append(f"{study['n_rigid_contact_records']} of {study.get('n_records', '–')} record(s) have end-stop "
-                        "or slack contacts on a rigid (inextensible) line: their tension peaks are set by the contact "
-                        "model alone (stop law and time step), not by a line; describe the tether "
-                        "(device.tether_material) for peaks a line can have.")
-    if design_life is None:
-        warnings.append("No design life was given: the fatigue life is reported without a pass or fail.")
-    if study.get("dff_source") in (None, ""):
-        warnings.append("The source of the design fatigue factor was not given.")
+    warnings = study_warnings(study, design_life)
     fatigue_pass = as_bool(crow.get("fatigue_pass")) if "fatigue_pass" in crow.index else None
     if fatigue_pass is None and comps and all(c["fatigue_pass"] is not None for c in comps):
         fatigue_pass = all(c["fatigue_pass"] for c in comps)

@@ -28,7 +28,7 @@ The checks
 * MoorDyn against the spring line (:func:`check_moordyn`): a device whose tether is a
   described line (``device.tether_material``) with a ``translator_mass`` runs one record
   both ways, moorfat's massless spring line and the MoorDyn lumped-mass line
-  (:func:`moorfat.sim.moordyn.compare_with_spring_line`): largest tension and damage per
+  (:func:`moorfat.sim.line_reference.compare_with_spring_line`): largest tension and damage per
   component within 10 %, with the line's axial travel time against the snatch rise times
   stated (when the travel time approaches a rise time the line's own dynamics explain a
   difference). Skipped without the optional ``moordyn`` package.
@@ -371,7 +371,7 @@ def check_moordyn(spec, hydro=None, *, hm0: float, tp: float, duration: float = 
     from dataclasses import replace
 
     from ..lines.moordyn import moordyn_available, moordyn_line
-    from ..sim.moordyn import compare_with_spring_line
+    from ..sim.line_reference import compare_with_spring_line
     from ..waves.specs import wave_components
     from .pool import hydro_for_spec
 
