@@ -254,6 +254,10 @@ class Study:
                                                 configurations["aep_MWh"].to_numpy(dtype=float))
         loads = self._loads(frame, run, configurations, ex, out, progress)
         configurations = loads.pop("configurations")
+        # hook (issue 23): the smallest catalogue line that passes, per configuration (studies/sizing.py)
+        from .sizing import size_configurations
+
+        configurations = size_configurations(configurations, loads.get("uls"), self.spec, self.records_by_configuration)
         frame = loads.pop("cases")
         dataset = _dataset(frame, self.spec)
         meta = self._meta(run, sites, configurations, time.perf_counter() - t0)
