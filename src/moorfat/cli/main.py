@@ -31,6 +31,7 @@ COMMANDS = [
     "site",
     "site-fatigue",
     "study",
+    "optimise",  # issue 23
     "spectrum",
     "report",
     "bench",

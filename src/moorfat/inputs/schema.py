@@ -34,6 +34,7 @@ from ..errors import Problem, suggest
 
 __all__ = ["Field", "check_value", "check_table", "run_schema", "OLD_NAMES", "REQUIRED_SECTIONS", "canonical_key",
            "component_fields", "check_points", "check_config_data", "study_fields", "extremes_fields", "uls_fields",
+           "optimise_fields", "optimise_variable_fields", "OPTIMISE_OBJECTIVES", "OPTIMISE_CONSTRAINTS",
            "with_defaults", "TP_METHODS", "MAX_SEEDS", "check_dotted_key"]
 
 
@@ -490,4 +491,52 @@ def uls_fields() -> dict[str, Field]:
         "consequence_class": f("string", allowed="the consequence class the factors are for", also=("integer",)),
         "source": f("string", allowed="where the factors come from (a standard's clause, a design basis)"),
         "return_period_years": f("number", allowed="a positive return period [years]", low=0.0, low_open=True),
+    }
+
+
+# ================================================================ optimisation (issue 23)
+#: Objectives of ``[optimise]``: name -> (configuration column or ratio, direction).
+OPTIMISE_OBJECTIVES = {
+    "aep": ("aep_MWh", "maximize"),
+    "aep_per_line_mass": ("aep_MWh / line_mass_kg", "maximize"),
+    "line_mass": ("line_mass_kg", "minimize"),
+}
+#: Configuration columns an ``[optimise.constraints]`` entry may bound, with their units.
+OPTIMISE_CONSTRAINTS = {
+    "fatigue_life_years": "years", "uls_utilisation": "-", "peaks_over_threshold_per_year": "1/year",
+    "tide_loss": "-", "end_stop_hits_per_year": "1/year", "slack_events_per_year": "1/year",
+    "required_diameter_m": "m", "line_mass_kg": "kg", "sized_fatigue_life_years": "years",
+    "low_tension_hours_per_year": "h/year",
+}
+
+
+@functools.lru_cache(maxsize=1)
+def optimise_fields() -> dict[str, Field]:
+    """Schema of a study's ``[optimise]`` table (its ``variables`` and ``constraints`` entries are
+    :func:`optimise_variable_fields` and ``{min, max}`` tables, checked by
+    :func:`moorfat.inputs.validation.check_optimise_table`)."""
+    f = Field
+    return {
+        "objective": f("string", allowed=f"one of {', '.join(OPTIMISE_OBJECTIVES)} or a list of them (a Pareto front)",
+                       choices=tuple(OPTIMISE_OBJECTIVES), also=("list",), default="aep"),
+        "n_trials": f("integer", True, allowed="a trial budget between 1 and 100000", low=1, high=100000),
+        "seed": f("integer", allowed="the sampler's seed (an integer >= 0)", low=0, default=1),
+        "n_startup_trials": f("integer", allowed="random trials before the model-based sampling (>= 1)", low=1,
+                              high=100000),
+        "variables": f("table", True, allowed="a table of dotted keys to {low, high, step?, log?, type?} or {choices}"),
+        "constraints": f("table", allowed="a table of configuration columns to {min} or {max}", default={}),
+    }
+
+
+@functools.lru_cache(maxsize=1)
+def optimise_variable_fields() -> dict[str, Field]:
+    """Schema of one ``[optimise.variables]`` entry."""
+    f = Field
+    return {
+        "low": f("number", allowed="the lower bound (in the key's unit)"),
+        "high": f("number", allowed="the upper bound (in the key's unit)"),
+        "step": f("number", allowed="a grid step > 0 (discrete values low, low + step, ...)", low=0.0, low_open=True),
+        "log": f("bool", allowed="true: sample on a log scale (low > 0)"),
+        "type": f("string", allowed="float or integer", choices=("float", "integer"), default="float"),
+        "choices": f("list", allowed="a non-empty list of distinct values", min_items=1),
     }

@@ -667,3 +667,67 @@ def check_output_path(path: str | os.PathLike, *, key: str = "--out", directory:
     if not os.access(probe, os.W_OK | os.X_OK):
         return [Problem(f"cannot be created: no write permission in {str(probe)!r}", key, str(path), "output-path")]
     return []
+
+
+def check_optimise_table(table: Any, *, source: str | None = None) -> list[Problem]:
+    """Every problem of a study's ``[optimise]`` table (issue 23).
+
+    The schema (:func:`moorfat.inputs.schema.optimise_fields`), then: each variable a
+    ``section.key`` of the run schema with ``{low < high}`` (``step`` and ``log`` not
+    together, ``log`` needs ``low > 0``, an ``integer`` variable integer bounds) or
+    ``{choices}`` alone (rule ``variable``); each objective a known name, listed once;
+    each constraint a known configuration column with one finite ``min`` or ``max``
+    (rule ``constraint``).
+    """
+    from .schema import (OPTIMISE_CONSTRAINTS, OPTIMISE_OBJECTIVES, check_dotted_key, check_table,
+                         optimise_fields, optimise_variable_fields)
+
+    out = check_table(table, optimise_fields(), prefix="optimise", source=source)
+    if out:
+        return out
+    objective = table.get("objective", "aep")
+    names = [objective] if isinstance(objective, str) else objective
+    if not names or len(set(map(str, names))) != len(names) or any(n not in OPTIMISE_OBJECTIVES for n in names):
+        out.append(Problem(f"objectives are distinct names of {', '.join(OPTIMISE_OBJECTIVES)}", "optimise.objective",
+                           objective, "choice", source))
+    variables = table["variables"]
+    if not variables:
+        out.append(Problem("give at least one variable", "optimise.variables", variables, "missing", source))
+    for key, spec in variables.items():
+        where = f"optimise.variables.{key}"
+        problem = check_dotted_key(key, source=source, where="optimise.variables.")
+        if problem is not None:
+            out.append(problem)
+            continue
+        sub = check_table(spec, optimise_variable_fields(), prefix=where, source=source)
+        if sub:
+            out.extend(sub)
+            continue
+        if "choices" in spec:
+            if set(spec) != {"choices"}:
+                out.append(Problem("a choice variable is { choices = [...] } alone", where, spec, "variable", source))
+            elif len({repr(v) for v in spec["choices"]}) != len(spec["choices"]):
+                out.append(Problem("choices must be distinct", where, spec["choices"], "variable", source))
+            continue
+        if "low" not in spec or "high" not in spec or not spec["low"] < spec["high"]:
+            out.append(Problem("a range variable needs low < high (or give { choices = [...] })", where, spec,
+                               "variable", source))
+        elif spec.get("log") and spec.get("step") is not None:
+            out.append(Problem("give step or log, not both", where, spec, "variable", source))
+        elif spec.get("log") and spec["low"] <= 0:
+            out.append(Problem("a log-scale variable needs low > 0", where, spec, "variable", source))
+        elif spec.get("type") == "integer" and not all(isinstance(spec.get(k, 1), int) for k in ("low", "high", "step")):
+            out.append(Problem("an integer variable has integer low, high and step", where, spec, "variable",
+                               source))
+    for key, bound in (table.get("constraints") or {}).items():
+        where = f"optimise.constraints.{key}"
+        if key not in OPTIMISE_CONSTRAINTS:
+            out.append(Problem(f"not a constrainable column; allowed: {', '.join(OPTIMISE_CONSTRAINTS)}", where, bound,
+                               "constraint", source))
+        elif not isinstance(bound, dict) or len(bound) != 1 or next(iter(bound)) not in ("min", "max") \
+                or isinstance(next(iter(bound.values())), bool) \
+                or not isinstance(next(iter(bound.values())), (int, float)) \
+                or not math.isfinite(next(iter(bound.values()))):
+            out.append(Problem(f"a constraint is {{ min = X }} or {{ max = X }} with X a finite number "
+                               f"[{OPTIMISE_CONSTRAINTS[key]}]", where, bound, "constraint", source))
+    return out

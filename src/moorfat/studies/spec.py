@@ -43,7 +43,7 @@ __all__ = ["StudySpec", "load_study", "parse_study", "apply_config"]
 
 _NUMBER = (int, float)
 RUN_SECTIONS = ("device", "environment", "hydrodynamics", "waves", "simulation", "fatigue")
-OTHER_SECTIONS = ("study", "sweep", "configurations", "uls", "extremes")
+OTHER_SECTIONS = ("study", "sweep", "configurations", "uls", "extremes", "optimise")
 #: Bounds that keep a study file from asking for more records than any machine holds.
 MAX_CONFIGURATIONS = 100_000
 MAX_RECORDS = 10_000_000
@@ -95,6 +95,9 @@ class StudySpec:
     records : tuple of moorfat.sim.record.RecordSpec
         Each configuration's validated record at the mean level (the study's thresholds
         in its assessment): validated once, here, and expanded over the site by the study.
+    optimise : dict or None
+        The ``[optimise]`` table with its defaults (``moorfat optimise``), validated;
+        ``moorfat study`` ignores it.
     """
 
     source: str
@@ -117,6 +120,7 @@ class StudySpec:
     extremes: dict | None = None
     uls_factors: Any = None
     records: tuple = ()
+    optimise: dict | None = None
 
 
 def load_study(path: str | Path, overrides: list[str] | None = None) -> StudySpec:
@@ -272,6 +276,14 @@ def parse_study(data: Mapping[str, Any], *, source: str = "<study>", overrides: 
         raise_problems(check_table(data["uls"], uls_fields(), prefix="uls", source=source))
         uls = dict(data["uls"])
         uls_factors = uls_factors_from_config(uls, source=source)  # validated now, used by the run
+    # hook (issue 23): the optimiser's table, validated by the input layer (moorfat.studies.optimise runs it)
+    optimise = None
+    if "optimise" in data:
+        from ..inputs.schema import optimise_fields
+        from ..inputs.validation import check_optimise_table
+
+        raise_problems(check_optimise_table(data["optimise"], source=source))
+        optimise = with_defaults(data["optimise"], optimise_fields())
     # every configuration is a valid run configuration: validated once, now, before any run
     thr = study.get("peak_threshold_N")
     low = None if extremes is None else extremes["low_tension_threshold_N"]
@@ -294,6 +306,7 @@ def parse_study(data: Mapping[str, Any], *, source: str = "<study>", overrides: 
         design_life_years=None if life is None else float(life), dff=study["dff"],
         peak_threshold=None if thr is None else float(thr), configurations=tuple(configurations),
         swept_keys=tuple(swept), uls=uls, extremes=extremes, uls_factors=uls_factors, records=tuple(records),
+        optimise=optimise,
     )
 
 

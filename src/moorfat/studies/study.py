@@ -176,7 +176,7 @@ class Study:
     # ------------------------------------------------------------------ run
     def run(self, out: str | Path | None = None, *, executor: str | Any = "local", n_workers: int | None = None,
             scheduler: str | None = None, progress: bool = False, report: bool = False,
-            evidence: bool | None = None) -> StudyResult:
+            evidence: bool | None = None, store: str | Path | None = None) -> StudyResult:
         """Run the study (resumable with ``out``) and fold its tables.
 
         With ``out`` the directory is locked for the run (:mod:`.lock`), and a rerun that
@@ -200,6 +200,10 @@ class Study:
         evidence : bool, optional
             Write the report's evidence (:mod:`moorfat.studies.evidence`: verification,
             the governing records' ranges, the snatch excerpt); default with ``report``.
+        store : path, optional
+            Directory of the result store when it is not ``out`` (the trials of an
+            optimisation share one, :mod:`moorfat.studies.optimise`); only with
+            ``out=None`` (nothing else is written then).
 
         Returns
         -------
@@ -210,6 +214,8 @@ class Study:
 
         t0 = time.perf_counter()
         evidence = report if evidence is None else evidence
+        if store is not None and out is not None:
+            raise ValueError("give out or store, not both")  # a caller's bug: the store of a study is its out
         with contextlib.ExitStack() as stack:
             if out is not None:
                 from .cache import reuse_fold
@@ -223,11 +229,12 @@ class Study:
             # one executor (one dask cluster) for the records and the contour's, started if a record needs it
             ex = stack.enter_context(OnDemand(executor_for(executor, n_workers=n_workers, scheduler=scheduler))
                                      if isinstance(executor, str) else OnDemand(executor, borrowed=True))
-            run = run_records(records, out=out, executor=ex, progress=progress)
+            run = run_records(records, out=out if store is None else store, executor=ex, progress=progress)
             return self._fold(run, cases, parts, records, ex, out=out, progress=progress, report=report,
-                              evidence=evidence, t0=t0)
+                              evidence=evidence, t0=t0, store=store)
 
-    def _fold(self, run, cases, parts, records, ex, *, out, progress, report, evidence, t0) -> StudyResult:
+    def _fold(self, run, cases, parts, records, ex, *, out, progress, report, evidence, t0,
+              store=None) -> StudyResult:
         """The tables of a run (and the contour's records on the same executor ``ex``)."""
         from .postprocess import fold_site
         from .tradeoffs import add_tradeoffs, pareto_front
@@ -252,7 +259,7 @@ class Study:
         configurations, optimal = add_tradeoffs(configurations, frame, by_ss, self.spec, sites)
         configurations["pareto"] = pareto_front(configurations["annual_damage"].to_numpy(dtype=float),
                                                 configurations["aep_MWh"].to_numpy(dtype=float))
-        loads = self._loads(frame, run, configurations, ex, out, progress)
+        loads = self._loads(frame, run, configurations, ex, out if store is None else store, progress)
         configurations = loads.pop("configurations")
         # hook (issue 23): the smallest catalogue line that passes, per configuration (studies/sizing.py)
         from .sizing import size_configurations

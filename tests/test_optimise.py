@@ -1,0 +1,154 @@
+"""Design optimisation (issue 23): ``moorfat optimise`` over a study's ``[optimise]`` table.
+
+* The input layer refuses a bad ``[optimise]`` table with one message naming the key.
+* On a discrete space a full grid also covers (``tests/data/optimise/grid.toml``: 2
+  immersions x 6 dampings x 3 spring stiffnesses, 4 sea states, 2-minute records), every
+  trial is the grid's configuration: its AEP and fatigue life equal the grid's bit for bit,
+  its records all come from the grid's store (none recomputed), and the best design is the
+  grid's best feasible one among the designs tried.
+* An optimisation SIGKILLed and rerun continues from its stored trials (the trials before
+  the kill kept, the budget completed, no record computed twice); a rerun of a finished one
+  evaluates no trial and computes no record (both as subprocesses, the way a user runs it).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from moorfat.errors import InputError
+
+pytest.importorskip("optuna")
+
+GRID = Path(__file__).parent / "data" / "optimise" / "grid.toml"
+
+
+def _write(tmp_path, optimise: str, name="s.toml") -> Path:
+    text = GRID.read_text().split("\n[optimise]\n")[0] + "\n"
+    text = text.replace('"../../../src/', f'"{Path(__file__).parents[1]}/src/')
+    p = tmp_path / name
+    p.write_text(text + optimise)
+    return p
+
+
+@pytest.mark.parametrize("table, key", [
+    ('[optimise]\nn_trials = 2\n[optimise.variables]\n"device.nope" = { low = 0, high = 1 }\n',
+     "optimise.variables.device.nope"),
+    ('[optimise]\nn_trials = 2\n[optimise.variables]\n"device.immersion" = { low = 2.0, high = 1.0 }\n',
+     "optimise.variables.device.immersion"),
+    ('[optimise]\nn_trials = 2\n[optimise.variables]\n"device.immersion" = { low = 1.0, high = 2.0, log = true, '
+     'step = 0.5 }\n', "optimise.variables.device.immersion"),
+    ('[optimise]\nn_trials = 2\nobjective = "most"\n[optimise.variables]\n"device.immersion" = { choices = [0.0] }\n',
+     "optimise.objective"),
+    ('[optimise]\nn_trials = 2\n[optimise.variables]\n"device.immersion" = { choices = [0.0] }\n'
+     '[optimise.constraints]\nfatigue_life_years = { at_least = 20 }\n', "optimise.constraints.fatigue_life_years"),
+    ('[optimise]\nn_trials = 2\n[optimise.variables]\n"device.immersion" = { choices = [0.0] }\n'
+     '[optimise.constraints]\nlife = { min = 20 }\n', "optimise.constraints.life"),
+    ('[optimise]\n[optimise.variables]\n"device.immersion" = { choices = [0.0] }\n', "optimise.n_trials"),
+])
+def test_a_bad_optimise_table_is_one_input_error_naming_the_key(tmp_path, table, key):
+    from moorfat.studies.spec import load_study
+
+    with pytest.raises(InputError) as err:
+        load_study(_write(tmp_path, table))
+    assert err.value.key == key
+
+
+def test_constraint_values_and_pareto_mask():
+    from moorfat.studies.optimise import UNDEFINED_VIOLATION, constraint_values, pareto_mask
+
+    row = {"fatigue_life_years": 15.0, "uls_utilisation": 0.5, "tide_loss": float("nan")}
+    cons = {"fatigue_life_years": {"min": 20.0}, "uls_utilisation": {"max": 1.0}, "tide_loss": {"max": 0.1}}
+    assert constraint_values(row, cons) == [0.25, -0.5, UNDEFINED_VIOLATION]
+    v = np.array([[1.0, 3.0], [2.0, 6.0], [3.0, 4.0], [2.0, 7.0]])  # maximise the first, minimise the second
+    assert pareto_mask(v, ["maximize", "minimize"]).tolist() == [True, False, True, False]
+
+
+@pytest.mark.slow
+def test_the_optimiser_on_a_grid_space_is_the_grids_configurations(tmp_path):
+    from moorfat.studies import Study
+    from moorfat.studies.optimise import optimise
+
+    grid = Study.from_toml(GRID).run(out=tmp_path / "grid", n_workers=2)
+    conf = grid.configurations[grid.configurations["configuration"].map(lambda c: isinstance(c, int))]
+    keys = ["device.immersion", "device.pto_damping", "device.spring_stiffness"]
+    (tmp_path / "opt").mkdir()
+    shutil.copyfile(tmp_path / "grid" / "records.jsonl", tmp_path / "opt" / "records.jsonl")
+    res = optimise(GRID, tmp_path / "opt", n_workers=2)
+    trials = res.trials
+    assert len(trials) == 12 == len(conf) // 3  # a third of the grid's 36 designs, all distinct
+    assert not trials[keys].duplicated().any()
+    assert (trials["n_computed"] == 0).all()  # every record came from the grid's store
+    merged = trials.merge(conf, on=keys, suffixes=("", "_grid"))
+    assert len(merged) == len(trials)
+    assert (merged["objective.aep"] == merged["aep_MWh_grid"]).all()  # bit for bit: a trial is a configuration
+    assert (merged["fatigue_life_years"] == merged["fatigue_life_years_grid"]).all()
+    assert (trials["feasible"] == (trials["fatigue_life_years"] >= 10.0)).all()
+    tried = merged[merged["fatigue_life_years_grid"] >= 10.0]
+    best = tried.loc[tried["aep_MWh_grid"].idxmax()]
+    assert res.best["params"] == {k: best[k] for k in keys}
+    assert res.best["feasible"] is True
+    # the best design's study tables are in the directory, from the store
+    assert res.study.meta["n_computed"] == 0
+    assert json.loads((tmp_path / "opt" / "best.json").read_text())["trial"] == int(best["trial"])
+
+
+def _cli(*args, **kw):
+    return subprocess.Popen([sys.executable, "-m", "moorfat.cli", *args], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True, start_new_session=True, **kw)
+
+
+@pytest.mark.slow
+def test_a_killed_optimisation_continues_and_a_finished_one_runs_nothing(tmp_path):
+    study = _write(tmp_path, '''
+[optimise]
+objective = "aep"
+n_trials = 5
+seed = 3
+n_startup_trials = 2
+[optimise.variables]
+"device.immersion" = { choices = [0.0, 7.5] }
+"device.pto_damping" = { low = 1.0e5, high = 3.5e5 }
+[optimise.constraints]
+fatigue_life_years = { min = 10.0 }
+''')
+    out = tmp_path / "opt"
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    proc = _cli("optimise", str(study), "--out", str(out), "--no-report", "--workers", "1", env=env)
+    deadline = time.monotonic() + 600
+    while time.monotonic() < deadline:  # kill it once two trials are stored
+        if (out / "trials.csv").is_file() and len(pd.read_csv(out / "trials.csv")) >= 2:
+            break
+        if proc.poll() is not None:
+            pytest.fail(f"finished before the kill: {proc.stdout.read()}")
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    before = pd.read_csv(out / "trials.csv")
+    assert 2 <= len(before) < 5
+    proc = _cli("optimise", str(study), "--out", str(out), "--no-report", "--workers", "1", env=env)
+    text = proc.communicate(timeout=900)[0]
+    assert proc.returncode == 0, text
+    after = pd.read_csv(out / "trials.csv")
+    assert len(after) == 5 and (after["state"] == "complete").all()
+    cols = ["trial", "device.immersion", "device.pto_damping", "objective.aep"]
+    pd.testing.assert_frame_equal(after[cols].head(len(before)), before[cols])  # the stored trials kept
+    keys = [json.loads(line)["key"] for line in (out / "records.jsonl").read_text().splitlines() if line.strip()]
+    assert len(keys) == len(set(keys))  # no record computed twice
+    size = (out / "records.jsonl").stat().st_size
+    proc = _cli("optimise", str(study), "--out", str(out), "--no-report", "--workers", "1", env=env)
+    text = proc.communicate(timeout=600)[0]
+    assert proc.returncode == 0, text
+    assert "0 evaluated now" in text and "0 records computed" in text, text
+    assert (out / "records.jsonl").stat().st_size == size
+    pd.testing.assert_frame_equal(pd.read_csv(out / "trials.csv"), after)
