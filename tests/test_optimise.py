@@ -101,6 +101,18 @@ def test_the_optimiser_on_a_grid_space_is_the_grids_configurations(tmp_path):
     # the best design's study tables are in the directory, from the store
     assert res.study.meta["n_computed"] == 0
     assert json.loads((tmp_path / "opt" / "best.json").read_text())["trial"] == int(best["trial"])
+    # the report's design-answer section: in the optimisation directory only, rendered whole
+    from moorfat.report.build import render_html, report_status
+    from moorfat.report.context import build_context
+
+    ctx = build_context(tmp_path / "opt")
+    assert ctx["design"]["best"]["trial"] == int(best["trial"]) and ctx["design"]["n_feasible"] == \
+        int(trials["feasible"].sum())
+    html = render_html(ctx)
+    assert report_status(html) == []
+    assert "7 Design answer" in html and 'id="design-best"' in html and 'id="fig-convergence"' in html
+    assert 'id="design-sensitivity"' in html and 'id="fig-pareto"' not in html  # one objective: no front
+    assert "Design answer" not in render_html(build_context(tmp_path / "grid"))
 
 
 def _cli(*args, **kw):

@@ -39,7 +39,8 @@ REPORT_LIBRARIES = ("jinja2", "matplotlib", "weasyprint", "pydyf", "numpy", "pan
 
 #: The report's sections: id (the template ``sections/ID.html.j2`` and the HTML id) and title.
 SECTIONS = (("verdict", "1 Verdict"), ("inputs", "2 Inputs"), ("verification", "3 Verification"),
-            ("fatigue", "4 Fatigue"), ("extremes", "5 Extremes"), ("tradeoffs", "6 Trade-offs"))
+            ("fatigue", "4 Fatigue"), ("extremes", "5 Extremes"), ("tradeoffs", "6 Trade-offs"),
+            ("design", "7 Design answer"))  # design: only where moorfat optimise wrote trials.csv (issue 23)
 #: What a dash in a table cell means (its title, and the report's legend).
 NO_VALUE = "not simulated / no value"
 #: Figure width for an A4 page with 15 mm margins [in] (16 cm).
@@ -247,9 +248,15 @@ def _figures_tradeoffs(ctx: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+def _figures_design(ctx: dict[str, Any]) -> dict[str, Any]:
+    from .design import design_figures
+
+    return design_figures(ctx, _figure)
+
+
 #: The figures of each section (a section without figures has none).
 _SECTION_FIGURES = {"inputs": _figures_inputs, "fatigue": _figures_fatigue, "extremes": _figures_extremes,
-                    "tradeoffs": _figures_tradeoffs}
+                    "tradeoffs": _figures_tradeoffs, "design": _figures_design}
 
 
 def _section_figures(section: str, ctx: dict[str, Any]) -> dict[str, Any]:
@@ -313,6 +320,8 @@ def render_html(ctx: dict[str, Any]) -> str:
     failed = ctx.get("failed") or {}
     sections = []
     for sid, title in SECTIONS:
+        if sid == "design" and ctx.get("design") is None and "design" not in failed:
+            continue  # not an optimisation directory: no design-answer section
         html, why = None, failed.get(sid)
         if why is None:
             try:

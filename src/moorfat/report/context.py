@@ -37,7 +37,7 @@ logger = logging.getLogger(__name__)
 #: Files a study output directory holds, in the report's reading order (contract).
 FILES = ("study.json", "scatter.csv", "cases.csv", "configurations.csv", "tides.csv", "annual.csv",
          "damage_by_sea_state.csv", "optimal_damping.csv", "verification.json", "extremes.csv", "uls.csv",
-         "return_tension.csv", "excerpt.nc", "ranges_governing.csv")
+         "return_tension.csv", "excerpt.nc", "ranges_governing.csv", "trials.csv", "best.json")
 #: Files without which there is no report.
 REQUIRED = ("study.json", "scatter.csv", "cases.csv", "configurations.csv", "annual.csv", "damage_by_sea_state.csv")
 #: Counted tension ranges of the governing record(s): columns ``component``, ``seed``,
@@ -50,7 +50,7 @@ MAX_SEED_GROUPS = 24
 #: The report's sections (moorfat.report.build.SECTIONS) -> the context parts each is made of.
 SECTION_PARTS = {"verdict": ("design_basis", "verdict", "governing", "recommended"), "inputs": ("inputs",),
                  "verification": ("verification",), "fatigue": ("fatigue",), "extremes": ("extremes",),
-                 "tradeoffs": ("tradeoff",)}
+                 "tradeoffs": ("tradeoff",), "design": ("design",)}
 
 
 def failure(what: str, exc: BaseException, directory: Path | None = None) -> str:
@@ -567,6 +567,13 @@ def _verification(raw: dict) -> dict[str, Any] | None:
             "wall_seconds": as_number(v.get("wall_seconds"))}
 
 
+def _design(raw: dict) -> dict | None:
+    """The design-answer part (moorfat optimise's trials.csv and best.json), or None."""
+    from .design import design_answer
+
+    return design_answer(raw["dir"])
+
+
 # ============================================================================ the context
 def build_context(directory: str | Path) -> dict[str, Any]:
     """Read a study output directory into the report's context.
@@ -622,6 +629,7 @@ def build_context(directory: str | Path) -> dict[str, Any]:
         "fatigue": ("the fatigue tables", lambda: _fatigue(raw, config, keys)),
         "extremes": ("the extremes tables", lambda: _extremes(raw, config)),
         "tradeoff": ("the trade-off tables", lambda: _tradeoff(raw, keys, config)),
+        "design": ("the design answer", lambda: _design(raw)),
     }
     out: dict[str, Any] = {"meta": meta}
     for section, parts in SECTION_PARTS.items():
