@@ -164,3 +164,27 @@ fatigue_life_years = { min = 10.0 }
     assert "0 evaluated now" in text and "0 records computed" in text, text
     assert (out / "records.jsonl").stat().st_size == size
     pd.testing.assert_frame_equal(pd.read_csv(out / "trials.csv"), after)
+
+
+def test_objectives_and_the_best_design_by_hand():
+    from moorfat.studies.optimise import Variable, best_design, objective_values
+
+    row = {"aep_MWh": 30.0, "line_mass_kg": 1.5e4}
+    assert objective_values(row, ["aep", "aep_per_line_mass", "line_mass"]) == [30.0, 30.0 / 1.5e4, 1.5e4]
+    assert np.isnan(objective_values({"aep_MWh": 30.0, "line_mass_kg": float("nan")}, ["aep_per_line_mass"])[0])
+    v = [Variable(key="device.pto_damping", kind="float", low=1.0, high=4.0)]
+    trials = pd.DataFrame({"trial": [0, 1, 2, 3], "state": "complete", "device.pto_damping": [1.0, 2.0, 3.0, 4.0],
+                           "objective.aep": [10.0, 20.0, 30.0, 25.0], "objective.line_mass": [1.0, 3.0, 2.0, 1.5],
+                           "fatigue_life_years": [30.0, 25.0, 5.0, 22.0],
+                           "constraint.fatigue_life_years": [-0.5, -0.25, 0.75, -0.1],
+                           "feasible": [True, True, False, True]})
+    cons = {"fatigue_life_years": {"min": 20.0}}
+    one = best_design(trials, v, ["aep"], ["maximize"], cons)
+    assert one["trial"] == 3 and one["feasible"] and one["params"] == {"device.pto_damping": 4.0}
+    two = best_design(trials, v, ["aep", "line_mass"], ["maximize", "minimize"], cons)
+    assert two["pareto_trials"] == [0, 3]  # trial 1 is dominated by 3, trial 2 infeasible
+    strict = {"fatigue_life_years": {"min": 40.0}}  # no trial meets it: the least-violating one, and by how much
+    infeasible = trials.assign(feasible=False, **{"constraint.fatigue_life_years": [0.25, 0.375, 0.875, 0.45]})
+    none = best_design(infeasible, v, ["aep"], ["maximize"], strict)
+    assert not none["feasible"] and none["trial"] == 0
+    assert "fatigue_life_years >= 40: 30" in none["reason"]

@@ -199,7 +199,10 @@ def _number(value) -> float:
 
 
 def _problem_key(data: dict, overrides: list[str], spec) -> str:
-    """SHA-256 of what the trials are a function of: the study data, the overrides, the base."""
+    """SHA-256 of what the trials are a function of: the study data, the overrides, the base
+    (not the budget: a larger ``n_trials`` continues the same optimisation)."""
+    data = copy.deepcopy(dict(data))
+    (data.get("optimise") or {}).pop("n_trials", None)
     text = json.dumps({"data": data, "overrides": list(overrides), "base": spec.base}, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()
 
