@@ -75,3 +75,29 @@ def test_material_of_a_bundled_chain_curve():
     assert material_of_curve("dnv-studless-chain") == "studless-chain"
     assert material_of_curve("dnv-studlink-chain") == "studlink-chain"
     assert material_of_curve("no-such-curve") is None
+
+
+def test_configuration_table_sizing_columns_of_the_demo_study():
+    import pandas as pd
+
+    from moorfat.datafiles import examples_folder
+    from moorfat.studies.sizing import SIZING_COLUMNS, size_configurations
+    from moorfat.studies.spec import load_study
+
+    spec = load_study(examples_folder() / "demo.toml", ["study.min_probability=20"])
+    conf = pd.DataFrame({"configuration": [0, 1], "annual_damage.tether": [0.3, 40.0]})
+    uls = pd.DataFrame({"configuration": [0, 1], "component": "tether", "T_design_N": [2.0e6, 2.0e6]})
+    out = size_configurations(conf, uls, spec, spec.records)
+    assert list(out.columns[-len(SIZING_COLUMNS):]) == list(SIZING_COLUMNS)
+    d_req = rigid_required_diameter(0.3, 0.076, m=3.0, dff=1.0, design_life=20.0)
+    row = out.iloc[0]
+    assert row["sized_material"] == "studless-chain"
+    assert d_req <= row["required_diameter_m"] < d_req + 0.002
+    line = [ln for ln in catalogue("studless-chain") if ln.diameter == row["required_diameter_m"]
+            and ln.grade == row["required_grade"]][0]
+    assert row["line_mass_kg"] == pytest.approx(line.mass * spec.records[0].operating_point.tether_length)
+    assert row["sized_uls_utilisation"] == pytest.approx(2.0e6 / (0.95 * line.mbs))
+    assert math.isnan(out.iloc[1]["required_diameter_m"]) and "fatigue" in out.iloc[1]["sizing_note"]
+    compliant = load_study(examples_folder() / "demo.toml", ["study.min_probability=20", "device.tether_stiffness=5e8"])
+    note = size_configurations(conf, uls, compliant, compliant.records).iloc[0]["sizing_note"]
+    assert "compliant tether" in note and "rigid-line scaling" in note

@@ -220,8 +220,8 @@ def size_configurations(configurations: pd.DataFrame, uls: pd.DataFrame | None, 
     cols: dict[str, list] = {c: [] for c in SIZING_COLUMNS}
     dff = resolve_dff(spec.dff)
     cache: dict[str, tuple] = {}
-    for _, row in out.iterrows():
-        conf = row["configuration"]
+    for i, conf in enumerate(out["configuration"].tolist()):  # (a row Series would cast an int label to float)
+        row = out.iloc[i]
         numeric = isinstance(conf, (int, np.integer))
         rs = records[int(conf)] if numeric else records[0]
         comps = [c for c, _ in rs.fatigue]
@@ -235,6 +235,8 @@ def size_configurations(configurations: pd.DataFrame, uls: pd.DataFrame | None, 
                                      "(sizing needs a catalogue: chain of sn_curves/line_materials.toml)")
         elif not damages or not all(math.isfinite(d) for d in damages):
             values["sizing_note"] = "no fatigue damage of the line's components"
+        elif spec.design_life_years is None and spec.uls is None:
+            values["sizing_note"] = "no design life and no [uls] table: nothing to size the line against"
         else:
             if material not in cache:
                 cache[material] = catalogue(material)
