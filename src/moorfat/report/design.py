@@ -93,17 +93,24 @@ def design_answer(directory: str | Path) -> dict[str, Any] | None:
         best_rows.append({"label": "sized line", "value": f"{design['required_diameter_m'] * 1e3:g} mm "
                           f"{design.get('required_grade') or ''}".strip(), "unit": ""})
         best_rows.append({"label": "line mass", "value": as_number(design.get("line_mass_kg")), "unit": "kg"})
-    for k in dict.fromkeys(("fatigue_life_years", "uls_utilisation", *constrained)):
-        if k in design and design.get(k) is not None:
-            best_rows.append({"label": k.replace("_", " "), "value": as_number(design.get(k)), "unit": ""})
+    labels = {"fatigue_life_years": ("fatigue life with the study's line (DFF applied)", "years"),
+              "uls_utilisation": ("ULS utilisation with the study's line", "-"),
+              "sized_fatigue_life_years": ("fatigue life of the sized line (no DFF)", "years"),
+              "sized_uls_utilisation": ("ULS utilisation of the sized line", "-"),
+              "required_diameter_m": ("required diameter", "m"), "line_mass_kg": ("line mass", "kg")}
+    for k in dict.fromkeys(("fatigue_life_years", "uls_utilisation", "sized_fatigue_life_years",
+                            "sized_uls_utilisation", *constrained)):
+        if k in design and design.get(k) is not None and k != "line_mass_kg":
+            label, unit = labels.get(k, (k.replace("_", " "), ""))
+            best_rows.append({"label": label, "value": as_number(design.get(k)), "unit": unit})
     points = {"trial": [int(t) for t in done["trial"]], "feasible": [bool(f) for f in done["feasible"]],
               "objectives": {n: [as_number(v) for v in done[c]] for n, c in zip(names, objective_cols)},
               "variables": {v: [plain(x) for x in done[v]] for v in variables}}
     return {"objectives": [{"name": n, "label": _LABELS.get(n, (n,))[0]} for n in names], "variables": variables,
             "constraints": constrained, "n_trials": int(len(trials)), "n_complete": int(len(done)),
             "n_feasible": int(done["feasible"].sum()) if len(done) else 0,
-            "n_computed": int(pd.to_numeric(trials.get("n_computed"), errors="coerce").fillna(0).sum())
-            if "n_computed" in trials else 0,
+            **{k: int(pd.to_numeric(trials[k], errors="coerce").fillna(0).sum()) if k in trials else 0
+               for k in ("n_computed", "n_reused")},
             "best": plain(best), "best_table": best_rows, "trials": table_of(cols, shown),
             "sensitivity": table_of(sens_cols, pd.DataFrame(sensitivity)) if sensitivity else None,
             "points": points}

@@ -209,7 +209,8 @@ def _problem_key(data: dict, overrides: list[str], spec) -> str:
 
 #: configuration columns copied into ``trials.csv`` (besides the constrained ones)
 ROW_COLUMNS = ("aep_MWh", "fatigue_life_years", "uls_utilisation", "peaks_over_threshold_per_year", "tide_loss",
-               "required_diameter_m", "required_grade", "line_mass_kg", "sizing_note")
+               "required_diameter_m", "required_grade", "line_mass_kg", "sized_fatigue_life_years",
+               "sized_uls_utilisation", "sizing_note")
 
 
 def _evaluate(data: dict, params: dict, *, source: str, overrides: list[str], store: Path, executor) -> dict:
