@@ -259,7 +259,18 @@ def _verdict(raw: dict, config: str, why: str, keys: list[str]) -> dict[str, Any
         fatigue_pass = all(c["fatigue_pass"] for c in comps)
     uls_pass = as_bool(crow.get("uls_pass")) if "uls_pass" in crow.index else None
     row = {k: plain(crow.get(k)) for k in keys}
+    sized = None  # the sized line of moorfat.studies.sizing (issue 23), when the table has its columns
+    if "sizing_note" in crow.index:
+        dff = as_number(annual["dff"].iloc[0]) if "dff" in annual and len(annual) else None
+        life = as_number(crow.get("sized_fatigue_life_years"))
+        sized = {"material": plain(crow.get("sized_material")), "diameter_m": as_number(crow.get("required_diameter_m")),
+                 "grade": plain(crow.get("required_grade")), "mbs_N": as_number(crow.get("required_mbs_N")),
+                 "mass_kg": as_number(crow.get("line_mass_kg")), "life_years": life,
+                 "uls_utilisation": as_number(crow.get("sized_uls_utilisation")),
+                 "life_margin": None if life is None or not design_life or not dff else life / (dff * design_life),
+                 "note": plain(crow.get("sizing_note"))}
     return {"configuration": config, "why": why, "label": configuration_label(row, keys) if keys else "",
+            "sized": sized,
             "components": comps, "fatigue_pass": fatigue_pass, "uls_pass": uls_pass,
             "annual_damage": as_number(crow.get("annual_damage")), "governing_component": plain(crow.get("governing_component")),
             "fatigue_life_years": as_number(crow.get("fatigue_life_years")), "aep_MWh": as_number(crow.get("aep_MWh")),
