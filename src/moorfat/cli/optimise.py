@@ -34,8 +34,10 @@ def run(args: argparse.Namespace) -> int:
                            if isinstance(k, str) and k.count(".") == 1 and k.split(".")[0] in
                            ("device", "environment", "hydrodynamics", "waves", "simulation", "fatigue"))
         objs = ", ".join(f"{k.split('.', 1)[1]}={_fmt(v)}" for k, v in row.items() if str(k).startswith("objective."))
+        counts = [_fmt(int(row[k])) if isinstance(row.get(k), (int, float)) and not math.isnan(row[k]) else "-"
+                  for k in ("n_computed", "n_reused")]
         print(f"  trial {row.get('trial')}: {params} -> {objs}, feasible {row.get('feasible')} "
-              f"({row.get('n_computed')} records computed, {row.get('n_reused')} reused)", flush=True)
+              f"({counts[0]} records computed, {counts[1]} reused)", flush=True)
 
     result = optimise(args.study, args.out, overrides=args.set, executor=args.executor, n_workers=args.workers,
                       scheduler=args.scheduler, report=report, on_trial=on_trial)
