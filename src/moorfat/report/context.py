@@ -39,7 +39,7 @@ logger = logging.getLogger(__name__)
 #: Files a study output directory holds, in the report's reading order (contract).
 FILES = ("study.json", "scatter.csv", "cases.csv", "configurations.csv", "steps.csv", "tides.csv", "annual.csv",
          "damage_by_sea_state.csv", "optimal_damping.csv", "verification.json", "extremes.csv", "uls.csv",
-         "return_tension.csv", "excerpt.nc", "ranges_governing.csv")
+         "return_tension.csv", "excerpt.nc", "ranges_governing.csv", "trials.csv", "best.json")
 #: Files without which there is no report.
 REQUIRED = ("study.json", "scatter.csv", "cases.csv", "configurations.csv", "annual.csv", "damage_by_sea_state.csv")
 #: Counted tension ranges of the governing record(s): columns ``component``, ``seed``,
@@ -52,7 +52,7 @@ MAX_SEED_GROUPS = 24
 #: The report's sections (moorfat.report.build.SECTIONS) -> the context parts each is made of.
 SECTION_PARTS = {"verdict": ("design_basis", "verdict", "governing", "recommended"), "inputs": ("inputs",),
                  "verification": ("verification",), "fatigue": ("fatigue",), "extremes": ("extremes",),
-                 "tradeoffs": ("tradeoff",)}
+                 "tradeoffs": ("tradeoff",), "design": ("design",)}
 
 
 def failure(what: str, exc: BaseException, directory: Path | None = None) -> str:
@@ -236,9 +236,19 @@ def _verdict(raw: dict, config: str, why: str, keys: list[str]) -> dict[str, Any
         fatigue_pass = all(c["fatigue_pass"] for c in comps)
     uls_pass = as_bool(crow.get("uls_pass")) if "uls_pass" in crow.index else None
     row = {k: plain(crow.get(k)) for k in keys}
+    sized = None  # the sized line of moorfat.studies.sizing (issue 23), when the table has its columns
+    if "sizing_note" in crow.index:
+        dff = as_number(annual["dff"].iloc[0]) if "dff" in annual and len(annual) else None
+        life = as_number(crow.get("sized_fatigue_life_years"))
+        sized = {"material": plain(crow.get("sized_material")), "diameter_m": as_number(crow.get("required_diameter_m")),
+                 "grade": plain(crow.get("required_grade")), "mbs_N": as_number(crow.get("required_mbs_N")),
+                 "mass_kg": as_number(crow.get("line_mass_kg")), "life_years": life,
+                 "uls_utilisation": as_number(crow.get("sized_uls_utilisation")),
+                 "life_margin": None if life is None or not design_life or not dff else life / (dff * design_life),
+                 "note": plain(crow.get("sizing_note"))}
     step = str(crow["step"]) if crow["is_step"] else None
     return {"configuration": config, "step": step, "why": why,
-            "label": configuration_label(row, keys) if keys else "",
+            "label": configuration_label(row, keys) if keys else "", "sized": sized,
             "components": comps, "fatigue_pass": fatigue_pass, "uls_pass": uls_pass,
             "annual_damage": as_number(crow.get("annual_damage")), "governing_component": plain(crow.get("governing_component")),
             "fatigue_life_years": as_number(crow.get("fatigue_life_years")), "aep_MWh": as_number(crow.get("aep_MWh")),
@@ -559,6 +569,13 @@ def _verification(raw: dict) -> dict[str, Any] | None:
             "wall_seconds": as_number(v.get("wall_seconds"))}
 
 
+def _design(raw: dict) -> dict | None:
+    """The design-answer part (moorfat optimise's trials.csv and best.json), or None."""
+    from .design import design_answer
+
+    return design_answer(raw["dir"])
+
+
 # ============================================================================ the context
 def build_context(directory: str | Path) -> dict[str, Any]:
     """Read a study output directory into the report's context.
@@ -615,6 +632,7 @@ def build_context(directory: str | Path) -> dict[str, Any]:
         "fatigue": ("the fatigue tables", lambda: _fatigue(raw, config, keys)),
         "extremes": ("the extremes tables", lambda: _extremes(raw, config)),
         "tradeoff": ("the trade-off tables", lambda: _tradeoff(raw, keys, config)),
+        "design": ("the design answer", lambda: _design(raw)),
     }
     out: dict[str, Any] = {"meta": meta}
     for section, parts in SECTION_PARTS.items():

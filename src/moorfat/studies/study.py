@@ -177,7 +177,7 @@ class Study:
     # ------------------------------------------------------------------ run
     def run(self, out: str | Path | None = None, *, executor: str | Any = "local", n_workers: int | None = None,
             scheduler: str | None = None, progress: bool = False, report: bool = False,
-            evidence: bool | None = None) -> StudyResult:
+            evidence: bool | None = None, store: str | Path | None = None) -> StudyResult:
         """Run the study (resumable with ``out``) and fold its tables.
 
         With ``out`` the directory is locked for the run (:mod:`.lock`), and a rerun that
@@ -201,6 +201,10 @@ class Study:
         evidence : bool, optional
             Write the report's evidence (:mod:`moorfat.studies.evidence`: verification,
             the governing records' ranges, the snatch excerpt); default with ``report``.
+        store : path, optional
+            Directory of the result store when it is not ``out`` (the trials of an
+            optimisation share one, :mod:`moorfat.studies.optimise`); only with
+            ``out=None`` (nothing else is written then).
 
         Returns
         -------
@@ -211,6 +215,8 @@ class Study:
 
         t0 = time.perf_counter()
         evidence = report if evidence is None else evidence
+        if store is not None and out is not None:
+            raise ValueError("give out or store, not both")  # a caller's bug: the store of a study is its out
         with contextlib.ExitStack() as stack:
             if out is not None:
                 from .lock import directory_lock
@@ -223,8 +229,9 @@ class Study:
             # one executor (one dask cluster) for the records and the contour's, started if a record needs it
             ex = stack.enter_context(OnDemand(executor_for(executor, n_workers=n_workers, scheduler=scheduler))
                                      if isinstance(executor, str) else OnDemand(executor, borrowed=True))
-            run = run_records(records, out=out, executor=ex, progress=progress)
-            result = self._fold(run, cases, records, ex, out=out, progress=progress, evidence=evidence, t0=t0)
+            run = run_records(records, out=out if store is None else store, executor=ex, progress=progress)
+            result = self._fold(run, cases, records, ex, out=out, progress=progress, evidence=evidence, t0=t0,
+                                store=store)
             if out is not None:
                 _bring_report(out, report)
             return result
@@ -240,7 +247,7 @@ class Study:
             _bring_report(out, report)
         return result
 
-    def _fold(self, run, cases, records, ex, *, out, progress, evidence, t0) -> StudyResult:
+    def _fold(self, run, cases, records, ex, *, out, progress, evidence, t0, store=None) -> StudyResult:
         """The tables of a run (and the contour's records on the same executor ``ex``)."""
         from .exposure import exposure_table
         from .fold import fold_records
@@ -273,8 +280,13 @@ class Study:
         steps, optimal = control_steps(configurations, frame, spec, numbers, exposure)
         _mark_pareto(configurations, steps)
         loads = study_loads(self, frame, [None if r is None else r.peaks for r in results], configurations, ds,
-                            exposure, executor=ex, out=out, progress=progress, records=records)
+                            exposure, executor=ex, out=out if store is None else store, progress=progress,
+                            records=records)
         configurations, frame = loads.pop("configurations"), loads.pop("cases")
+        # hook (issue 23): the smallest catalogue line that passes, per configuration (studies/sizing.py)
+        from .sizing import size_configurations
+
+        configurations = size_configurations(configurations, loads.get("uls"), spec, specs)
         if "mpm_N" in frame:  # each cell's MPM on its records (study.nc)
             ds["mpm_N"] = (ds["probability"].dims, np.full(ds["probability"].shape, np.nan), {"units": "N"})
             from .fold import record_index
