@@ -37,7 +37,7 @@ LAYERS = {
     "report": 6, "bench": 6, "cli": 6,
 }
 #: modules of ``studies`` that read files (study files, the site-fatigue command's inputs): layer 6
-ORCHESTRATORS = ("studies.study", "studies.site_fatigue", "studies.spec", "studies.checks", "studies.__init__")
+ORCHESTRATORS = ("studies.study", "studies.optimise", "studies.site_fatigue", "studies.spec", "studies.checks", "studies.__init__")
 WORKERS = ("sim", "hydro", "model", "waves", "lines", "fatigue", "extremes", "studies.pool", "studies.runner",
            "studies.store", "studies.executors")
 

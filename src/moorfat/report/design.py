@@ -190,7 +190,7 @@ def plot_sensitivity(points: dict, objective: str, *, label: str, scale: float =
 
 def design_figures(ctx: dict[str, Any], figure) -> dict[str, Any]:
     """The section's figures as data URIs (``figure(height, draw)`` of :mod:`moorfat.report.build`)."""
-    from ..studies.optimise import pareto_mask
+    from ..studies.tradeoffs import pareto_mask
 
     des = ctx.get("design")
     out: dict[str, Any] = {"convergence": None, "pareto": None, "sensitivity": None}

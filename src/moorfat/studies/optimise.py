@@ -53,6 +53,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
+from .tradeoffs import pareto_mask  # noqa: F401  (re-exported: the Pareto mask of several objectives lives there)
 
 logger = logging.getLogger(__name__)
 
@@ -443,17 +444,6 @@ def _write_trials(study, out: Path, variables: list[Variable], names: list[str],
     frame = pd.DataFrame(rows)
     atomic_write(out / TRIALS, lambda tmp: frame.to_csv(tmp, index=False))
     return frame
-
-
-def pareto_mask(values: np.ndarray, directions: list[str]) -> np.ndarray:
-    """Non-dominated rows of ``values`` (shape (n, k)) under ``directions`` [bool, shape (n,)]."""
-    v = np.asarray(values, dtype=float) * np.array([-1.0 if d == "maximize" else 1.0 for d in directions])
-    n = len(v)
-    keep = np.ones(n, dtype=bool)
-    for i in range(n):
-        dominated = np.all(v <= v[i], axis=1) & np.any(v < v[i], axis=1)
-        keep[i] = not dominated.any()
-    return keep
 
 
 def best_design(trials: pd.DataFrame, variables: list[Variable], names: list[str], directions: list[str],

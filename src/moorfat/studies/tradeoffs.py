@@ -33,9 +33,34 @@ import xarray as xr
 from ..constants import JOULES_PER_MWH, SECONDS_PER_YEAR
 from .postprocess import fatigue_pass
 
-__all__ = ["pareto_front", "select_per_cell", "control_steps", "DAMPING_KEY"]
+__all__ = ["pareto_front", "pareto_mask", "select_per_cell", "control_steps", "DAMPING_KEY"]
 
 DAMPING_KEY = "device.pto_damping"
+
+
+def pareto_mask(values: np.ndarray, directions: list[str]) -> np.ndarray:
+    """Non-dominated rows of ``values`` under ``directions``.
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        Objective values, shape (n, k).
+    directions : list of str
+        ``"maximize"`` or ``"minimize"`` per objective, length k.
+
+    Returns
+    -------
+    numpy.ndarray
+        bool, shape (n,): True where no other row is at least as good in every objective and
+        better in one.
+    """
+    v = np.asarray(values, dtype=float) * np.array([-1.0 if d == "maximize" else 1.0 for d in directions])
+    n = len(v)
+    keep = np.ones(n, dtype=bool)
+    for i in range(n):
+        dominated = np.all(v <= v[i], axis=1) & np.any(v < v[i], axis=1)
+        keep[i] = not dominated.any()
+    return keep
 
 
 def pareto_front(damage: np.ndarray, energy: np.ndarray) -> np.ndarray:
