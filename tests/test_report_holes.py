@@ -203,3 +203,25 @@ def test_a_section_whose_figure_or_template_fails_says_so(hand, monkeypatch, cap
     assert sum(r.levelno == logging.WARNING for r in caplog.records) == 2
     paths = build_report(hand, pdf=False)  # the files are written all the same
     assert report_status(paths["html"].read_text()) == ["extremes"]  # the context rebuilt from the files
+
+
+def test_a_control_steps_verdict_has_its_components():
+    """A control step has no annual.csv rows: the verdict's component table takes its damage
+    from the steps table and its curve and DFF from the component (life = 1 / (DFF D))."""
+    import math
+
+    import pandas as pd
+
+    from moorfat.report.designs import step_component_rows
+
+    annual = pd.DataFrame({"configuration": [0, 1, 0], "component": ["tether", "tether", "shackle"],
+                           "damage_per_year": [0.5, 3.0, 0.1], "dff": [3.0, 3.0, 2.0], "life_years": [0.667, 0.111, 5.0],
+                           "curve": ["chain", "chain", "shackle-curve"]})
+    step = pd.Series({"annual_damage.tether": 0.25, "annual_damage.shackle": 0.0})
+    rows = step_component_rows(annual, step, "step1").set_index("component")
+    assert list(rows.index) == ["tether", "shackle"] and set(rows["configuration"]) == {"step1"}
+    assert rows.loc["tether", "damage_per_year"] == 0.25 and rows.loc["tether", "curve"] == "chain"
+    assert rows.loc["tether", "life_years"] == pytest.approx(1.0 / (3.0 * 0.25), rel=1e-12)
+    assert math.isinf(rows.loc["shackle", "life_years"])
+    missing = step_component_rows(annual, pd.Series({"annual_damage.tether": 0.25}), "step2").set_index("component")
+    assert math.isnan(missing.loc["shackle", "life_years"])

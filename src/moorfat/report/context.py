@@ -26,7 +26,7 @@ from typing import Any
 from ..errors import InputError
 from .assessment import study_warnings
 from .crosstabs import optimal_damping_table, tide_table
-from .designs import design_of as _design_of, designs as _designs, steps_table as _steps_table, verdict_design
+from .designs import design_of as _design_of, designs as _designs, step_component_rows, steps_table as _steps_table, verdict_design
 from .tables import (as_bool, as_number, column, configuration_label, device_rows, key_columns, key_label, plain,
                      scatter_grid, table_of)
 from .tables import need_columns as _need
@@ -214,7 +214,7 @@ def _verdict(raw: dict, config: str, why: str, keys: list[str]) -> dict[str, Any
     design_life = as_number(study.get("design_life_years"))
     crow = designs[designs["design"] == config].iloc[0]
     comps = []
-    arows = annual[annual["configuration"].astype(str) == config]
+    arows = step_component_rows(annual, crow, config) if crow["is_step"] else annual[annual["configuration"].astype(str) == config]
     for _, a in arows.iterrows():
         life = as_number(a.get("life_years"))
         item = {"name": str(a["component"]), "curve": plain(a.get("curve")),

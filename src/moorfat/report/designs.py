@@ -10,12 +10,13 @@ report's table of the steps.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from .crosstabs import DAMPING_COLUMNS
 from .tables import as_number, column, key_columns, plain, table_of
 
-__all__ = ["designs", "design_of", "steps_table", "verdict_design"]
+__all__ = ["designs", "design_of", "step_component_rows", "steps_table", "verdict_design"]
 
 
 def designs(conf, steps, keys: list[str]):
@@ -99,3 +100,40 @@ def verdict_design(study: dict, conf, designs) -> tuple[str, str]:
     if gov and str(gov.get("configuration")) in ids:
         return str(gov["configuration"]), "the governing configuration"
     return ids[0], "the first configuration (no recommendation, no governing case given)"
+
+
+def step_component_rows(annual: Any, step: Any, name: str) -> Any:
+    """annual.csv-like rows of a control step's components, for the verdict's component table.
+
+    A control step has no rows in ``annual.csv``: its damage per component is the steps
+    table's ``annual_damage.<component>``; the curve and the DFF are the component's (the
+    same in every configuration), and the life is ``1 / (DFF D)`` as for a configuration
+    (:func:`moorfat.fatigue.damage.fatigue_life`).
+
+    Parameters
+    ----------
+    annual : pandas.DataFrame
+        The study's ``annual.csv`` (configuration, component, damage_per_year [1/year], dff,
+        life_years [years], curve, ...).
+    step : pandas.Series
+        The step's row of :func:`designs` (``annual_damage.<component>`` [1/year]).
+    name : str
+        The step's design name (``"step1"``, ``"step1[...]"``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per component: ``configuration`` = ``name``, ``damage_per_year`` [1/year],
+        ``life_years`` [years] (``inf`` for zero damage, NaN where unknown), the rest as in
+        ``annual``.
+    """
+    if not len(annual):
+        return annual
+    rows = annual.drop_duplicates("component").assign(configuration=name).copy()
+    damage = [as_number(step.get(f"annual_damage.{c}")) for c in rows["component"]]
+    dff = [as_number(f) for f in rows["dff"]]
+    rows["damage_per_year"] = [math.nan if d is None else d for d in damage]
+    rows["life_years"] = [math.nan if d is None or f is None else (math.inf if d == 0 else 1.0 / (f * d))
+                          for d, f in zip(damage, dff)]
+    return rows
+
