@@ -98,6 +98,19 @@ def test_the_optimiser_on_a_grid_space_is_the_grids_configurations(tmp_path):
     best = tried.loc[tried["aep_MWh_grid"].idxmax()]
     assert res.best["params"] == {k: best[k] for k in keys}
     assert res.best["feasible"] is True
+    # issue 23's acceptance: the grid's best feasible design (of all 36) is found within a third of them
+    feasible = conf[conf["fatigue_life_years"] >= 10.0]
+    grid_best = feasible.loc[feasible["aep_MWh"].astype(float).idxmax()]
+    assert res.best["params"] == {k: grid_best[k] for k in keys}
+    assert res.best["values"]["aep"] == grid_best["aep_MWh"]
+    # the warm start: the linear frequency-domain screening of every design ranks them as the time domain does
+    screening = pd.read_csv(tmp_path / "opt" / "screening.csv").merge(conf, on=keys, suffixes=("_fd", ""))
+    assert len(screening) == 36
+    for column in ("aep_MWh", "fatigue_life_years"):
+        rho = screening[f"{column}_fd"].rank().corr(screening[column].astype(float).rank())
+        assert rho > 0.99, (column, rho)
+        ratio = screening[f"{column}_fd"] / screening[column].astype(float)
+        assert ratio.between(0.8, 1.25).all(), (column, ratio.describe())
     # the best design's study tables are in the directory, from the store
     assert res.study.meta["n_computed"] == 0
     assert json.loads((tmp_path / "opt" / "best.json").read_text())["trial"] == int(best["trial"])

@@ -556,6 +556,10 @@ def optimise_fields() -> dict[str, Field]:
         "seed": f("integer", allowed="the sampler's seed (an integer >= 0)", low=0, default=1),
         "n_startup_trials": f("integer", allowed="random trials before the model-based sampling (>= 1)", low=1,
                               high=100000),
+        "warm_start": f("integer", allowed="first trials from the frequency-domain screening's best designs (>= 0; "
+                        "0: none)", low=0, high=1000),
+        "parallel_trials": f("integer", allowed="trials asked and run together, their records in parallel (>= 1)",
+                             low=1, high=1000, default=1),
         "variables": f("table", True, allowed="a table of dotted keys to {low, high, step?, log?, type?} or {choices}"),
         "constraints": f("table", allowed="a table of configuration columns to {min} or {max}", default={}),
     }

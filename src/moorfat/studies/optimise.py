@@ -53,6 +53,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
+from .screening import design_key
 from .tradeoffs import pareto_mask  # noqa: F401  (re-exported: the Pareto mask of several objectives lives there)
 
 logger = logging.getLogger(__name__)
@@ -64,6 +65,7 @@ __all__ = ["OPTUNA_DB", "TRIALS", "BEST", "Variable", "OptimisationResult", "var
 OPTUNA_DB = "optuna.db"
 TRIALS = "trials.csv"
 BEST = "best.json"
+SCREENING = "screening.csv"
 #: The constraint value of a trial whose constrained column is undefined (NaN) [-]: violated.
 UNDEFINED_VIOLATION = 1.0e3
 
@@ -143,12 +145,13 @@ def _objectives(table: dict) -> list[str]:
     return [objective] if isinstance(objective, str) else list(objective)
 
 
-def trial_data(data: dict, params: dict) -> dict:
-    """The study data of one trial: the file's data with one configuration, ``params``."""
+def trial_data(data: dict, params: dict | list[dict]) -> dict:
+    """The study data of one trial (or of a batch of trials run together): the file's data with
+    one configuration per trial, ``params``."""
     out = copy.deepcopy(dict(data))
     for section in ("sweep", "configurations", "optimise"):
         out.pop(section, None)
-    out["configurations"] = [dict(params)]
+    out["configurations"] = [dict(p) for p in ([params] if isinstance(params, dict) else params)]
     return out
 
 
@@ -214,19 +217,77 @@ ROW_COLUMNS = ("aep_MWh", "fatigue_life_years", "uls_utilisation", "peaks_over_t
                "sized_uls_utilisation", "sizing_note")
 
 
-def _evaluate(data: dict, params: dict, *, source: str, overrides: list[str], store: Path, executor) -> dict:
-    """Run one trial's configuration through the study runner; its configuration row and records."""
+def _evaluate(data: dict, batch: list[dict], *, source: str, overrides: list[str], store: Path, executor
+              ) -> list[dict]:
+    """Run a batch of trials' configurations through the study runner as one study (their
+    records on the executor together); each trial's configuration row and records.
+
+    A record two trials of the batch share (or one already in the store) is computed once;
+    ``n_computed`` counts a record computed now for the first trial of the batch using it.
+    """
+    from ..sim.record import record_key
     from .spec import parse_study
+    from .store import ResultStore
     from .study import Study
 
-    spec = parse_study(trial_data(data, params), source=source, overrides=overrides)
-    result = Study(spec).run(out=None, store=store, executor=executor)
+    study = Study(parse_study(trial_data(data, batch), source=source, overrides=overrides))
+    records, cases, _ = study.expand()
+    keys = [record_key(r) for r in records]
+    stored = set(ResultStore(store).read(set(keys)))
+    result = study.run(out=None, store=store, executor=executor)
     conf = result.configurations
-    row = conf[conf["configuration"].map(lambda c: isinstance(c, (int, np.integer)))].iloc[0].to_dict()
-    row["n_computed"] = int(result.meta["n_computed"])
-    row["n_reused"] = int(result.meta["n_reused"])
-    row["records"] = ";".join(sorted(set(result.cases["key"].astype(str))))
-    return row
+    conf = conf[conf["configuration"].map(lambda c: isinstance(c, (int, np.integer)))].set_index("configuration")
+    rows, seen = [], set(stored)
+    by_conf = cases["configuration"].to_numpy()
+    for i in range(len(batch)):
+        mine = sorted({k for k, c in zip(keys, by_conf) if c == i})
+        row = conf.loc[i].to_dict()
+        row["n_computed"] = sum(k not in seen for k in mine)
+        row["n_reused"] = len(mine) - row["n_computed"]
+        seen.update(mine)
+        row["records"] = ";".join(sorted(set(result.cases.loc[result.cases["configuration"] == i, "key"].astype(str))))
+        rows.append(row)
+    return rows
+
+
+def warm_start_count(table: dict, names: list[str]) -> int:
+    """Trials started from the frequency-domain screening (``[optimise] warm_start``; default a
+    fifth of the budget, at least 1, at most 10; 0 for several objectives or another objective
+    than ``aep``, which the screening does not predict)."""
+    if table.get("warm_start") is not None:
+        return int(table["warm_start"])
+    if names != ["aep"]:
+        return 0
+    return max(1, min(10, int(table["n_trials"]) // 5))
+
+
+def startup_count(table: dict, n_warm: int) -> int:
+    """TPE's start before its model (``[optimise] n_startup_trials``): by default the warm start
+    plus a tenth of the budget (at least 2 trials, at most 10: optuna's default of 10 would spend
+    a 12-trial budget on its start)."""
+    if table.get("n_startup_trials") is not None:
+        return int(table["n_startup_trials"])
+    return max(2, n_warm + min(10, int(table["n_trials"]) // 10))
+
+
+def _tell(study, trial, row: dict, names: list[str], directions: list[str], constraints: dict) -> None:
+    """Tell optuna a finished trial: its objective(s), constraints and ``trials.csv`` columns."""
+    values = objective_values(row, names)
+    cons = constraint_values(row, constraints)
+    undefined = [n for n, v in zip(names, values) if math.isnan(v)]
+    for k in {*ROW_COLUMNS, *constraints, "n_computed", "n_reused", "records"}:
+        if k in row:
+            trial.set_user_attr(k, _plain_attr(row[k]))
+    trial.set_user_attr("feasible", bool(all(c <= 0 for c in cons)) and not undefined)
+    if undefined:  # e.g. AEP per line mass where no catalogue line passes: infeasible, worst value
+        trial.set_user_attr("objective_undefined", ", ".join(undefined))
+        # the sampler needs a number: the worst of its direction (trials.csv keeps NaN)
+        values = [(0.0 if d == "maximize" else 1.0e30) if math.isnan(v) else v for v, d in zip(values, directions)]
+        cons = [max(c, UNDEFINED_VIOLATION) for c in cons] + [UNDEFINED_VIOLATION]
+    trial.set_user_attr("constraints", cons)
+    for name, c in zip([*constraints, "objective_defined"], cons):
+        trial.set_constraint(name, c)
+    study.tell(trial, values if len(values) > 1 else values[0])
 
 
 def _plain_attr(value):
@@ -306,12 +367,13 @@ def optimise(path: str | Path, out: str | Path, *, overrides: list[str] | None =
     with directory_lock(out):
         storage = optuna.storages.RDBStorage(f"sqlite:///{(out / OPTUNA_DB).resolve()}")
         # constraints reach the samplers through Trial.set_constraint (optuna 5: constrained TPE, NSGA-II)
-        seed = int(table.get("seed", 1))
+        seed, budget = int(table.get("seed", 1)), int(table["n_trials"])
+        n_warm = warm_start_count(table, names)
         if len(names) > 1:
             sampler = optuna.samplers.NSGAIISampler(seed=seed)
-        else:
-            kw = {} if table.get("n_startup_trials") is None else {"n_startup_trials": int(table["n_startup_trials"])}
-            sampler = optuna.samplers.TPESampler(seed=seed, **kw)
+        else:  # multivariate TPE (the variables' joint density), its random start scaled with the budget
+            sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=startup_count(table, n_warm),
+                                                 multivariate=True, constant_liar=True)
         study = optuna.create_study(study_name=spec.name, storage=storage, sampler=sampler, directions=directions,
                                     load_if_exists=True)
         stored = study.user_attrs.get("problem")
@@ -326,67 +388,99 @@ def optimise(path: str | Path, out: str | Path, *, overrides: list[str] | None =
             storage.set_trial_state_values(t._trial_id, optuna.trial.TrialState.FAIL)
             study.enqueue_trial(t.params, skip_if_exists=False)
             logger.info("trial %d was interrupted: run again", t.number)
+        from .screening import finite_space
+
+        space = finite_space(variables)  # every design of a finite space (None: a continuous one)
+        if n_warm and not study.user_attrs.get("warm_start") and not study.get_trials(deepcopy=False):
+            # the physically informed start: the best designs of the linear frequency-domain screening first
+            from .screening import candidate_designs, screen_designs, warm_start
+
+            designs, _ = candidate_designs(variables)
+            screening = screen_designs(designs, lambda p: Study(parse_study(trial_data(data, p), source=str(path),
+                                                                             overrides=overrides)))
+            from ..output import atomic_write
+
+            atomic_write(out / SCREENING, lambda tmp: screening.to_csv(tmp, index=False))
+            for p in warm_start(screening, list(designs[0]) if designs else [], constraints, n_warm):
+                study.enqueue_trial(p, skip_if_exists=False)
+            study.set_user_attr("warm_start", len(screening))
+            logger.info("screened %d designs in the frequency domain; the best %d are the first trials",
+                        len(screening), n_warm)
 
         def counted() -> int:
             return sum(1 for t in study.get_trials(deepcopy=False)
                        if (t.state == optuna.trial.TrialState.COMPLETE and "duplicate_of" not in t.user_attrs)
                        or (t.state == optuna.trial.TrialState.FAIL and "error" in t.user_attrs))
 
-        def evaluated(params: dict):
-            for t in study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,)):
-                if "duplicate_of" not in t.user_attrs and t.params == params:
-                    return t
-            return None
+        pending: set = set()  # the trials of the batch being asked
 
-        n_asked, max_asked = 0, 20 * int(table["n_trials"])  # a discrete space smaller than the budget ends
+        def tried() -> dict:
+            """Designs evaluated, being evaluated or refused: key -> trial number."""
+            out_ = {}
+            for t in study.get_trials(deepcopy=False):
+                if "duplicate_of" in t.user_attrs or t.user_attrs.get("interrupted"):
+                    continue
+                if t.state in (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.FAIL) or t.number in pending:
+                    out_.setdefault(design_key(t.params), t.number)
+            return out_
 
+        n_parallel = int(table.get("parallel_trials") or 1)
+        n_asked, max_asked = 0, 20 * budget + len(space or ())  # a discrete space smaller than the budget ends
         n_evaluated = 0
         ex_ctx = OnDemand(executor_for(executor, n_workers=n_workers, scheduler=scheduler)) \
             if isinstance(executor, str) else OnDemand(executor, borrowed=True)
         with ex_ctx as ex:
-            while counted() < int(table["n_trials"]) and n_asked < max_asked:
-                trial = study.ask()
-                n_asked += 1
-                params = {v.key: v.suggest(trial) for v in variables}
-                twin = evaluated(params)
-                if twin is not None:  # a design evaluated before: answered from its trial, not counted
-                    for k, v in twin.user_attrs.items():
-                        trial.set_user_attr(k, v)
-                    trial.set_user_attr("duplicate_of", twin.number)
-                    for name, c in twin.constraints.items() if hasattr(twin, "constraints") else ():
-                        trial.set_constraint(name, c)
-                    study.tell(trial, twin.values if len(twin.values) > 1 else twin.values[0])
+            while counted() < budget and n_asked < max_asked:
+                batch: list = []
+                pending.clear()
+                while len(batch) < min(n_parallel, budget - counted()) and n_asked < max_asked:
+                    trial = study.ask()
+                    n_asked += 1
+                    params = {v.key: v.suggest(trial) for v in variables}
+                    seen = tried()
+                    twin = seen.get(design_key(params))
+                    if twin is None:
+                        batch.append((trial, params))
+                        pending.add(trial.number)
+                        continue
+                    # a design tried before: no record, no budget; failed for the sampler (no second
+                    # weight on one point) and, on a finite space, the nearest untried design queued
+                    trial.set_user_attr("duplicate_of", twin)
+                    study.tell(trial, state=optuna.trial.TrialState.FAIL)
+                    if space is not None:
+                        from .screening import nearest_untried
+
+                        nearest = nearest_untried(space, variables, params, set(seen))
+                        if nearest is None:
+                            break  # every design tried
+                        study.enqueue_trial(nearest, skip_if_exists=False)
+                if not batch:
+                    if space is not None and len(tried()) >= len(space):
+                        break
                     continue
                 try:
-                    row = _evaluate(data, params, source=str(path), overrides=overrides, store=out, executor=ex)
-                except InputError as exc:  # a design the input layer refuses: a failed trial, said why
-                    trial.set_user_attr("error", str(exc))
-                    study.tell(trial, state=optuna.trial.TrialState.FAIL)
-                    logger.warning("trial %d (%s) refused: %s", trial.number, params, exc)
+                    rows = _evaluate(data, [p for _, p in batch], source=str(path), overrides=overrides, store=out,
+                                     executor=ex)
+                except InputError:
+                    rows = []
+                    for trial, params in batch:  # find the design the input layer refuses: one at a time
+                        try:
+                            rows.append(_evaluate(data, [params], source=str(path), overrides=overrides, store=out,
+                                                  executor=ex)[0])
+                        except InputError as exc:  # a design the input layer refuses: a failed trial, said why
+                            rows.append(exc)
+                for (trial, params), row in zip(batch, rows):
                     n_evaluated += 1
-                    _write_trials(study, out, variables, names, constraints)
-                    continue
-                values = objective_values(row, names)
-                cons = constraint_values(row, constraints)
-                undefined = [n for n, v in zip(names, values) if math.isnan(v)]
-                for k in {*ROW_COLUMNS, *constraints, "n_computed", "n_reused", "records"}:
-                    if k in row:
-                        trial.set_user_attr(k, _plain_attr(row[k]))
-                trial.set_user_attr("feasible", bool(all(c <= 0 for c in cons)) and not undefined)
-                if undefined:  # e.g. AEP per line mass where no catalogue line passes: infeasible, worst value
-                    trial.set_user_attr("objective_undefined", ", ".join(undefined))
-                    # the sampler needs a number: the worst of its direction (trials.csv keeps NaN)
-                    values = [(0.0 if d == "maximize" else 1.0e30) if math.isnan(v) else v
-                              for v, d in zip(values, directions)]
-                    cons = [max(c, UNDEFINED_VIOLATION) for c in cons] + [UNDEFINED_VIOLATION]
-                trial.set_user_attr("constraints", cons)
-                for name, c in zip([*constraints, "objective_defined"], cons):
-                    trial.set_constraint(name, c)
-                study.tell(trial, values if len(values) > 1 else values[0])
-                n_evaluated += 1
-                frame = _write_trials(study, out, variables, names, constraints)
-                if on_trial is not None:
-                    on_trial(frame.iloc[-1].to_dict() if len(frame) else {})
+                    if isinstance(row, InputError):
+                        trial.set_user_attr("error", str(row))
+                        study.tell(trial, state=optuna.trial.TrialState.FAIL)
+                        logger.warning("trial %d (%s) refused: %s", trial.number, params, row)
+                        _write_trials(study, out, variables, names, constraints)
+                        continue
+                    _tell(study, trial, row, names, directions, constraints)
+                    frame = _write_trials(study, out, variables, names, constraints)
+                    if on_trial is not None:
+                        on_trial(frame.iloc[-1].to_dict() if len(frame) else {})
         frame = _write_trials(study, out, variables, names, constraints)
         best = best_design(frame, variables, names, directions, constraints)
         from ..output import write_json

@@ -68,7 +68,10 @@ def spectral_site_damage(spec: RecordSpec, table: ScatterTable, *, cells: Sequen
     xarray.Dataset
         ``dirlik`` and ``narrow_band``: damage per year per sea state and tide case
         [1/year] over (``sea_state``, ``tide``, ``component``), and their sums
-        ``total_dirlik``, ``total_narrow_band`` over ``component`` [1/year].
+        ``total_dirlik``, ``total_narrow_band`` over ``component`` [1/year]; the mean
+        linear PTO power ``mean_power`` per sea state and tide case [W] and the absorbed
+        energy of a year over the weighted cells ``energy_J_per_year`` [J/year] (the
+        screening of :mod:`moorfat.studies.screening`).
     """
     from .sweep import site_cases
 
@@ -98,6 +101,8 @@ def _spectral_damage(spec: RecordSpec, records: Sequence[RecordSpec], cases: pd.
     n_ss, n_tide = int(cases["sea_state"].max()) + 1, int(cases["tide"].max()) + 1
     dk = np.full((n_ss, n_tide, len(names)), np.nan)
     nb = np.full_like(dk, np.nan)
+    power = np.full((n_ss, n_tide), np.nan)
+    exposed = np.zeros((n_ss, n_tide))
     response_by_tide: dict[int, Any] = {}
     for rec, (_, case) in zip(records, cases.iterrows()):
         i, k = int(case["sea_state"]), int(case["tide"])
@@ -106,12 +111,15 @@ def _spectral_damage(spec: RecordSpec, records: Sequence[RecordSpec], cases: pd.
             lo = max(float(waves.omega_min), float(hydro.omega[0]))
             hi = min(float(waves.omega_max), float(hydro.omega[-1]))
             w = np.linspace(lo, hi, int(n_omega))
-            response_by_tide[k] = (w, response(rec.operating_point, hydro, w).tension)
-        w, rao = response_by_tide[k]
+            fr = response(rec.operating_point, hydro, w)
+            response_by_tide[k] = (w, fr.tension, fr.power)
+        w, rao, unit_power = response_by_tide[k]
         kw = {} if gamma is None else {"gamma": float(gamma)}
         s_eta = spectral_density(w, kind=kind, hm0=float(case["hm0"]), tp=float(case["tp"]), **kw)
         f, psd = w / (2.0 * np.pi), np.abs(rao) ** 2 * s_eta * 2.0 * np.pi  # [Hz], [N^2/Hz]
         weight = float(fraction.sel(sea_state=i, tide=k))
+        power[i, k] = float(np.trapezoid(unit_power * 2.0 * s_eta, w))  # a^2 = 2 S dw [W]
+        exposed[i, k] = weight
         for j, (comp, _) in enumerate(spec.fatigue):
             if comp.curve.mean_load_slope:
                 continue
@@ -124,6 +132,10 @@ def _spectral_damage(spec: RecordSpec, records: Sequence[RecordSpec], cases: pd.
         "narrow_band": (dims, nb, {"long_name": "narrow-band damage per year (linear frequency domain)",
                                    "units": "1/year"}),
     }, coords=coords)
+    out["mean_power"] = (dims[:2], power, {"long_name": "mean PTO power (linear frequency domain)", "units": "W"})
+    out["energy_J_per_year"] = ((), float(np.nansum(power * exposed)) * SECONDS_PER_YEAR,
+                                {"long_name": "absorbed PTO energy per year (linear frequency domain)",
+                                 "units": "J/year"})
     out["total_dirlik"] = out["dirlik"].sum(("sea_state", "tide"), skipna=False)
     out["total_narrow_band"] = out["narrow_band"].sum(("sea_state", "tide"), skipna=False)
     return out
