@@ -31,6 +31,7 @@ from moorfat.errors import InputError
 pytest.importorskip("optuna")
 
 GRID = Path(__file__).parent / "data" / "optimise" / "grid.toml"
+CONTINUOUS = Path(__file__).parent / "data" / "optimise" / "continuous.toml"
 
 
 def _write(tmp_path, optimise: str, name="s.toml") -> Path:
@@ -126,6 +127,104 @@ def test_the_optimiser_on_a_grid_space_is_the_grids_configurations(tmp_path):
     assert "7 Design answer" in html and 'id="design-best"' in html and 'id="fig-convergence"' in html
     assert 'id="design-sensitivity"' in html and 'id="fig-pareto"' not in html  # one objective: no front
     assert "Design answer" not in render_html(build_context(tmp_path / "grid"))
+
+
+@pytest.mark.slow
+def test_on_a_continuous_space_the_optimiser_reaches_the_dense_grids_best(tmp_path):
+    """Issue 23: on a continuous two-variable case (PTO damping x spring stiffness) the best
+    feasible design of 20 trials is within 2 % of the best feasible AEP of a dense 7 x 7 grid
+    (or above it: the grid's points straddle the fatigue constraint's boundary)."""
+    from moorfat.studies import Study
+    from moorfat.studies.optimise import optimise
+
+    grid = Study.from_toml(CONTINUOUS).run(out=tmp_path / "grid", n_workers=2)
+    conf = grid.configurations[grid.configurations["configuration"].map(lambda c: isinstance(c, int))]
+    assert len(conf) == 49
+    feasible = conf[conf["fatigue_life_years"] >= 5.0]
+    reference = float(feasible["aep_MWh"].max())
+    res = optimise(CONTINUOUS, tmp_path / "opt", n_workers=2)
+    assert len(res.trials) == 20 and res.best["feasible"] is True
+    best = res.best
+    assert best["values"]["aep"] >= 0.98 * reference, (best, reference)
+    assert best["design"]["fatigue_life_years"] >= 5.0
+    # its numbers are a study's: the best design's configuration row, recomputed from the store
+    assert res.study.meta["n_computed"] == 0
+    row = res.study.configurations.iloc[0]
+    assert row["aep_MWh"] == best["values"]["aep"]
+    # the trials after the screening's are the sampler's own (continuous values, not the lattice)
+    trials = res.trials
+    assert trials[["device.pto_damping", "device.spring_stiffness"]].drop_duplicates().shape[0] == 20
+
+
+@pytest.mark.slow
+def test_the_lines_material_and_diameter_as_variables(tmp_path):
+    """Issue 23 item 2: the tether's material and diameter ([device] tether_material,
+    tether_diameter: the line description) as optimiser variables. Each trial is the study's
+    configuration of that line bit for bit: its records simulated with the line's EA (new
+    records per line: the stiffness changes the loads and the energy) and its fatigue
+    component (``line = "tether"``) the line's."""
+    from moorfat.studies import Study
+    from moorfat.studies.optimise import optimise
+
+    path = GRID.parent / "line.toml"
+    study = Study.from_toml(path)
+    eas = [rs.device.tether_ea for rs in study.records_by_configuration]
+    assert len(set(eas)) == 4  # the chains' EA (modulus x area of each material and diameter)
+    grid = study.run(out=tmp_path / "grid", n_workers=2)
+    conf = grid.configurations[grid.configurations["configuration"].map(lambda c: isinstance(c, int))]
+    keys = ["device.tether_material", "device.tether_diameter"]
+    res = optimise(path, tmp_path / "opt", n_workers=2)
+    trials = res.trials
+    assert len(trials) == 4 and (trials["n_computed"] == 4).all()  # every line its own records
+    assert len(set(";".join(trials["records"]).split(";"))) == 16
+    merged = trials.merge(conf, on=keys, suffixes=("", "_grid"))
+    assert len(merged) == 4
+    assert (merged["objective.aep"] == merged["aep_MWh_grid"]).all()
+    assert (merged["fatigue_life_years"] == merged["fatigue_life_years_grid"]).all()
+    assert merged["objective.aep"].nunique() == 4  # the line's stiffness changes the energy
+    feasible = conf[conf["fatigue_life_years"] >= 10.0]
+    best = feasible.loc[feasible["aep_MWh"].idxmax()]
+    assert res.best["params"] == {k: best[k] for k in keys}
+
+
+def test_the_design_space_helpers_by_hand():
+    from moorfat.studies.optimise import Variable
+    from moorfat.studies.screening import (candidate_designs, corrected, design_key, finite_space, nearest_untried,
+                                           screened, variable_values, warm_start)
+
+    imm = Variable(key="device.immersion", kind="choice", choices=(0.0, 7.5))
+    damp = Variable(key="device.pto_damping", kind="float", low=1.0e5, high=3.0e5, step=1.0e5)
+    ctrl = Variable(key="device.control", kind="choice", choices=("none", "latching"))
+    stiff = Variable(key="device.spring_stiffness", kind="float", low=1.0, high=100.0, log=True)
+    assert variable_values(damp) == [1.0e5, 2.0e5, 3.0e5] and variable_values(stiff) is None
+    assert variable_values(stiff, 3) == pytest.approx([1.0, 10.0, 100.0])
+    assert variable_values(Variable(key="x", kind="integer", low=1, high=7, step=3)) == [1, 4, 7]
+    assert not screened("device.control") and not screened("simulation.duration") and screened("device.pto_damping")
+    space = finite_space([imm, damp, ctrl])
+    assert len(space) == 12 and finite_space([imm, stiff]) is None
+    designs, finite = candidate_designs([imm, damp, ctrl])
+    assert finite and len(designs) == 6 and all("device.control" not in d for d in designs)  # control not screened
+    designs, finite = candidate_designs([imm, stiff])
+    assert not finite and len(designs) == 2 * 17  # a lattice over the continuous range
+    tried = {design_key({"device.immersion": 0.0, "device.pto_damping": 1.0e5, "device.control": "none"})}
+    asked = {"device.immersion": 0.0, "device.pto_damping": 1.0e5, "device.control": "none"}
+    assert nearest_untried(space, [imm, damp, ctrl], asked, tried) == \
+        {"device.immersion": 0.0, "device.pto_damping": 2.0e5, "device.control": "none"}  # 0.5 away, not 1
+    assert nearest_untried(space[:1], [imm, damp, ctrl], asked, tried) is None
+    # the warm start: most energy among the designs whose screened life passes, then the least violating
+    screening = pd.DataFrame({"device.pto_damping": [1.0, 2.0, 3.0, 4.0], "aep_MWh": [10.0, 20.0, 30.0, 40.0],
+                              "fatigue_life_years": [40.0, 25.0, 15.0, 18.0], "error": ""})
+    cons = {"fatigue_life_years": {"min": 20.0}}
+    assert [d["device.pto_damping"] for d in warm_start(screening, ["device.pto_damping"], cons, 3)] == [2.0, 1.0, 4.0]
+    # its bias corrected by the time domain: the trials' life is 0.8 of the screening's, the energy 0.5
+    runs = [({"device.pto_damping": 1.0}, {"aep_MWh": 5.0, "fatigue_life_years": 32.0}),
+            ({"device.pto_damping": 2.0}, {"aep_MWh": 10.0, "fatigue_life_years": 20.0}),
+            ({"device.pto_damping": 2.5}, {"aep_MWh": 1.0, "fatigue_life_years": 1.0})]  # not screened: ignored
+    scaled = corrected(screening, ["device.pto_damping"], runs)
+    assert scaled["fatigue_life_years"].tolist() == pytest.approx([32.0, 20.0, 12.0, 14.4])
+    assert scaled["aep_MWh"].tolist() == pytest.approx([5.0, 10.0, 15.0, 20.0])
+    assert warm_start(scaled, ["device.pto_damping"], cons, 1) == [{"device.pto_damping": 2.0}]
+    assert corrected(screening, ["device.pto_damping"], runs[2:]) is None
 
 
 def _cli(*args, **kw):

@@ -76,6 +76,7 @@ TARGETS: dict[str, tuple[str, Any]] = {
     "campaign1_seconds": ("<=", 60.0),
     "campaign2_seconds": ("<=", 120.0),
     "study_rerun_seconds": ("<=", 3.0),
+    "optimise_40_trials_seconds": ("<=", 300.0),
 }
 
 #: Figures with their units and a one-line meaning (order of the report).
@@ -102,6 +103,8 @@ FIGURES: dict[str, tuple[str, str]] = {
                                "chain line, progressive stops, steps 0-2), all cores"),
     "study_rerun_seconds": ("s", "moorfat demo again on its finished output (every record stored, nothing changed), "
                                  "fresh process, report included"),
+    "optimise_40_trials_seconds": ("s", "moorfat optimise demo-optimise.toml: 40 trials of the demo's variables "
+                                        "(6 sea states, 10-minute records), 2 workers, warm BEM cache, no report"),
 }
 
 #: Sizes of the full run and of the ``--quick`` smoke run.
@@ -436,6 +439,15 @@ def run_benchmark(*, quick: bool = False, progress: Callable[[str], None] | None
         fig.update(campaigns)
         medians.update(campaigns)
         details["campaigns"] = campaign_details
+        import importlib.util
+
+        if importlib.util.find_spec("optuna") is not None:  # moorfat[optimise]; without it the figure is n/a
+            from .campaigns import measure_optimise
+
+            say("the 40-trial demo optimisation (demo-optimise.toml, 2 workers, warm BEM cache)")
+            opt = measure_optimise(workers=2)
+            fig["optimise_40_trials_seconds"] = medians["optimise_40_trials_seconds"] = opt["wall_seconds"]
+            details["optimise"] = opt
 
     from .campaigns import measure_rerun
 

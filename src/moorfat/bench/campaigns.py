@@ -21,14 +21,16 @@ import tempfile
 import time
 from pathlib import Path
 
-__all__ = ["CAMPAIGNS", "QUICK_DEMO", "campaign_lines", "measure_campaign", "measure_campaigns", "measure_rerun",
-           "rerun_lines"]
+__all__ = ["CAMPAIGNS", "QUICK_DEMO", "OPTIMISE_STUDY", "campaign_lines", "measure_campaign", "measure_campaigns",
+           "measure_rerun", "rerun_lines", "measure_optimise", "optimise_lines"]
 
 #: Figure name -> bundled study file.
 CAMPAIGNS = {"campaign1_seconds": "case-study-1.toml", "campaign2_seconds": "case-study-2.toml"}
 #: ``--set`` overrides of the demo in the ``--quick`` run, beside the quick run's coarse BEM mesh
 #: and frequencies (``moorfat.bench.benchmark.QUICK_HYDRODYNAMICS``): 2-minute records.
 QUICK_DEMO = ("simulation.duration=120",)
+#: The bundled optimisation of ``optimise_40_trials_seconds`` (the demo's variables, 40 trials).
+OPTIMISE_STUDY = "demo-optimise.toml"
 #: What the rerun of a finished study imports (its start-up floor).
 RERUN_IMPORTS = "import moorfat.cli, moorfat.studies.study, moorfat.studies.cache, moorfat.report.build, moorfat.inputs.config"
 
@@ -157,3 +159,64 @@ def rerun_lines(d: dict | None) -> list[str]:
             f"from an empty cache), rerun {d['rerun_seconds']:.2f} s with every record stored and nothing changed "
             f"({'tables and report kept' if d['reused'] else 'NOT reused: tables or report rewritten'}); a fresh "
             f"process importing what the rerun imports takes {d['imports_seconds']:.2f} s of it."]
+
+
+def _warm_bem(path: Path) -> None:
+    """Solve (or find in the cache) every geometry an optimisation's screened designs use."""
+    import tomllib
+
+    from ..studies.optimise import trial_data, variables_of
+    from ..studies.pool import hydro_for_spec
+    from ..studies.screening import candidate_designs
+    from ..studies.spec import parse_study
+
+    data = tomllib.loads(path.read_text())
+    spec = parse_study(data, source=str(path))
+    seen = set()
+    for design in candidate_designs(variables_of(spec.optimise))[0]:
+        rs = parse_study(trial_data(data, design), source=str(path)).records[0]
+        if rs.hydro_key() not in seen:
+            seen.add(rs.hydro_key())
+            hydro_for_spec(rs)
+
+
+def measure_optimise(*, workers: int = 2) -> dict:
+    """The bundled 40-trial optimisation of the demo's variables (:data:`OPTIMISE_STUDY`) in a
+    fresh process on ``workers`` workers with a warm BEM cache (the user's cache, its geometries
+    solved first, untimed), no report.
+
+    Returns
+    -------
+    dict
+        ``wall_seconds`` [s] of the whole command, ``n_trials``, ``n_records`` (computed, all
+        trials), ``n_reused``, ``n_feasible``, ``best_aep_MWh`` [MWh/year], ``workers``,
+        ``command``.
+    """
+    import pandas as pd
+
+    from ..datafiles import examples_folder
+
+    path = examples_folder() / OPTIMISE_STUDY
+    _warm_bem(path)
+    with tempfile.TemporaryDirectory(prefix="moorfat-bench-") as tmp:
+        out = Path(tmp) / "opt"
+        cmd = [sys.executable, "-m", "moorfat.cli", "optimise", str(path), "--out", str(out), "--no-report",
+               "--workers", str(int(workers))]
+        wall, _ = _timed(cmd, {**os.environ, "MPLBACKEND": "Agg"})
+        trials = pd.read_csv(out / "trials.csv")
+        best = json.loads((out / "best.json").read_text())
+    return {"wall_seconds": wall, "n_trials": int(len(trials)), "n_records": int(trials["n_computed"].sum()),
+            "n_reused": int(trials["n_reused"].sum()), "n_feasible": int(trials["feasible"].sum()),
+            "best_aep_MWh": (best.get("values") or {}).get("aep"), "workers": int(workers),
+            "command": f"moorfat optimise {OPTIMISE_STUDY} --out D --no-report --workers {int(workers)}"}
+
+
+def optimise_lines(d: dict | None) -> list[str]:
+    """The report's line on ``optimise_40_trials_seconds``."""
+    if not d:
+        return ["- optimisation: not run (quick mode)."]
+    return [f"- `optimise_40_trials_seconds` (`{d['command']}`, fresh process, warm BEM cache): {d['wall_seconds']:.1f} s "
+            f"for {d['n_trials']} trials ({d['n_feasible']} feasible, best AEP {d['best_aep_MWh']:.2f} MWh/year), "
+            f"{d['n_records']} records computed and {d['n_reused']} taken from the store (records two trials share), "
+            f"the frequency-domain screening of the warm start and each trial's fold, sizing and extreme loads "
+            "included."]

@@ -98,6 +98,10 @@ def _miss_reason(key: str, result: dict) -> str:
         why = (f"a fresh process importing what the rerun imports takes {r['imports_seconds']:.2f} s of it; the "
                f"first run took {r['first_seconds']:.1f} s" + ("" if r["reused"] else "; the rerun rewrote its "
                                                                "tables or report (not reused)"))
+    elif key == "optimise_40_trials_seconds" and d.get("optimise"):
+        o = d["optimise"]
+        why = (f"{o['n_trials']} trials, {o['n_records']} records computed, {o['n_reused']} reused, "
+               f"{o['workers']} workers")
     elif key in d.get("campaigns", {}):
         c = d["campaigns"][key]
         why = (f"BEM {c['bem_seconds']:.1f} s (records running beside it), the remaining records "
@@ -123,9 +127,9 @@ def _moordyn_lines(d: dict) -> list[str]:
 
 
 def _rerun_lines(d: dict) -> list[str]:
-    from .campaigns import rerun_lines
+    from .campaigns import optimise_lines, rerun_lines
 
-    return rerun_lines(d.get("study_rerun"))
+    return [*rerun_lines(d.get("study_rerun")), *optimise_lines(d.get("optimise"))]
 
 
 def render_report(result: dict) -> str:

@@ -47,6 +47,7 @@ import numpy as np
 import pandas as pd
 
 from ..constants import SECONDS_PER_HOUR, SECONDS_PER_YEAR
+from .contours import contour_points, contour_records  # noqa: F401  (their home before)
 from .governing import MAX_GOVERNING_SEEDS, assess_cell_samples
 from ..errors import InputError
 
@@ -244,74 +245,6 @@ def return_tensions(table: pd.DataFrame, fits: dict, opts: dict) -> pd.DataFrame
         rt.insert(0, "configuration", c)
         out.append(rt)
     return pd.concat(out, ignore_index=True) if out else pd.DataFrame()
-
-
-def contour_points(table, opts: dict, *, tp_method: str, spectrum: str, gamma) -> pd.DataFrame:
-    """Design sea states on the IFORM contour of the design return period (one per point).
-
-    Returns
-    -------
-    pandas.DataFrame
-        ``point``, ``hs`` [m], ``period`` [s] (the table's period type), ``tp`` [s].
-    """
-    from ..extremes.long_term import contour_design_points, fit_joint_model, iform_contour
-    from ..waves.spectra import SeaState
-
-    model = fit_joint_model(table)
-    contour = iform_contour(model, return_period=float(opts["design_return_period"]),
-                            state_duration=float(opts["storm_duration"]))
-    pts = contour_design_points(contour, n_points=int(opts["contour_points"]))
-    tps = []
-    for _, p in pts.iterrows():
-        if table.period_type == "te":
-            tps.append(SeaState.from_te(hs=p["hs"], te=p["period"], spectrum=spectrum, tp_method=tp_method,
-                                        gamma=gamma).tp)
-        elif table.period_type == "tp":
-            tps.append(float(p["period"]))
-        else:
-            from ..waves.spectra import peak_period
-
-            name = "t02" if table.period_type == "tz" else "t01"
-            tps.append(peak_period(kind=spectrum, hm0=float(p["hs"]), gamma=gamma, **{name: float(p["period"])}))
-    pts = pts.copy()
-    pts["tp"] = tps
-    return pts, contour
-
-
-def contour_records(configs: list, points: pd.DataFrame, tides: list, seeds) -> tuple[list, pd.DataFrame]:
-    """Records of every configuration x design point x weighted tide case x seed.
-
-    Parameters
-    ----------
-    configs : list of (int, RecordSpec)
-        Each configuration's index and base spec (at the mean level).
-    points : pandas.DataFrame
-        :func:`contour_points`.
-    tides : list of TideCase or (level [m], fraction [-])
-        The tide cases; the records are each configuration's spec at each weighted case's
-        level (:meth:`moorfat.sim.record.RecordSpec.at_level`).
-    seeds : sequence of int
-    """
-    from dataclasses import replace
-
-    from ..model.tide import check_tide_cases
-
-    cases = check_tide_cases(tides)
-    records, rows = [], []
-    for c, rs in configs:
-        for _, p in points.iterrows():
-            base = rs.with_waves(hs=float(p["hs"]), tp=float(p["tp"])).with_assessment(extremes=True)
-            for k, case in enumerate(cases):
-                if case.fraction == 0:
-                    continue
-                at_level = base.at_level(case.level, pretension=case.pretension)
-                for seed in seeds:
-                    label = f"c{c:03d}-contour{int(p['point'])}-tide{k}-seed{seed}"
-                    records.append(replace(at_level, seed=int(seed), label=label))
-                    rows.append({"configuration": c, "point": int(p["point"]), "tide": k, "seed": int(seed),
-                                 "hm0": float(p["hs"]), "period": float(p["period"]), "tp": float(p["tp"]),
-                                 "probability": 0.0, "tide_fraction": float(case.fraction)})
-    return records, pd.DataFrame(rows)
 
 
 def contour_tensions(cases: pd.DataFrame, peaks: list, opts: dict, contour, *, gravity: float = 9.81) -> pd.DataFrame:

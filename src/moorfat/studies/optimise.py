@@ -252,13 +252,14 @@ def _evaluate(data: dict, batch: list[dict], *, source: str, overrides: list[str
 
 def warm_start_count(table: dict, names: list[str]) -> int:
     """Trials started from the frequency-domain screening (``[optimise] warm_start``; default a
-    fifth of the budget, at least 1, at most 10; 0 for several objectives or another objective
-    than ``aep``, which the screening does not predict)."""
+    tenth of the budget, at least 1, at most 10: the screening's next best designs are its
+    neighbours, and its bias-corrected best follows them; 0 for several objectives or another
+    objective than ``aep``, which the screening does not predict)."""
     if table.get("warm_start") is not None:
         return int(table["warm_start"])
     if names != ["aep"]:
         return 0
-    return max(1, min(10, int(table["n_trials"]) // 5))
+    return max(1, min(10, int(table["n_trials"]) // 10))
 
 
 def startup_count(table: dict, n_warm: int) -> int:
@@ -268,6 +269,33 @@ def startup_count(table: dict, n_warm: int) -> int:
     if table.get("n_startup_trials") is not None:
         return int(table["n_startup_trials"])
     return max(2, n_warm + min(10, int(table["n_trials"]) // 10))
+
+
+def _corrected_start(study, out: Path, constraints: dict, n_warm: int, tried, finite: bool) -> None:
+    """Once the warm start's trials are evaluated: queue the best untried design of the screening
+    scaled to the time domain at them (:func:`moorfat.studies.screening.corrected`), once."""
+    import optuna
+
+    keys = study.user_attrs.get("warm_start_keys")
+    if not keys or study.user_attrs.get("corrected_start") is not None or not (out / SCREENING).is_file():
+        return
+    done = [t for t in study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,))
+            if "duplicate_of" not in t.user_attrs]
+    if len(done) < n_warm:
+        return
+    from .screening import corrected, warm_start
+
+    screening = pd.read_csv(out / SCREENING, keep_default_na=False, na_values=[""]).fillna({"error": ""})
+    scaled = corrected(screening, keys, [(t.params, t.user_attrs) for t in done])
+    seen = {design_key({k: p[k] for k in keys if k in p}) for p in
+            (t.params for t in study.get_trials(deepcopy=False))}
+    pick = None
+    if scaled is not None:
+        pick = next((p for p in warm_start(scaled, keys, constraints, len(scaled)) if design_key(p) not in seen), None)
+    study.set_user_attr("corrected_start", pick or {})
+    if pick is not None:
+        study.enqueue_trial(pick, skip_if_exists=False)
+        logger.info("the screening scaled to the time domain at %d trials: its best untried design next", len(done))
 
 
 def _tell(study, trial, row: dict, names: list[str], directions: list[str], constraints: dict) -> None:
@@ -404,6 +432,7 @@ def optimise(path: str | Path, out: str | Path, *, overrides: list[str] | None =
             for p in warm_start(screening, list(designs[0]) if designs else [], constraints, n_warm):
                 study.enqueue_trial(p, skip_if_exists=False)
             study.set_user_attr("warm_start", len(screening))
+            study.set_user_attr("warm_start_keys", list(designs[0]) if designs else [])
             logger.info("screened %d designs in the frequency domain; the best %d are the first trials",
                         len(screening), n_warm)
 
@@ -481,6 +510,7 @@ def optimise(path: str | Path, out: str | Path, *, overrides: list[str] | None =
                     frame = _write_trials(study, out, variables, names, constraints)
                     if on_trial is not None:
                         on_trial(frame.iloc[-1].to_dict() if len(frame) else {})
+                _corrected_start(study, out, constraints, n_warm, tried, space is not None)
         frame = _write_trials(study, out, variables, names, constraints)
         best = best_design(frame, variables, names, directions, constraints)
         from ..output import write_json

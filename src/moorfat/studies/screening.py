@@ -14,7 +14,11 @@ numbers). No time domain is run: a design costs a fraction of a second (one BEM 
 geometry, memoised). The designs the screening ranks best (most linear energy among those
 whose screened constraints pass) are the optimiser's first trials
 (``optuna.Study.enqueue_trial``); the sampler then refines them with the time-domain
-numbers, which the screening only approximates (no end stops, no control, linear PTO).
+numbers, which the screening only approximates (no end stops, no control, linear PTO). Once
+the warm start's trials are evaluated, the screening is scaled by the median ratio of the
+time-domain to the screened numbers at those designs (:func:`corrected`) and its best
+untried design is queued next: the linear model's bias (typically 10-15 % on energy and
+life) corrected by the runs.
 
 The candidates are every design of a finite space (choices, stepped and integer ranges) up
 to :data:`MAX_CANDIDATES`, else a lattice over each continuous range. Variables the linear
@@ -38,7 +42,7 @@ from ..errors import InputError
 logger = logging.getLogger(__name__)
 
 __all__ = ["MAX_CANDIDATES", "NOT_LINEAR", "screened", "variable_values", "candidate_designs", "screen_designs",
-           "warm_start", "finite_space", "nearest_untried", "design_key"]
+           "warm_start", "finite_space", "nearest_untried", "design_key", "corrected"]
 
 #: Most designs screened (a finite space larger than this is screened on a lattice) [-].
 MAX_CANDIDATES = 400
@@ -55,6 +59,7 @@ NOT_LINEAR = ("device.control", "device.latch_threshold", "device.lock_model", "
               "waves.random_amplitudes")
 #: Objectives and constraints the screening predicts (others are left to the time domain).
 SCREENED_OBJECTIVE = "aep"
+SCREENED_OBJECTIVE_COLUMN = "aep_MWh"
 SCREENED_CONSTRAINTS = ("fatigue_life_years",)
 
 
@@ -242,3 +247,48 @@ def nearest_untried(space: list[dict], variables, params: dict, tried: set[str])
         if d < best_d:
             best, best_d = design, d
     return best
+
+
+def corrected(screening: pd.DataFrame, keys: list[str], evaluated: list[tuple[dict, dict]]) -> pd.DataFrame | None:
+    """The screening scaled to the time domain where both were computed: each screened column
+    (``aep_MWh`` and :data:`SCREENED_CONSTRAINTS`) times the median ratio time domain /
+    screening over the evaluated designs the screening holds (a low-fidelity model with its
+    bias corrected by the high-fidelity runs).
+
+    Parameters
+    ----------
+    screening : pandas.DataFrame
+        :func:`screen_designs`.
+    keys : list of str
+        The screened variables.
+    evaluated : list of (dict, dict)
+        ``(params, configuration row)`` of the trials evaluated so far.
+
+    Returns
+    -------
+    pandas.DataFrame or None
+        ``screening`` with the corrected columns; ``None`` when no evaluated design is screened.
+    """
+    index = {design_key({k: r[k] for k in keys}): i for i, r in screening.iterrows()}
+    ratios: dict[str, list[float]] = {}
+    for params, row in evaluated:
+        i = index.get(design_key({k: params[k] for k in keys if k in params}))
+        if i is None:
+            continue
+        for column in (SCREENED_OBJECTIVE_COLUMN, *SCREENED_CONSTRAINTS):
+            fd, td = float(screening.at[i, column]), _number(row.get(column))
+            if math.isfinite(fd) and math.isfinite(td) and fd > 0 and td > 0:
+                ratios.setdefault(column, []).append(td / fd)
+    if not ratios:
+        return None
+    out = screening.copy()
+    for column, r in ratios.items():
+        out[column] = out[column] * float(np.median(r))
+    return out
+
+
+def _number(value) -> float:
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return math.nan
