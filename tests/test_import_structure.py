@@ -28,7 +28,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1] / "src" / "moorfat"
 
 LAYERS = {
-    "constants": 0, "errors": 0, "datafiles": 0, "output": 0, "_version": 0, "__init__": 0,
+    "constants": 0, "errors": 0, "datafiles": 0, "output": 0, "_version": 0, "_moved": 0, "__init__": 0,
     "model": 1, "fatigue": 1, "extremes": 1, "lines": 1, "waves": 1,
     "hydro": 2,
     "sim": 3,
@@ -50,10 +50,6 @@ def _modules() -> dict[str, Path]:
             continue
         out[".".join(rel.parts)] = path
     return out
-
-
-def _is_shim(path: Path) -> bool:
-    return "sys.modules[__name__] = _module" in path.read_text()
 
 
 def _imports(name: str, path: Path, modules: dict[str, Path]) -> set[str]:
@@ -87,7 +83,7 @@ def _imports(name: str, path: Path, modules: dict[str, Path]) -> set[str]:
 
 
 def _graph() -> dict[str, set[str]]:
-    modules = {k: v for k, v in _modules().items() if not _is_shim(v)}
+    modules = _modules()
     return {name: _imports(name, path, modules) for name, path in modules.items()}
 
 
@@ -161,3 +157,21 @@ def test_no_module_is_much_past_600_lines():
 ])
 def test_old_flat_names_still_import_for_one_release(old, new):
     assert importlib.import_module(old) is importlib.import_module(new)
+
+
+def test_every_old_name_is_its_moved_module_and_the_top_level_shows_only_layer_0():
+    """The old names resolve through one finder (moorfat._moved), not a file each: the
+    package's folder lists the pipeline's folders and the layer-0 modules only; the moved
+    module keeps its own name and spec."""
+    from moorfat._moved import MOVED
+
+    for old, new in MOVED.items():
+        module = importlib.import_module(f"moorfat.{old}")
+        assert module is importlib.import_module(f"moorfat.{new}"), old
+        assert module.__name__ == module.__spec__.name == f"moorfat.{new}"
+        assert not (ROOT / f"{old}.py").exists(), old
+    exec(f"from moorfat import {next(iter(MOVED))} as first", {})  # the from-import form too
+    top = sorted(p.stem for p in ROOT.glob("*.py"))
+    assert top == sorted(["__init__", "_moved", "_version", "constants", "datafiles", "errors", "output"]), top
+    with pytest.raises(ModuleNotFoundError):
+        importlib.import_module("moorfat.no_such_module")
