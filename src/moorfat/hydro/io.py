@@ -57,7 +57,7 @@ Every reader checks the frequency grid (finite, positive, strictly monotonic, at
 :class:`moorfat.errors.InputError` naming it and what is wrong; :func:`check_device`
 holds the file against the device (density, gravity, depth, and the heave hydrostatic
 stiffness against ``rho g S`` of the device's waterplane: a wrong WAMIT length scale
-shows there). :func:`file_hydrodynamics` is the configuration's side (``[hydrodynamics] file``; the
+shows there). :func:`moorfat.inputs.config.file_hydrodynamics` is the configuration's side (``[hydrodynamics] file``; the
 rules across ``[device]`` and ``[hydrodynamics]`` of a file hull are
 :func:`moorfat.inputs.validation.file_hull_problems`'s); :func:`model_key`
 and :func:`keyed_section` put the content hash, not the path, into the keys.
@@ -87,8 +87,8 @@ from .io_common import MIN_FREQUENCIES, assemble, bad_file
 logger = logging.getLogger(__name__)
 
 __all__ = ["FORMATS", "MIN_FREQUENCIES", "STIFFNESS_TOLERANCE", "PHASE_CONVENTION", "infer_format",
-           "file_set", "content_hash", "read_bem_file", "check_device", "file_path",
-           "file_hydrodynamics", "model_key", "keyed_section", "bad_file"]
+           "file_set", "content_hash", "read_bem_file", "check_device",
+           "check_format", "model_key", "keyed_section", "bad_file"]
 
 #: The formats read, by ``[hydrodynamics] format``.
 FORMATS: tuple[str, ...] = ("capytaine", "wamit", "nemoh")
@@ -139,7 +139,8 @@ def infer_format(path: str | os.PathLike) -> str:
     return _EXTENSIONS[ext]
 
 
-def _check_format(fmt: str | None, path: Path) -> str:
+def check_format(fmt: str | None, path: Path) -> str:
+    """The format of a BEM file: ``fmt`` checked against :data:`FORMATS`, or inferred from ``path``."""
     fmt = infer_format(path) if fmt is None else fmt
     if fmt not in FORMATS:
         raise InputError(f"allowed: {', '.join(FORMATS)}", key="hydrodynamics.format", value=fmt, rule="choice")
@@ -158,7 +159,7 @@ def file_set(path: str | os.PathLike, format: str | None = None) -> list[tuple[s
         If a required file does not exist.
     """
     p = Path(path)
-    fmt = _check_format(format, p)
+    fmt = check_format(format, p)
     if fmt == "capytaine":
         files = [("dataset", p)]
     elif fmt == "wamit":
@@ -238,7 +239,7 @@ def read_bem_file(path: str | os.PathLike, *, format: str | None = None, rho: fl
         than :data:`MIN_FREQUENCIES` values.
     """
     files = file_set(path, format)
-    fmt = _check_format(format, Path(path))
+    fmt = check_format(format, Path(path))
     if fmt != "wamit" and length_scale != 1.0:
         raise InputError("only WAMIT files are nondimensional; length_scale applies to format = \"wamit\"",
                          key="hydrodynamics.length_scale", value=length_scale, rule="bem-file")
@@ -400,48 +401,3 @@ def keyed_section(hydrodynamics: Mapping[str, Any]) -> dict[str, Any]:
 
 
 # ============================================================================ configuration
-def file_path(hydrodynamics: Mapping[str, Any], source: str | None) -> Path:
-    """Path of ``hydrodynamics.file``, relative paths resolved against the configuration file."""
-    path = Path(str(hydrodynamics["file"]))
-    if not path.is_absolute() and source not in (None, "", "<config>", "<batch>"):
-        path = Path(source).parent / path
-    return path
-
-
-def file_hydrodynamics(hydrodynamics: Mapping[str, Any], point: Any, *, source: str | None = None) -> dict:
-    """The validated ``[hydrodynamics]`` table of a file-based configuration.
-
-    Reads the file (memoised), checks it (:func:`read_bem_file`) and holds it against the
-    device at its operating point (:func:`check_device`).
-
-    Returns
-    -------
-    dict
-        ``file`` (absolute path), ``format``, ``length_scale`` (WAMIT) and the file's grid
-        ``omega_min``, ``omega_max`` [rad/s], ``n_omega``, so the band rules of
-        :func:`moorfat.inputs.validation.check_record` hold the waves against it.
-
-    Raises
-    ------
-    InputError
-        Naming the configuration file and ``hydrodynamics.file`` (or the key at fault).
-    """
-    from ..errors import raise_problems
-
-    path = file_path(hydrodynamics, source).resolve()
-    shown = hydrodynamics["file"]
-    try:
-        fmt = _check_format(hydrodynamics.get("format"), path)
-        scale = float(hydrodynamics.get("length_scale", 1.0))
-        ds = read_bem_file(path, format=fmt, rho=point.rho, g=point.g, length_scale=scale)
-    except InputError as exc:
-        key = exc.key or "hydrodynamics.file"
-        value = shown if key == "hydrodynamics.file" else exc.value
-        raise InputError(exc.reason, source=source, key=key, value=value, rule=exc.rule) from None
-    problems = check_device(ds, point)
-    raise_problems([type(p)(p.message, p.key, p.value, p.rule, source) for p in problems])
-    out = {"file": str(path), "format": fmt}
-    if fmt == "wamit":
-        out["length_scale"] = scale
-    out.update(omega_min=float(ds.omega[0]), omega_max=float(ds.omega[-1]), n_omega=int(ds.sizes["omega"]))
-    return out

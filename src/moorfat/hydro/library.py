@@ -89,7 +89,7 @@ class BemFile:
     Parameters
     ----------
     file : str
-        The file (absolute once validated, :func:`moorfat.hydro.io.file_hydrodynamics`).
+        The file (absolute once validated, :func:`moorfat.inputs.config.file_hydrodynamics`).
     format : str or None
         ``capytaine``, ``wamit`` or ``nemoh`` (``None``: from the extension).
     length_scale : float or None

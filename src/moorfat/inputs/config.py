@@ -35,7 +35,7 @@ from .schema import OLD_NAMES, REQUIRED_SECTIONS, check_config_data, run_schema 
 
 __all__ = ["RunConfig", "load", "validate", "parse_override", "apply_overrides", "set_value", "environment_table",
            "build_environment", "build_device", "build_settings", "build_bem", "build_fatigue", "check_inputs",
-           "hydro_for", "run", "HYDRO_DEFAULTS", "REQUIRED_SECTIONS"]
+           "hydro_for", "file_hydrodynamics", "run", "HYDRO_DEFAULTS", "REQUIRED_SECTIONS"]
 
 _NUMBER = (int, float)
 _WATER = ("water_depth", "rho", "g")
@@ -261,10 +261,56 @@ def build_bem(section: Mapping[str, Any], point: Any, *, source: str = "<config>
     from ..hydro.library import BemFile, BemSettings
 
     if "file" in section:
-        from ..hydro.io import file_hydrodynamics
-
         return BemFile(**file_hydrodynamics(section, point, source=source))  # read and checked against the point
     return BemSettings(**section)
+
+
+def file_path(hydrodynamics: Mapping[str, Any], source: str | None) -> Path:
+    """Path of ``hydrodynamics.file``, relative paths resolved against the configuration file."""
+    path = Path(str(hydrodynamics["file"]))
+    if not path.is_absolute() and source not in (None, "", "<config>", "<batch>"):
+        path = Path(source).parent / path
+    return path
+
+
+def file_hydrodynamics(hydrodynamics: Mapping[str, Any], point: Any, *, source: str | None = None) -> dict:
+    """The validated ``[hydrodynamics]`` table of a file-based configuration.
+
+    Reads the file (memoised), checks it (:func:`read_bem_file`) and holds it against the
+    device at its operating point (:func:`check_device`).
+
+    Returns
+    -------
+    dict
+        ``file`` (absolute path), ``format``, ``length_scale`` (WAMIT) and the file's grid
+        ``omega_min``, ``omega_max`` [rad/s], ``n_omega``, so the band rules of
+        :func:`moorfat.inputs.validation.check_record` hold the waves against it.
+
+    Raises
+    ------
+    InputError
+        Naming the configuration file and ``hydrodynamics.file`` (or the key at fault).
+    """
+    from ..errors import raise_problems
+    from ..hydro.io import check_device, check_format, read_bem_file
+
+    path = file_path(hydrodynamics, source).resolve()
+    shown = hydrodynamics["file"]
+    try:
+        fmt = check_format(hydrodynamics.get("format"), path)
+        scale = float(hydrodynamics.get("length_scale", 1.0))
+        ds = read_bem_file(path, format=fmt, rho=point.rho, g=point.g, length_scale=scale)
+    except InputError as exc:
+        key = exc.key or "hydrodynamics.file"
+        value = shown if key == "hydrodynamics.file" else exc.value
+        raise InputError(exc.reason, source=source, key=key, value=value, rule=exc.rule) from None
+    problems = check_device(ds, point)
+    raise_problems([type(p)(p.message, p.key, p.value, p.rule, source) for p in problems])
+    out = {"file": str(path), "format": fmt}
+    if fmt == "wamit":
+        out["length_scale"] = scale
+    out.update(omega_min=float(ds.omega[0]), omega_max=float(ds.omega[-1]), n_omega=int(ds.sizes["omega"]))
+    return out
 
 
 def build_fatigue(section: Mapping[str, Any] | None, *, source: str = "<config>",
