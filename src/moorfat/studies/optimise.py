@@ -27,7 +27,12 @@ one objective, NSGA-II for several), seeded; its trials live in ``DIR/optuna.db`
 so an optimisation killed at any moment continues from its stored trials (a trial cut short
 is run again: its records are in the store) and a finished one runs no trial and no record.
 The budget ``n_trials`` counts distinct designs: a design the sampler proposes again (on a
-discrete space) is answered from its first trial, neither evaluated nor counted.
+discrete space) is neither evaluated nor counted; it is a failed trial for the sampler (no
+second weight on one point) and the nearest untried design is queued instead. The first
+trials are the best designs of a frequency-domain screening (:mod:`.screening`), then its
+best design once its bias is corrected by those trials; TPE (multivariate, its random start
+scaled with the budget) continues. ``parallel_trials`` trials are asked together (the
+constant liar) and run as one study, their records on the executor together.
 
 Outputs in DIR: ``trials.csv`` (one row per trial: parameters, objective(s), the constrained
 columns, ``feasible``, the sized line, records computed / reused, the record keys it used),
@@ -217,13 +222,15 @@ ROW_COLUMNS = ("aep_MWh", "fatigue_life_years", "uls_utilisation", "peaks_over_t
                "sized_uls_utilisation", "sizing_note")
 
 
-def _evaluate(data: dict, batch: list[dict], *, source: str, overrides: list[str], store: Path, executor
-              ) -> list[dict]:
+def _evaluate(data: dict, batch: list[dict], *, source: str, overrides: list[str], store: Path, executor,
+              compiled: dict | None = None) -> list[dict]:
     """Run a batch of trials' configurations through the study runner as one study (their
     records on the executor together); each trial's configuration row and records.
 
     A record two trials of the batch share (or one already in the store) is computed once;
     ``n_computed`` counts a record computed now for the first trial of the batch using it.
+    ``compiled``: with ``{"pending": True}``, the first record to compute is first run once in
+    this process and discarded (:func:`_compile_here`), then ``pending`` is False.
     """
     from ..sim.record import record_key
     from .spec import parse_study
@@ -234,6 +241,10 @@ def _evaluate(data: dict, batch: list[dict], *, source: str, overrides: list[str
     records, cases, _ = study.expand()
     keys = [record_key(r) for r in records]
     stored = set(ResultStore(store).read(set(keys)))
+    todo = [r for r, k in zip(records, keys) if k not in stored]
+    if todo and compiled is not None and compiled.get("pending"):
+        compiled["pending"] = False
+        _compile_here(todo[0])
     result = study.run(out=None, store=store, executor=executor)
     conf = result.configurations
     conf = conf[conf["configuration"].map(lambda c: isinstance(c, (int, np.integer)))].set_index("configuration")
@@ -248,6 +259,19 @@ def _evaluate(data: dict, batch: list[dict], *, source: str, overrides: list[str
         row["records"] = ";".join(sorted(set(result.cases.loc[result.cases["configuration"] == i, "key"].astype(str))))
         rows.append(row)
     return rows
+
+
+def _compile_here(record) -> None:
+    """Run one record in this process and discard it: the worker pools the trials start (fork)
+    then inherit its compiled kernels instead of each worker loading them again (measured on
+    the demo's trials: 3.2-3.6 s per trial against 6.5-7.7 s). Nothing of it is kept, so no
+    number changes; a failure is only logged (the runner reports the record's own)."""
+    from .pool import hydro_for_spec, record_row
+
+    try:
+        record_row(0, record, hydro_for_spec(record))
+    except Exception:  # noqa: BLE001 - a speed-up only
+        logger.debug("compiling in the parent failed", exc_info=True)
 
 
 def warm_start_count(table: dict, names: list[str]) -> int:
@@ -456,6 +480,8 @@ def optimise(path: str | Path, out: str | Path, *, overrides: list[str] | None =
         n_parallel = int(table.get("parallel_trials") or 1)
         n_asked, max_asked = 0, 20 * budget + len(space or ())  # a discrete space smaller than the budget ends
         n_evaluated = 0
+        # a local pool forks per trial: compile the kernels once here for every worker to inherit
+        compiled = {"pending": isinstance(executor, str) and executor == "local" and n_workers != 1}
         ex_ctx = OnDemand(executor_for(executor, n_workers=n_workers, scheduler=scheduler)) \
             if isinstance(executor, str) else OnDemand(executor, borrowed=True)
         with ex_ctx as ex:
@@ -489,7 +515,7 @@ def optimise(path: str | Path, out: str | Path, *, overrides: list[str] | None =
                     continue
                 try:
                     rows = _evaluate(data, [p for _, p in batch], source=str(path), overrides=overrides, store=out,
-                                     executor=ex)
+                                     executor=ex, compiled=compiled)
                 except InputError:
                     rows = []
                     for trial, params in batch:  # find the design the input layer refuses: one at a time
@@ -543,7 +569,7 @@ def _write_trials(study, out: Path, variables: list[Variable], names: list[str],
         if t.state == optuna.trial.TrialState.FAIL and t.user_attrs.get("interrupted"):
             continue  # queued again: its rerun is the row
         if "duplicate_of" in t.user_attrs:
-            continue  # a design proposed again: answered from its first trial (the row)
+            continue  # a design proposed again: not evaluated (its first trial is the row)
         row: dict[str, Any] = {"trial": t.number, "state": t.state.name.lower()}
         for v in variables:
             row[v.key] = t.params.get(v.key)
