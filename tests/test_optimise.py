@@ -5,7 +5,14 @@
   immersions x 6 dampings x 3 spring stiffnesses, 4 sea states, 2-minute records), every
   trial is the grid's configuration: its AEP and fatigue life equal the grid's bit for bit,
   its records all come from the grid's store (none recomputed), and the best design is the
-  grid's best feasible one among the designs tried.
+  grid's best feasible one among the designs tried, and (issue 23's acceptance) it is the
+  grid's best feasible design of all 36, found within 12 trials; the frequency-domain
+  screening of the warm start ranks the 36 designs as the time domain does.
+* On a continuous two-variable case (``continuous.toml``) 20 trials reach within 2 % of the
+  best feasible AEP of a dense 7 x 7 grid.
+* The line's material and diameter as variables (``line.toml``): each trial is the sweep's
+  configuration bit for bit, its records simulated with the line's EA; the same trials two
+  at a time on the dask executor give the same rows.
 * An optimisation SIGKILLed and rerun continues from its stored trials (the trials before
   the kill kept, the budget completed, no record computed twice); a rerun of a finished one
   evaluates no trial and computes no record (both as subprocesses, the way a user runs it).
@@ -185,6 +192,15 @@ def test_the_lines_material_and_diameter_as_variables(tmp_path):
     feasible = conf[conf["fatigue_life_years"] >= 10.0]
     best = feasible.loc[feasible["aep_MWh"].idxmax()]
     assert res.best["params"] == {k: best[k] for k in keys}
+    # trials in parallel: two at a time (one study of two configurations), on the dask executor with 2
+    # workers, a new store: the same four rows bit for bit, each record computed once
+    text = path.read_text().replace('"../../../src/', f'"{Path(__file__).parents[1]}/src/')
+    (tmp_path / "par.toml").write_text(text.replace("n_trials = 4\n", "n_trials = 4\nparallel_trials = 2\n"))
+    par = optimise(tmp_path / "par.toml", tmp_path / "par", executor="dask", n_workers=2).trials
+    assert len(par) == 4 and par["n_computed"].sum() == 16
+    both = par.merge(trials, on=keys, suffixes=("", "_seq"))
+    assert len(both) == 4 and (both["objective.aep"] == both["objective.aep_seq"]).all()
+    assert (both["fatigue_life_years"] == both["fatigue_life_years_seq"]).all()
 
 
 def test_the_design_space_helpers_by_hand():
