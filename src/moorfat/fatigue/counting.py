@@ -4,8 +4,9 @@ Plain functions on plain data; nothing here depends on the simulator or the fati
 curves (:mod:`moorfat.fatigue` builds damage and assessments on them and re-exports
 them).
 
-* :func:`turning_points`, :func:`rainflow_cycles` (ASTM E1049-85 5.4.4, the ``rainflow``
-  package: residue counted as half cycles), :func:`count_cycles` (a named or user
+* :func:`turning_points`, :func:`rainflow_cycles` and :func:`rainflow_arrays` (ASTM E1049-85
+  5.4.4, the ``rainflow`` package's count compiled, :mod:`moorfat.fatigue.rainflow`: residue
+  counted as half cycles), :func:`count_cycles` (a named or user
   counter), :func:`range_histogram` and :func:`range_mean_matrix`.
 * :func:`tension_history`: the history every count and extreme of a simulated record is
   taken from, in the run and from the stored ``timeseries.nc`` alike -- the sampled series
@@ -45,6 +46,7 @@ logger = logging.getLogger(__name__)
 __all__ = [
     "turning_points",
     "rainflow_cycles",
+    "rainflow_arrays",
     "count_cycles",
     "range_histogram",
     "range_mean_matrix",
@@ -100,7 +102,10 @@ def turning_points(signal) -> np.ndarray:
 
 
 def rainflow_cycles(signal) -> pd.DataFrame:
-    """Rainflow cycles of a history (ASTM E1049-85 5.4.4, ``rainflow`` package) [1]_.
+    """Rainflow cycles of a history (ASTM E1049-85 5.4.4, the ``rainflow`` package's count) [1]_.
+
+    Counted by the compiled twin of ``rainflow.extract_cycles`` (:mod:`moorfat.fatigue.rainflow`:
+    the package's cycles, in its order, bit for bit).
 
     Parameters
     ----------
@@ -128,11 +133,28 @@ def rainflow_cycles(signal) -> pd.DataFrame:
     >>> cycles.groupby("range")["count"].sum().to_dict()
     {3.0: 0.5, 4.0: 1.5, 6.0: 0.5, 8.0: 1.0, 9.0: 0.5}
     """
-    import rainflow
+    rng, mean, cnt = rainflow_arrays(turning_points(signal))
+    return pd.DataFrame({"range": rng, "mean": mean, "count": cnt})
 
-    tp = turning_points(signal)
-    rows = [(r, m, c) for r, m, c, _, _ in rainflow.extract_cycles(tp)]
-    return pd.DataFrame(rows, columns=["range", "mean", "count"], dtype=float)
+
+def rainflow_arrays(signal) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`rainflow_cycles` as three arrays (no table): what the study's workers sum.
+
+    Parameters
+    ----------
+    signal : array_like
+        History, shape (n_time,) [e.g. N]; counted on its turning points.
+
+    Returns
+    -------
+    range, mean, count : numpy.ndarray
+        Per counted (half) cycle, in the counting order, shape (n_cycles,): the columns of
+        :func:`rainflow_cycles` (the compiled count of :mod:`moorfat.fatigue.rainflow`,
+        the ``rainflow`` package's cycles bit for bit).
+    """
+    from .rainflow import rainflow_arrays as _count
+
+    return _count(turning_points(signal))
 
 
 #: Cycle counters by name.
