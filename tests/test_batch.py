@@ -193,10 +193,10 @@ def test_killed_worker_is_reported_and_the_batch_goes_on(base, monkeypatch):
 
     real = reducers.run_record
 
-    def maybe_die(spec, hydro):
+    def maybe_die(spec, hydro, **kwargs):
         if spec.label == "crash":
             os._exit(3)  # a worker killed by the OS (fork start: workers inherit this patch)
-        return real(spec, hydro)
+        return real(spec, hydro, **kwargs)
 
     monkeypatch.setattr(reducers, "run_record", maybe_die)
     records = [base.with_settings(duration=60.0), dataclasses.replace(base, label="crash"),

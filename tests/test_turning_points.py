@@ -81,6 +81,73 @@ def test_history_without_turning_points_is_the_sampled_series_and_ties_keep_thei
         counting.tension_history({**rec, "turning_point_time": rec["turning_point_time"][::-1]}, "tension_pto")
 
 
+def _bits(a: np.ndarray, b: np.ndarray) -> bool:
+    return a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_compiled_merge_is_the_numpy_merge_bit_for_bit(seed):
+    """The compiled one-pass merge (fatigue/history_compiled.py) and the NumPy searchsorted/insert
+    form give the same history: stored points on samples, ties of stored points, starts
+    before, between and after the samples, no stored point after the start, none at all."""
+    from moorfat.fatigue.history_compiled import merge_history
+
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 60))
+    t = np.cumsum(rng.choice([0.1, 0.25, 1.0], size=n)) - 0.1
+    x = rng.normal(size=n)
+    m = int(rng.integers(0, 30))
+    tt = np.sort(np.concatenate([rng.choice(t, size=m // 2), rng.uniform(t[0] - 1.0, t[-1] + 1.0, size=m - m // 2)]))
+    if m > 2:
+        tt[m // 3] = tt[m // 3 + 1]  # two stored points at one time (a located switch)
+    xt = rng.normal(size=tt.size)
+    for t0 in (t[0] - 2.0, t[0], float(rng.uniform(t[0], t[-1])), float(t[n // 2]), t[-1], t[-1] + 5.0):
+        got = merge_history(t, x, tt, xt, t0)
+        ref = counting._merge_history_numpy(t, x, tt, xt, t0)
+        assert got is not None
+        assert _bits(got[0], ref[0]) and _bits(got[1], ref[1])
+    # times it does not take (not increasing, non-finite): None, and tension_history takes the NumPy form
+    if n > 1:
+        assert merge_history(t[::-1].copy(), x, tt, xt, t[0]) is None
+    bad = t.copy()
+    bad[0] = np.nan
+    assert merge_history(bad, x, tt, xt, t[0]) is None
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_compiled_record_window_is_the_numpy_window(seed):
+    """record_window's compiled pass (fatigue/history_compiled.py) gives the NumPy form's kept
+    samples and length bit for bit: uniform grids (whose float steps differ in the last bits),
+    uneven steps, an even and an odd number of steps, starts before, on and between samples."""
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(3, 400))
+    dt = float(rng.choice([0.1, 0.05, 0.3, 0.7]))
+    t = np.arange(n) * dt if seed % 2 else np.cumsum(rng.choice([dt, 2 * dt, 0.5 * dt], size=n)) + 3.0
+    for start in (0.0, float(t[n // 3] - t[0]), float(rng.uniform(0.0, t[-4] - t[0]))):
+        keep, duration = counting.record_window(t, start=start)
+        keep_ref, duration_ref = counting._record_window_numpy(t, start)
+        assert np.array_equal(keep, keep_ref) and _bits(np.float64(duration), np.float64(duration_ref))
+    # what the compiled pass does not take is refused by the NumPy form, as before
+    with pytest.raises(counting.InputError, match="too short"):
+        counting.record_window(t, start=float(t[-1] - t[0]))
+    with pytest.raises(counting.InputError, match="must increase"):
+        counting.record_window(np.concatenate([t, t[-1:]]), start=0.0)
+
+
+def test_record_history_is_the_numpy_merge(sphere_point, sphere_hydro):
+    """A simulated record's history (the compiled merge) is the NumPy merge of its arrays."""
+    from moorfat.waves.synthesis import regular_wave
+
+    st = simulation.SimulationSettings(duration=60.0, dt=0.1, output_step=0.3)
+    rec = simulation.simulate(sphere_point, sphere_hydro, regular_wave(amplitude=1.0, period=8.0), st, dataset=False)
+    start = 20.0
+    h = counting.tension_history(rec, "tension_fairlead", start=start)
+    ref = counting._merge_history_numpy(rec["time"], rec["tension_fairlead"], rec["turning_point_time"],
+                                        rec["tension_fairlead_turning_points"], rec["time"][0] + start)
+    assert h.time.size > rec["time"][rec["time"] >= start].size  # turning points between the samples
+    assert _bits(h.time, ref[0]) and _bits(h.value, ref[1])
+
+
 def test_integrator_tracker_stores_the_turning_points_of_the_evaluated_sequence():
     """`tracking.track_turning_point` fed point by point equals the turning points of the sequence
     (`counting.turning_points`), forced points added; the buffer grows when full."""

@@ -88,8 +88,11 @@ FIGURES: dict[str, tuple[str, str]] = {
                                      "(15 min, 20 segments, 10 t translator), one core; needs moorfat[moordyn]"),
     "moordyn_slowdown": ("-", "wall time of that MoorDyn-coupled record / the same record with moorfat's spring line"),
     "reference_ratio": ("-", "wall time of the plain-Python reference integrator / compiled, same record"),
-    "record_kernel_fraction": ("-", "the compiled RK4 call (integrator.integrate) / the worker's whole record "
-                                    "(moorfat.sim.reducers.evaluate_record), benchmark record, timed in the same calls"),
+    "record_kernel_fraction": ("-", "the compiled RK4 call (integrator.integrate) / the study's worker record "
+                                    "(evaluate_record without the dataset, the example's rainflow fatigue included, "
+                                    "the store row: moorfat.bench.kernel.study_worker), benchmark record, timed in the "
+                                    "same calls"),
+    "record_kernel_fraction_no_fatigue": ("-", "the same without the fatigue reducer (the record, its summary and row)"),
     "batch_records_per_second": ("1/s", "48 records of 30 min (24 sea states x 2 dampings), all cores"),
     "bem_seconds_per_frequency": ("s", "capytaine solve of the default sphere mesh, per frequency"),
     "bem_cache_hit_seconds": ("s", "the same call again, served from the disk cache"),
@@ -278,14 +281,13 @@ def run_benchmark(*, quick: bool = False, progress: Callable[[str], None] | None
     details["sim_record_s"] = spec.settings.duration
     share = integrator_share(spec, hydro, repeats=size["repeats"])
     details.update({k: share[k] for k in ("record_seconds", "integrate_seconds", "integrate_share")})
-    say("the bare kernel against the worker's whole record (sim.reducers.evaluate_record)")
-    fraction = kernel_fraction(spec, hydro, repeats=size["repeats"])
-    fig["record_kernel_fraction"] = fraction.pop("record_kernel_fraction")
-    medians["record_kernel_fraction"] = fraction.pop("record_kernel_fraction_median", None)
-    details["kernel_fraction"] = fraction
-    fatigue_spec = spec.with_fatigue(_example_fatigue())
-    fat = kernel_fraction(fatigue_spec, hydro, repeats=size["repeats"])
-    details["kernel_fraction_with_fatigue"] = fat
+    say("the bare kernel against the study's worker record (fatigue included) and without the fatigue reducer")
+    for key, s in (("record_kernel_fraction", spec.with_fatigue(_example_fatigue())),
+                   ("record_kernel_fraction_no_fatigue", spec)):
+        fraction = kernel_fraction(s, hydro, repeats=size["repeats"])
+        fig[key] = fraction.pop("record_kernel_fraction")
+        medians[key] = fraction.pop("record_kernel_fraction_median", None)
+        details["kernel_fraction" if key == "record_kernel_fraction" else "kernel_fraction_no_fatigue"] = fraction
     details["state_space_order"] = [ss.order for ss in hydro.state_space]
     end_spec = endstop_spec(size["duration"], hydrodynamics=hydro_kw)
     if end_spec is None:

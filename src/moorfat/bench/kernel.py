@@ -5,8 +5,9 @@ source run by the interpreter), :func:`reference_record` a record run with it (o
 the convolution reference); :func:`integrator_share` splits a record's wall time into the
 compiled :func:`moorfat.sim.integrator.integrate` call and the rest, and
 :func:`kernel_fraction` gives ``record_kernel_fraction``, the bare kernel over the
-worker's whole record (:func:`moorfat.sim.reducers.evaluate_record`), timed in the same
-calls. :mod:`moorfat.bench.benchmark` re-exports them.
+worker's whole record as a study's worker runs it (:func:`study_worker`:
+:func:`moorfat.sim.reducers.evaluate_record` without the xarray dataset, the reducers the
+spec asks for included), timed in the same calls. :mod:`moorfat.bench.benchmark` re-exports them.
 """
 
 from __future__ import annotations
@@ -21,7 +22,18 @@ from typing import Any
 from ..sim import integrator
 from ..studies.pool import RecordSpec, run_record
 
-__all__ = ["uncompiled_integrator", "integrator_share", "kernel_fraction", "reference_record", "timed_calls"]
+__all__ = ["uncompiled_integrator", "integrator_share", "kernel_fraction", "reference_record", "timed_calls",
+           "study_worker"]
+
+
+def study_worker(spec: RecordSpec, hydro: Any) -> Any:
+    """One record as a study's worker evaluates it (:func:`moorfat.studies.pool.record_row`):
+    :func:`moorfat.sim.reducers.evaluate_record` with ``dataset=False`` (the record's arrays,
+    the summary and the reducers of ``spec``; no xarray dataset) and the result's store row."""
+    from ..sim.reducers import evaluate_record
+
+    result, _ = evaluate_record(spec, hydro, dataset=False)
+    return result.to_dict()
 
 
 def timed_calls(fn: Callable[[], Any], repeats: int = 1) -> tuple[list[float], Any]:
@@ -75,9 +87,8 @@ def integrator_share(spec: RecordSpec, hydro: Any, repeats: int = 5, *,
     repeats : int
         Calls timed.
     worker : callable
-        :func:`moorfat.studies.pool.run_record` (the record) or
-        :func:`moorfat.sim.reducers.evaluate_record` (the record and its reducers, as a
-        study's worker runs it).
+        :func:`moorfat.studies.pool.run_record` (the record) or :func:`study_worker` (the
+        record and its reducers, as a study's worker runs it).
 
     Returns
     -------
@@ -113,9 +124,10 @@ def kernel_fraction(spec: RecordSpec, hydro: Any, repeats: int = 5) -> dict:
 
     The bare kernel is the compiled :func:`moorfat.sim.integrator.integrate` call of one
     record (its forcing built, no output assembled); the worker's record is
-    :func:`moorfat.sim.reducers.evaluate_record` of the same spec (waves, forcing, the
-    kernel, the dataset and summary, the reducers the spec asks for). Both are timed in
-    the same calls (:func:`integrator_share`).
+    :func:`study_worker` of the same spec (waves, forcing, the kernel, the record's arrays
+    and summary, the reducers the spec asks for: with fatigue components the rainflow
+    count and damage, as a study's worker computes them, and the store row). Both are
+    timed in the same calls (:func:`integrator_share`).
 
     Returns
     -------
@@ -123,11 +135,9 @@ def kernel_fraction(spec: RecordSpec, hydro: Any, repeats: int = 5) -> dict:
         ``record_kernel_fraction`` [-] (best kernel / best worker record),
         ``record_kernel_fraction_median`` [-] (median of the per-call ratios),
         ``worker_record_seconds``, ``kernel_seconds`` [s] (best), ``worker_rest_seconds``
-        [s] (their difference: waves, forcing, dataset, summary, reducers).
+        [s] (their difference: waves, forcing, arrays, summary, reducers, row).
     """
-    from ..sim.reducers import evaluate_record
-
-    share = integrator_share(spec, hydro, repeats=repeats, worker=evaluate_record)
+    share = integrator_share(spec, hydro, repeats=repeats, worker=study_worker)
     if share["integrate_share"] is None:
         return {"record_kernel_fraction": None}
     ratios = [k / r for k, r in zip(share["integrate_seconds_all"], share["record_seconds_all"])]

@@ -82,7 +82,7 @@ def _miss_reason(key: str, result: dict) -> str:
         k = d["kernel_fraction"]
         why = (f"the worker's record took {k['worker_record_seconds'] * 1e3:.1f} ms, the kernel "
                f"{k['kernel_seconds'] * 1e3:.1f} ms of it; the rest, {k['worker_rest_seconds'] * 1e3:.1f} ms, is the "
-               "wave synthesis and forcing, the output dataset and summary and the reducers")
+               "wave synthesis and forcing, the record's arrays and summary, the reducers and the row")
     elif key == "batch_records_per_second":
         why = (f"records ran {d['batch_worker_slowdown']:.2f} x slower in the workers than alone, parallel "
                f"efficiency {d['batch_parallel_efficiency']:.2f}")
@@ -175,14 +175,14 @@ def render_report(result: dict) -> str:
            f"({d['integrate_share'] * 100:.0f} %), wave synthesis, set-up, output dataset and summary the rest."
            if d.get("integrate_share") else "."),
         (f"- kernel fraction: the compiled RK4 call of the benchmark record takes "
-         f"{d['kernel_fraction']['kernel_seconds'] * 1e3:.1f} ms of the worker's "
-         f"{d['kernel_fraction']['worker_record_seconds'] * 1e3:.1f} ms (`moorfat.sim.reducers.evaluate_record`, "
-         "best of the calls, timed in the same calls); with the example's rainflow fatigue reducer "
-         f"{d['kernel_fraction_with_fatigue']['kernel_seconds'] * 1e3:.1f} of "
-         f"{d['kernel_fraction_with_fatigue']['worker_record_seconds'] * 1e3:.1f} ms "
-         f"(fraction {d['kernel_fraction_with_fatigue']['record_kernel_fraction']:.2f})."
+         f"{d['kernel_fraction']['kernel_seconds'] * 1e3:.1f} ms of the study's worker record, "
+         f"{d['kernel_fraction']['worker_record_seconds'] * 1e3:.1f} ms (`moorfat.bench.kernel.study_worker`: "
+         "`evaluate_record` without the xarray dataset, the example's rainflow fatigue reducer and the store "
+         "row; best of the calls, timed in the same calls); without the fatigue reducer "
+         f"{d['kernel_fraction_no_fatigue']['kernel_seconds'] * 1e3:.1f} of "
+         f"{d['kernel_fraction_no_fatigue']['worker_record_seconds'] * 1e3:.1f} ms."
          if d.get("kernel_fraction", {}).get("kernel_seconds") and
-         d.get("kernel_fraction_with_fatigue", {}).get("kernel_seconds") else "- kernel fraction: not measured."),
+         d.get("kernel_fraction_no_fatigue", {}).get("kernel_seconds") else "- kernel fraction: not measured."),
         (f"- end-stop record: bundled `{ENDSTOP_EXAMPLE}` ({d['endstop_summary']['end_stop_law']} stops), "
          f"{d['endstop_summary']['end_stop_hits_upper']} upper and {d['endstop_summary']['end_stop_hits_lower']} lower "
          f"stop contacts, {d['endstop_summary']['slack_events']} slack events, stops engaged "

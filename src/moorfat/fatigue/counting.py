@@ -306,6 +306,20 @@ def record_window(time, *, start: float = 0.0) -> tuple[np.ndarray, float]:
     t = np.asarray(time, dtype=float)
     if start < 0:
         raise InputError("must be >= 0", key="skip", value=start)
+    if t.size:
+        from .history_compiled import window_steps
+
+        fast = window_steps(t, t[0] + start)  # one compiled pass; None: times not finite and increasing
+        if fast is not None and t.size - fast[0] >= 3:
+            keep = np.zeros(t.size, bool)
+            keep[fast[0]:] = True
+            return keep, float((t.size - fast[0]) * fast[1])
+    return _record_window_numpy(t, start)
+
+
+def _record_window_numpy(t: np.ndarray, start: float) -> tuple[np.ndarray, float]:
+    """:func:`record_window` in NumPy (the reference of the compiled pass, and the form that
+    refuses a record: too short, or times that do not increase)."""
     keep = t >= t[0] + start if t.size else np.zeros(0, bool)
     if keep.sum() < 3:
         raise InputError("record too short after the transient", key="time", value=int(keep.sum()))
@@ -370,25 +384,36 @@ def tension_history(record: Mapping[str, Any], signal: str = "tension_fairlead",
     if t.shape != x.shape or t.ndim != 1:
         raise InputError(f"time {t.shape} and {signal} {x.shape} must be 1-D of one length", key=signal)
     t0 = t[0] + start if t.size else 0.0
-    keep = t >= t0
-    ts, xs = t[keep], x[keep]
     name = turning_point_variable(signal)
     if name not in record:
-        return History(ts, xs)
+        keep = t >= t0
+        return History(t[keep], x[keep])
     tt = np.asarray(record[TURNING_POINT_TIME], dtype=float)
     xt = np.asarray(record[name], dtype=float)
     if tt.shape != xt.shape or tt.ndim != 1:
         raise InputError(f"{TURNING_POINT_TIME} {tt.shape} and {name} {xt.shape} must be 1-D of one length", key=name)
     if np.any(np.diff(tt) < 0):
         raise InputError("turning-point times must not decrease", key=TURNING_POINT_TIME)
+    from .history_compiled import merge_history
+
+    merged = merge_history(t, x, tt, xt, t0)  # one compiled pass; None: unsorted or non-finite times
+    return History(*(merged if merged is not None else _merge_history_numpy(t, x, tt, xt, t0)))
+
+
+def _merge_history_numpy(t: np.ndarray, x: np.ndarray, tt: np.ndarray, xt: np.ndarray,
+                         t0: float) -> tuple[np.ndarray, np.ndarray]:
+    """The merge of :func:`tension_history` in NumPy (the reference of
+    :func:`moorfat.fatigue.history_compiled.merge_history`, and the form for times it does not take)."""
+    keep = t >= t0
+    ts, xs = t[keep], x[keep]
     sel = tt >= t0
     tt, xt = tt[sel], xt[sel]
     if tt.size == 0:
-        return History(ts, xs)
+        return ts, xs
     i = np.minimum(np.searchsorted(tt, ts), tt.size - 1)
     own = tt[i] != ts  # samples not already among the stored points
     ts, xs = ts[own], xs[own]
     # each stored point goes after the samples before it (no sample shares its time);
     # stored points at one time keep their order
     at = np.searchsorted(ts, tt)
-    return History(np.insert(ts, at, tt), np.insert(xs, at, xt))
+    return np.insert(ts, at, tt), np.insert(xs, at, xt)

@@ -61,6 +61,7 @@ from .counting import (  # noqa: F401  (re-exported: the counting layer lives in
     count_cycles,
     range_histogram,
     range_mean_matrix,
+    rainflow_arrays,
     rainflow_cycles,
     record_window,
     tension_history,
@@ -328,15 +329,21 @@ def assess_record(tension, *, duration: float, curve: CurveLike, counter: str | 
     """
     if duration <= 0:
         raise InputError("must be > 0", key="duration", value=duration)
-    cyc = count_cycles(tension, counter=counter)
-    d = miner_sum(cyc["range"], cyc["count"], curve=curve, means=cyc["mean"])
+    if isinstance(counter, str) and counter == "rainflow":  # count_cycles' columns, without the table
+        ranges, means, counts = rainflow_arrays(tension)
+        n_cycles = float(np.sum(counts))
+    else:
+        cyc = count_cycles(tension, counter=counter)
+        ranges, means, counts = cyc["range"], cyc["mean"], cyc["count"]
+        n_cycles = float(counts.sum())
+    d = miner_sum(ranges, counts, curve=curve, means=means)
     m = curve_slope(curve) if m is None else m
     n_ref = duration * 1.0 if n_ref is None else n_ref
     return {
-        "n_cycles": float(cyc["count"].sum()),
+        "n_cycles": n_cycles,
         "damage_per_record": d,
         "damage_per_year": annual_damage(d, duration=duration, p_sea_state=1.0),
-        "del": damage_equivalent_load(cyc["range"], cyc["count"], m=m, n_ref=n_ref),
+        "del": damage_equivalent_load(ranges, counts, m=m, n_ref=n_ref),
         "del_m": float(m),
         "del_n_ref": float(n_ref),
     }
@@ -389,7 +396,7 @@ def _component_rows(signals, components, *, duration, counter, n_ref, m, spectra
         if signal not in signals:
             raise InputError(f"no signal {signal!r}; available: {sorted(map(str, signals.keys()))}",
                              key=f"{comp.name}.signal", value=signal)
-        x = np.asarray(signals[signal], dtype=float)
+        x = None if signals[signal] is None else np.asarray(signals[signal], dtype=float)
         counted = x if histories is None or signal not in histories else np.asarray(histories[signal], dtype=float)
         res = assess_record(counted, duration=duration, curve=comp, counter=counter, n_ref=n_ref, m=m)
         row = {"component": comp.name, "signal": signal, "curve": comp.curve.name, **res}
@@ -470,7 +477,9 @@ def run_fatigue_rows(ds: xr.Dataset, components: Sequence[tuple[Component, str]]
                      n_ref: float | None = None, m: float | None = None, spectral: bool = True,
                      histories: Mapping[str, Any] | None = None) -> list[dict]:
     """:func:`assess_run` as a list of plain rows, one per component (same keys as its columns,
-    plus ``component``): what a batch worker reduces each record to, without a table."""
+    plus ``component``): what a batch worker reduces each record to, without a table (``ds``
+    may be any mapping of the record's arrays with ``attrs``, e.g. the worker's
+    :class:`moorfat.sim.record_output.RecordArrays`)."""
     import json
 
     if start is None:
@@ -478,16 +487,17 @@ def run_fatigue_rows(ds: xr.Dataset, components: Sequence[tuple[Component, str]]
             start = float(json.loads(ds.attrs.get("summary", "{}")).get("summary_start_s", 0.0))
         except (TypeError, ValueError):
             start = 0.0
-    time = ds["time"].to_numpy().astype(float)
+    time = np.asarray(ds["time"]).astype(float, copy=False)
     keep, duration = record_window(time, start=start)
     names = dict.fromkeys([*SIGNALS, *(signal for _, signal in components)])
-    signals = {name: ds[name].to_numpy()[keep] for name in names if name in ds}
     given = dict(histories or {})
     histories = {signal: given[signal] if signal in given else tension_history(ds, signal, start=start).value
                  for _, signal in components if signal in ds}
+    # the sampled signals are read only by the spectral estimates (the counts use the histories)
+    signals = {name: np.asarray(ds[name])[keep] if spectral else None for name in names if name in ds}
     rows = _component_rows(signals, components, duration=duration, counter="rainflow", n_ref=n_ref, m=m,
                            spectral=spectral, histories=histories)
-    first = float(time[keep][0])
+    first = float(time[int(np.argmax(keep))])  # the first sample kept
     for row in rows:
         row["record_start_s"] = first
         row["duration_s"] = duration

@@ -1,12 +1,21 @@
 """The output of a record: the xarray dataset (the one layout every record has, the
 spring line's and the MoorDyn line's), its turning points, extremes and JSON summary.
+
+:func:`record_output` assembles a record as plain arrays (:class:`RecordArrays`: the
+dataset's variables by name, its attributes, and the tension histories made from them,
+each made once); :meth:`RecordArrays.to_dataset` is the xarray dataset of the same arrays
+(:func:`record_dataset`, what ``moorfat simulate`` writes). A study's worker reduces the
+arrays (:mod:`moorfat.sim.reducers`) and builds no dataset.
 """
 
 from __future__ import annotations
 
+import json
 import logging
 import math
+from collections.abc import Iterator, Mapping
 from dataclasses import asdict
+from typing import Any
 
 import numpy as np
 
@@ -17,9 +26,64 @@ from .record_warnings import contact_warnings
 logger = logging.getLogger(__name__)
 
 
-def record_dataset(point: OperatingPoint, settings: SimulationSettings, *, time: np.ndarray, data: dict,
-                   events: np.ndarray, turning: np.ndarray, stats: np.ndarray, ramp: float, summary_start: float):
-    """Assemble a record's dataset and summary (the one layout every record has).
+class RecordArrays(Mapping):
+    """A record's output as plain arrays: its dataset's variables without the dataset.
+
+    A read-only mapping of variable name -> values (``time``, the :data:`OUTPUT_VARIABLES`,
+    the event table over ``event``, the turning points over ``turning_point``), with the
+    dataset's :attr:`attrs` (``summary``, ``settings``, ...), the dimension and attributes
+    of every variable, and the record's tension histories
+    (:func:`moorfat.fatigue.counting.tension_history`) made once and kept (:meth:`history`).
+
+    Parameters
+    ----------
+    variables : dict
+        Name -> ``(dimension, values, attributes)``, as the dataset's constructor takes them.
+    attrs : dict
+        The dataset's attributes.
+    """
+
+    def __init__(self, variables: dict[str, tuple[str, np.ndarray, dict]], attrs: dict[str, Any]):
+        self._variables = variables
+        self.attrs = attrs
+        self._histories: dict[tuple[str, float], Any] = {}
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self._variables[name][1]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._variables)
+
+    def __len__(self) -> int:
+        return len(self._variables)
+
+    def history(self, signal: str = "tension_fairlead", start: float = 0.0) -> Any:
+        """:func:`moorfat.fatigue.counting.tension_history` of ``signal`` from ``time[0] + start`` [s]
+        (made on the first call, the same arrays after; callers must not alter them)."""
+        key = (signal, float(start))
+        if key not in self._histories:
+            from ..fatigue.counting import tension_history
+
+            self._histories[key] = tension_history(self, signal, start=start)
+        return self._histories[key]
+
+    def to_dataset(self) -> Any:
+        """The record as :func:`moorfat.sim.simulation.simulate` returns it (xarray.Dataset of
+        these arrays, :attr:`attrs` copied)."""
+        import xarray as xr
+
+        # one constructor call (``time``, named after its dimension, becomes the index
+        # coordinate in this position): merging the event variables in afterwards re-aligns
+        # the whole dataset (1-3 ms per record, a tenth to a fifth of a 600 s record)
+        ds = xr.Dataset(self._variables)
+        ds.attrs.update(self.attrs)
+        return ds
+
+
+def record_output(point: OperatingPoint, settings: SimulationSettings, *, time: np.ndarray, data: dict,
+                  events: np.ndarray, turning: np.ndarray, stats: np.ndarray, ramp: float,
+                  summary_start: float) -> RecordArrays:
+    """Assemble a record's arrays and summary (the one layout every record has).
 
     Parameters
     ----------
@@ -42,13 +106,11 @@ def record_dataset(point: OperatingPoint, settings: SimulationSettings, *, time:
 
     Returns
     -------
-    xarray.Dataset
-        As :func:`simulate` returns it (``attrs["summary"]``, ``attrs["settings"]``).
+    RecordArrays
+        The variables and attributes of the record's dataset (``attrs["summary"]``, the
+        JSON summary, and ``attrs["settings"]``); its fairlead tension history from
+        ``summary_start`` made (the summary's extremes come from it).
     """
-    import json
-
-    import xarray as xr
-
     ev = events
     ev_vars = {
         "event_kind": ("event", np.array([{1: "upper_stop", -1: "lower_stop", 2: "slack"}[int(k)] for k in ev[:, 0]], dtype=str),
@@ -58,28 +120,36 @@ def record_dataset(point: OperatingPoint, settings: SimulationSettings, *, time:
         "event_peak_tension": ("event", ev[:, 3], {"units": "N", "long_name": "peak tension from the start to 2 s after the end"}),
         "event_rise_time": ("event", ev[:, 4] - ev[:, 1], {"units": "s", "long_name": "time from the event start to its peak tension"}),
     }
-    tp_vars = _turning_point_variables(turning)
-    # one constructor call (``time``, named after its dimension, becomes the index coordinate
-    # in this position): merging the event variables in afterwards re-aligns the whole
-    # dataset (1-3 ms per record, a tenth to a fifth of a 600 s record); same dataset
-    ds = xr.Dataset(
-        {
-            **{k: ("time", v, {"units": OUTPUT_VARIABLES[k][0], "long_name": OUTPUT_VARIABLES[k][1]})
-               for k, v in data.items()},
-            "time": ("time", time, {"units": "s", "long_name": "time"}),
-            **ev_vars,
-            **tp_vars,
-        }
-    )
+    variables = {
+        **{k: ("time", v, {"units": OUTPUT_VARIABLES[k][0], "long_name": OUTPUT_VARIABLES[k][1]}) for k, v in data.items()},
+        "time": ("time", time, {"units": "s", "long_name": "time"}),
+        **ev_vars,
+        **_turning_point_variables(turning),
+    }
+    record = RecordArrays(variables, {})
     summary = _summary_from_stats(stats, point=point, events=ev)
-    summary.update(_extremes({"time": time, "tension_fairlead": data["tension_fairlead"],
-                              **{k: v[1] for k, v in tp_vars.items()}}, start=summary_start))
+    summary.update(_extremes(record, start=summary_start))
     summary["ramp_duration_s"] = ramp
     summary["summary_start_s"] = summary_start
-    ds.attrs["summary"] = json.dumps(summary)
-    ds.attrs["settings"] = json.dumps(asdict(settings))
-    ds.attrs["phase_convention"] = "exp(+i omega t)"
-    return ds
+    record.attrs["summary"] = json.dumps(summary)
+    record.attrs["settings"] = json.dumps(asdict(settings))
+    record.attrs["phase_convention"] = "exp(+i omega t)"
+    return record
+
+
+def record_dataset(point: OperatingPoint, settings: SimulationSettings, *, time: np.ndarray, data: dict,
+                   events: np.ndarray, turning: np.ndarray, stats: np.ndarray, ramp: float, summary_start: float):
+    """Assemble a record's dataset and summary: :func:`record_output` as an xarray.Dataset.
+
+    Parameters are those of :func:`record_output`.
+
+    Returns
+    -------
+    xarray.Dataset
+        As :func:`simulate` returns it (``attrs["summary"]``, ``attrs["settings"]``).
+    """
+    return record_output(point, settings, time=time, data=data, events=events, turning=turning, stats=stats,
+                         ramp=ramp, summary_start=summary_start).to_dataset()
 
 
 def _turning_point_variables(tp: np.ndarray) -> dict:
@@ -107,10 +177,14 @@ def _turning_point_variables(tp: np.ndarray) -> dict:
 def _extremes(record, *, start: float) -> dict:
     """Maximum and minimum fairlead tension after ``start`` [s] and the time of the maximum,
     from the record's :func:`moorfat.fatigue.counting.tension_history` (the one origin of a record's
-    extremes; ``record``: the record's arrays by variable name)."""
-    from ..fatigue.counting import tension_history
+    extremes; ``record``: the record's arrays by variable name, a :class:`RecordArrays`
+    keeps the history for the reducers)."""
+    if isinstance(record, RecordArrays):
+        h = record.history("tension_fairlead", start)
+    else:
+        from ..fatigue.counting import tension_history
 
-    h = tension_history(record, "tension_fairlead", start=start)
+        h = tension_history(record, "tension_fairlead", start=start)
     i_max = int(np.argmax(h.value))
     i_min = int(np.argmin(h.value))
     return {"max_tension_N": float(h.value[i_max]), "min_tension_N": float(h.value[i_min]),
@@ -160,6 +234,4 @@ def summarize(ds) -> dict:
         ``std_tension_N`` [N], ``time_of_max_tension_s`` [s], ``slack_fraction`` [-],
         ``pretension_N`` [N], ``ramp_duration_s``, ``summary_start_s`` [s].
     """
-    import json
-
     return json.loads(ds.attrs["summary"])

@@ -36,7 +36,7 @@ __all__ = ["RecordResult", "ComponentFatigue", "Thresholds", "run_record", "eval
 ROW_META = ("index", "label", "seed", "error", "wall_seconds", "worker_pid")
 
 
-def run_record(spec: RecordSpec, hydro: HydroModel) -> Any:
+def run_record(spec: RecordSpec, hydro: HydroModel, *, dataset: bool = True) -> Any:
     """Run one record exactly as ``moorfat simulate`` does.
 
     Parameters
@@ -45,10 +45,13 @@ def run_record(spec: RecordSpec, hydro: HydroModel) -> Any:
     hydro : moorfat.hydro.radiation.HydroModel
         The model of ``spec``'s operating point and BEM table
         (:func:`moorfat.hydro.library.hydro_model`).
+    dataset : bool
+        ``False``: the record's arrays (:class:`moorfat.sim.record_output.RecordArrays`), no
+        xarray dataset (see :func:`moorfat.sim.simulation.simulate`).
 
     Returns
     -------
-    xarray.Dataset
+    xarray.Dataset or RecordArrays
         The record of :func:`moorfat.sim.simulation.simulate` (summary in ``attrs["summary"]``).
     """
     from ..waves.specs import wave_components
@@ -56,21 +59,38 @@ def run_record(spec: RecordSpec, hydro: HydroModel) -> Any:
 
     settings = spec.settings
     waves = wave_components(spec.run_waves, duration=settings.n_steps * settings.dt, source=spec.source)
-    return simulate(spec.operating_point, hydro, waves, settings)
+    return simulate(spec.operating_point, hydro, waves, settings, dataset=dataset)
 
 
-def evaluate_record(spec: RecordSpec, hydro: HydroModel) -> tuple[RecordResult, Any]:
+def evaluate_record(spec: RecordSpec, hydro: HydroModel, *, dataset: bool = True) -> tuple[RecordResult, Any]:
     """Run one record and reduce it in place: the worker function of every executor.
+
+    The reducers run on the record's arrays (:func:`run_record` with ``dataset=False``: the
+    tension history made once for the summary, the count and the peaks); the xarray
+    dataset of the same arrays is built only when asked (a study that keeps its time
+    series), so the result is the same either way.
+
+    Parameters
+    ----------
+    spec : RecordSpec
+    hydro : moorfat.hydro.radiation.HydroModel
+    dataset : bool
+        Also return the record as an xarray.Dataset (``False``: ``None``, the study's path).
 
     Returns
     -------
     result : RecordResult
         The reducers' output (:func:`reduce_record`).
-    dataset : xarray.Dataset
-        The record.
+    dataset : xarray.Dataset or None
+        The record (``None`` with ``dataset=False``).
     """
-    ds = run_record(spec, hydro)
-    return reduce_record(ds, spec), ds
+    from .record_output import RecordArrays
+
+    record = run_record(spec, hydro, dataset=False)
+    result = reduce_record(record, spec)
+    if not dataset:
+        return result, None
+    return result, record.to_dataset() if isinstance(record, RecordArrays) else record
 
 
 def reduce_record(ds: Any, spec: RecordSpec) -> RecordResult:
@@ -82,7 +102,7 @@ def reduce_record(ds: Any, spec: RecordSpec) -> RecordResult:
 
     Parameters
     ----------
-    ds : xarray.Dataset
+    ds : xarray.Dataset or RecordArrays
         The record (:func:`run_record`).
     spec : RecordSpec
 
@@ -90,20 +110,38 @@ def reduce_record(ds: Any, spec: RecordSpec) -> RecordResult:
     -------
     RecordResult
     """
-    from ..fatigue.counting import tension_history
-
     summary = dict(json.loads(ds.attrs["summary"]))
     if spec.device.survival_hm0 is not None:
         summary.update(survival_columns(summary, spec.in_survival))
     thresholds = spec.peak_threshold is not None or spec.extremes or spec.low_tension_threshold is not None
     history = None
-    if (spec.fatigue or thresholds) and ds["time"].size:
-        # the fairlead history after the transient, made once for the count and the peaks
-        start = float(summary.get("summary_start_s", 0.0)) - float(ds["time"].values[0])
-        history = tension_history(ds, "tension_fairlead", start=max(start, 0.0))
+    time = _values(ds, "time")
+    if (spec.fatigue or thresholds) and time.size:
+        # the fairlead history after the transient, made once for the summary, the count and the peaks
+        start = float(summary.get("summary_start_s", 0.0)) - float(time[0])
+        history = _history(ds, "tension_fairlead", max(start, 0.0))
     duration, fatigue = _fatigue(ds, spec, history) if spec.fatigue else (None, {})
     counts, peaks = _thresholds(ds, spec, history) if thresholds else (None, None)
     return RecordResult(summary=summary, fatigue_duration=duration, fatigue=fatigue, thresholds=counts, peaks=peaks)
+
+
+def _values(record: Any, name: str) -> Any:
+    """A record's variable as a NumPy array (an xarray.Dataset's or a RecordArrays', no copy)."""
+    import numpy as np
+
+    return np.asarray(record[name])
+
+
+def _history(record: Any, signal: str, start: float) -> Any:
+    """:func:`moorfat.fatigue.counting.tension_history` of a record; a RecordArrays gives the one it
+    made for its summary (the same arrays: one history per record)."""
+    from .record_output import RecordArrays
+
+    if isinstance(record, RecordArrays):
+        return record.history(signal, start)
+    from ..fatigue.counting import tension_history
+
+    return tension_history(record, signal, start=start)
 
 
 def survival_columns(summary: dict[str, Any], in_survival: bool) -> dict[str, Any]:
@@ -197,10 +235,10 @@ def _thresholds(ds: Any, spec: RecordSpec, history: Any) -> tuple[Thresholds | N
     from ..extremes.short_term import peaks_over_threshold
 
     summary = json.loads(ds.attrs["summary"])
-    t = ds["time"].values
+    t = _values(ds, "time")
     start = float(summary.get("summary_start_s", 0.0))
     keep = t >= start
-    tension = np.asarray(ds["tension_fairlead"].values[keep], dtype=float)
+    tension = np.asarray(_values(ds, "tension_fairlead")[keep], dtype=float)
     if len(tension) < 3:
         return None, None
     sample = record_peak_sample(ds, "tension_fairlead", start=start - float(t[0]), history=history)
@@ -213,9 +251,7 @@ def _thresholds(ds: Any, spec: RecordSpec, history: Any) -> tuple[Thresholds | N
     if not spec.extremes:
         return Thresholds(over, n_peaks, low), None
     if history is None:
-        from ..fatigue.counting import tension_history
-
-        history = tension_history(ds, "tension_fairlead", start=start - float(t[0]))
+        history = _history(ds, "tension_fairlead", start - float(t[0]))
     return Thresholds(over, n_peaks, low), label_record_peaks(ds, sample, history, start=start)
 
 
@@ -254,7 +290,7 @@ def label_record_peaks(ds: Any, sample: PeakSample, history: Any, *, start: floa
     if idx.size != sample.n_peaks:  # one history, one level: the same cycles
         raise RuntimeError(f"{idx.size} timed peaks for {sample.n_peaks} peaks of the record")
     names = ("event_kind", "event_start", "event_end", "event_peak_tension")
-    ev = {k: (np.asarray(ds[k].values) if k in ds else np.zeros(0)) for k in names}
+    ev = {k: (np.asarray(ds[k]) if k in ds else np.zeros(0)) for k in names}
     lab = label_peaks(np.asarray(history.time)[idx], sample.peaks, level=sample.level, duration=sample.duration,
                       start=start, record_maximum=float(sample.record_maxima[0]), std=sample.std, **ev)
     return PopulationSample(sample.excess, lab.population, sample.level, sample.std, sample.duration,

@@ -45,7 +45,9 @@ from .assembly import (  # noqa: F401  (re-exported: the assembly of a record li
     _hydrostatic_table, _parameters, _ramp_duration, _state_space_arrays, excitation_series, model_problems,
     record_excitation, record_forcing,
 )
-from .record_output import _extremes, _summary_from_stats, _turning_point_variables, record_dataset, summarize  # noqa: F401
+from .record_output import (  # noqa: F401
+    _extremes, _summary_from_stats, _turning_point_variables, record_dataset, record_output, summarize,
+)
 from .record_warnings import RIGID_CONTACT_WARNING, contact_warnings  # noqa: F401  (re-exported)
 
 logger = logging.getLogger(__name__)
@@ -56,6 +58,8 @@ def simulate(
     hydro: HydroModel,
     waves: WaveComponents | None,
     settings: SimulationSettings = SimulationSettings(),
+    *,
+    dataset: bool = True,
 ):
     """Simulate one record.
 
@@ -71,6 +75,10 @@ def simulate(
         record (excitation impulse response), or ``None`` = calm water (or free decay with
         the initial offsets of ``settings``).
     settings : SimulationSettings
+    dataset : bool
+        ``False``: return the record's arrays (:class:`moorfat.sim.record_output.RecordArrays`,
+        the same variables and attributes without the xarray dataset: what a study's worker
+        reduces). The MoorDyn tether returns its dataset either way.
 
     Returns
     -------
@@ -142,12 +150,12 @@ def simulate(
         "line_state": out[:, 7],
     }
     n_ev = min(int(stats[integrator.S_N_EVENTS]), settings.max_events)
-    ds = record_dataset(point, settings, time=time, data=data, events=events[:n_ev], turning=tp[:n_tp], stats=stats,
-                        ramp=ramp, summary_start=summary_from * dt)
-    ds.attrs["tension_note"] = (
+    record = record_output(point, settings, time=time, data=data, events=events[:n_ev], turning=tp[:n_tp],
+                           stats=stats, ramp=ramp, summary_start=summary_from * dt)
+    record.attrs["tension_note"] = (
         "massless power unit and inextensible tether: tension after the PTO equals the fairlead tension"
     )
-    return ds
+    return record.to_dataset() if dataset else record
 
 
 def _simulate_moordyn(point: OperatingPoint, hydro: HydroModel, waves, settings: SimulationSettings):

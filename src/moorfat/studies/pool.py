@@ -97,7 +97,7 @@ def _row(index: int, spec: RecordSpec, hydro: HydroModel | None, hydro_error: st
         row["seed"] = spec.effective_seed
         if hydro is None:
             raise RuntimeError(f"hydrodynamic model failed: {hydro_error}")
-        result, ds = evaluate_record(spec, hydro)
+        result, ds = evaluate_record(spec, hydro, dataset=keep)  # no xarray dataset unless it is kept
         row.update(result.to_dict())
     except Exception as exc:  # noqa: BLE001 - a failing record is reported, not raised
         row["error"] = f"{type(exc).__name__}: {exc}"
