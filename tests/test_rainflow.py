@@ -18,7 +18,7 @@ from generated import profile
 from moorfat.fatigue import counting
 from moorfat.fatigue.curves import make_component
 from moorfat.fatigue.miner import damage_equivalent_load, miner_sum
-from moorfat.fatigue.rainflow import extract_cycles
+from moorfat.fatigue.rainflow import extract_cycles, history_cycles
 
 
 def _reference(series) -> list[tuple[float, float, float, int, int]]:
@@ -92,3 +92,25 @@ def test_generated_tension_histories_damage_bit_for_bit(seed, n, mean):
                                                                                             m=3.0, n_ref=1800.0)
     cyc = counting.rainflow_cycles(x)
     assert _same_bits(cyc["range"].to_numpy(), ref[:, 0]) and _same_bits(cyc["count"].to_numpy(), ref[:, 2])
+
+
+@profile(max_examples=300)
+@given(st.lists(st.one_of(_values, st.integers(-3, 3).map(float)), max_size=120))
+def test_compiled_turning_points_and_count_of_a_history(series):
+    # the history's turning points taken in the compiled call (plateaus collapsed, the
+    # first and last points kept) are turning_points' and the cycles those of its output
+    x = np.asarray(series, dtype=float)
+    from moorfat.fatigue.rainflow import _turning_points
+
+    assert _same_bits(_turning_points(x), counting.turning_points(x))
+    ref = _reference(counting.turning_points(x))
+    r, m, c = history_cycles(x)
+    assert [(float(a), float(b), float(k)) for a, b, k in zip(r, m, c)] == [e[:3] for e in ref]
+
+
+def test_non_finite_history_is_refused_as_before():
+    with pytest.raises(counting.InputError, match="NaN or infinite"):
+        counting.rainflow_arrays([0.0, np.nan, 1.0])
+    with pytest.raises(counting.InputError, match="NaN or infinite"):
+        counting.turning_points([0.0, np.inf, 1.0])
+    assert counting.rainflow_arrays([np.nan])[0].size == 0  # one point: no cycle, as turning_points gives it

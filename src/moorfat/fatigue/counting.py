@@ -152,9 +152,12 @@ def rainflow_arrays(signal) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         :func:`rainflow_cycles` (the compiled count of :mod:`moorfat.fatigue.rainflow`,
         the ``rainflow`` package's cycles bit for bit).
     """
-    from .rainflow import rainflow_arrays as _count
+    from .rainflow import history_cycles
 
-    return _count(turning_points(signal))
+    x = np.asarray(signal, dtype=float).ravel()
+    if x.size >= 2 and not np.all(np.isfinite(x)):  # turning_points' check
+        raise InputError("the signal holds NaN or infinite values", key="signal")
+    return history_cycles(x)
 
 
 #: Cycle counters by name.

@@ -13,6 +13,8 @@ counts and every sum over them (the Miner damage, the DEL) are the package's bit
 the package stays the reference the tests compare against. The loop is plain scalar code
 over a few hundred to a few thousand turning points per record: compiled, a 30-minute
 record's count takes microseconds instead of the interpreter's milliseconds.
+:func:`history_cycles` takes the turning points of the history in the same compiled call
+(:func:`moorfat.fatigue.counting.turning_points`'s rule, the same points).
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["rainflow_arrays", "extract_cycles"]
+__all__ = ["rainflow_arrays", "extract_cycles", "history_cycles"]
 
 
 @numba.njit(cache=True)
@@ -154,3 +156,52 @@ def rainflow_arrays(turning: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nda
     """
     rng, mean, cnt, _, _ = extract_cycles(turning)
     return rng, mean, cnt
+
+
+@numba.njit(cache=True)
+def _turning_points(x: np.ndarray):  # pragma: no cover - compiled (covered through history_cycles)
+    """:func:`moorfat.fatigue.counting.turning_points` of a finite history, shape (n_turning,)."""
+    n = x.size
+    if n < 2:
+        return x.copy()
+    y = np.empty(n)  # plateaus collapsed: a point kept where it differs from the one before
+    y[0] = x[0]
+    m = 1
+    for i in range(1, n):
+        if x[i] - x[i - 1] != 0.0:
+            y[m] = x[i]
+            m += 1
+    if m < 3:
+        return y[:m].copy()
+    out = np.empty(m)
+    out[0] = y[0]
+    k = 1
+    for j in range(1, m - 1):
+        if (y[j + 1] - y[j]) * (y[j] - y[j - 1]) < 0.0:
+            out[k] = y[j]
+            k += 1
+    out[k] = y[m - 1]
+    return out[: k + 1]
+
+
+@numba.njit(cache=True)
+def _history_cycles(x: np.ndarray):  # pragma: no cover - compiled (covered through history_cycles)
+    tp = _turning_points(x)
+    rng, mean, cnt, _, _ = _count(tp, _reversals(tp))
+    return rng, mean, cnt
+
+
+def history_cycles(signal: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Rainflow cycles of a finite history, its turning points taken in the same compiled call.
+
+    Parameters
+    ----------
+    signal : numpy.ndarray
+        History, shape (n,) [e.g. N], finite (the caller checks).
+
+    Returns
+    -------
+    range, mean, count : numpy.ndarray
+        As :func:`rainflow_arrays` of :func:`moorfat.fatigue.counting.turning_points` of it.
+    """
+    return _history_cycles(np.ascontiguousarray(signal, dtype=np.float64).ravel())
