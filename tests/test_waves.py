@@ -39,6 +39,50 @@ def test_same_seed_same_record_and_no_repetition():
     assert np.corrcoef(eta[:1800], eta[1800:])[0, 1] < 0.2
 
 
+def _one_transform(components, h, *, dt, n_samples):
+    """The synthesis as it was before the parts: all columns in one inverse FFT (or one direct sum)."""
+    coef = h * (components.amplitude * np.exp(1j * components.phase))[:, None]
+    if components.on_grid:
+        n_fft = int(round(2 * np.pi / (components.d_omega * dt)))
+        index = np.rint(components.omega / components.d_omega).astype(int)
+        if abs(n_fft - 2 * np.pi / (components.d_omega * dt)) < 1e-6 * n_fft and index.max() < n_fft // 2:
+            spec = np.zeros((n_fft // 2 + 1, h.shape[1]), dtype=complex)
+            spec[index] = coef
+            base = np.fft.irfft(spec, n=n_fft, axis=0)
+            base *= n_fft / 2.0
+            return np.concatenate([base] * (n_samples // n_fft + 1))[:n_samples]
+    t = np.arange(n_samples) * dt
+    out = np.zeros((n_samples, h.shape[1]))
+    for i0 in range(0, n_samples, 4096):
+        out[i0 : i0 + 4096] = (np.exp(1j * np.outer(t[i0 : i0 + 4096], components.omega)) @ coef).real
+    return out
+
+
+@pytest.mark.parametrize("n_samples", [1000, 3600, 3601, 7900])
+@pytest.mark.parametrize("grid", [True, False])
+def test_synthesis_in_parts_is_the_one_transform_bit_for_bit(n_samples, grid):
+    """The forcing's parts (force and free surface in their own C-contiguous arrays, each column
+    its own inverse FFT written in place) are the columns of one transform of them side by side:
+    records shorter than, equal to, one sample longer than and twice the repeat period, and
+    off-grid components (the direct sum)."""
+    from moorfat.waves.synthesis import WaveComponents, synthesize_parts
+
+    waves = irregular_wave(_density, duration=1800.0, seed=5)
+    if not grid:
+        waves = WaveComponents(omega=waves.omega[::7] * 1.0001, amplitude=waves.amplitude[::7],
+                               phase=waves.phase[::7])
+    rng = np.random.default_rng(2)
+    force = rng.normal(size=(len(waves.omega), 2)) + 1j * rng.normal(size=(len(waves.omega), 2))
+    whole = _one_transform(waves, np.column_stack([force, np.ones(len(waves.omega))]), dt=0.5, n_samples=n_samples)
+    f, e = synthesize_parts(waves, [force, np.ones((len(waves.omega), 1))], dt=0.5, n_samples=n_samples)
+    assert f.flags.c_contiguous and f.shape == (n_samples, 2) and e.shape == (n_samples, 1)
+    assert f.tobytes() == np.ascontiguousarray(whole[:, :2]).tobytes()
+    assert e[:, 0].tobytes() == np.ascontiguousarray(whole[:, 2]).tobytes()
+    one = synthesize(waves, np.ones(len(waves.omega)), dt=0.5, n_samples=n_samples)
+    alone = _one_transform(waves, np.ones((len(waves.omega), 1), dtype=complex), dt=0.5, n_samples=n_samples)
+    assert one.tobytes() == np.ascontiguousarray(alone[:, 0]).tobytes()
+
+
 def test_direct_and_impulse_response_excitation_agree(sphere_point, sphere_hydro):
     """Same free surface through both excitation routes: heave within 2 % RMS."""
     duration, dt = 900.0, 0.1

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..hydro.radiation import HydroModel
 from ..model.statics import OperatingPoint
-from ..waves.synthesis import WaveComponents, WaveRecord, excitation_impulse_response, half_cosine_ramp, synthesize
+from ..waves.synthesis import WaveComponents, WaveRecord, excitation_impulse_response, half_cosine_ramp, synthesize_parts
 
 logger = logging.getLogger(__name__)
 
@@ -340,15 +340,15 @@ def excitation_series(
         return record_excitation(hydro, waves, dt=dt, n_samples=n_samples, ramp_duration=ramp_duration)
     if waves is None or len(waves.omega) == 0:
         return np.zeros((n_samples, 2)), np.zeros(n_samples)
-    h = np.column_stack([hydro.excitation_at(waves.omega), np.ones(len(waves.omega))])
-    series = synthesize(waves, h, dt=dt, n_samples=n_samples)
-    force = np.ascontiguousarray(series[:, :2])
+    # the force (C-contiguous, as the integrator reads it) and the free surface, each in its own array
+    force, eta = synthesize_parts(waves, [hydro.excitation_at(waves.omega), np.ones((len(waves.omega), 1))], dt=dt,
+                                  n_samples=n_samples)
     # the ramp is 1 after ramp_duration: only the samples inside it are multiplied (x 1.0
     # is exact, so the force is the one of multiplying them all)
     t = np.arange(n_samples) * dt
     n_ramp = int(np.searchsorted(t, ramp_duration, side="left")) if ramp_duration > 0 else 0
     force[:n_ramp] *= half_cosine_ramp(t[:n_ramp], ramp_duration)[:, None]
-    return force, series[:, 2]
+    return force, eta[:, 0]
 
 
 def record_forcing(point: OperatingPoint, hydro: HydroModel, waves, settings: SimulationSettings):

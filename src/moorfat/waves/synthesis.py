@@ -148,32 +148,60 @@ def synthesize(components: WaveComponents, transfer: np.ndarray, *, dt: float, n
     """
     h = np.asarray(transfer, dtype=complex)
     squeeze = h.ndim == 1
-    if squeeze:
-        h = h[:, None]
-    coef = h * (components.amplitude * np.exp(1j * components.phase))[:, None]
-    out = None
+    out = synthesize_parts(components, [h[:, None] if squeeze else h], dt=dt, n_samples=n_samples)[0]
+    return out[:, 0] if squeeze else out
+
+
+def synthesize_parts(components: WaveComponents, transfers, *, dt: float, n_samples: int) -> list[np.ndarray]:
+    """:func:`synthesize` of several transfer functions, each response in its own array.
+
+    The same numbers as :func:`synthesize` of the transfer functions side by side, column
+    for column (each column is its own inverse FFT, or the columns of one direct sum); each
+    part is written C-contiguous in place (no copy to take a part out of the whole), the
+    form the integrator's forcing takes.
+
+    Parameters
+    ----------
+    components : WaveComponents
+    transfers : sequence of numpy.ndarray
+        Complex transfer functions, each shape (n, n_out_k).
+    dt : float
+        Sample step [s].
+    n_samples : int
+        Samples from ``t = 0``.
+
+    Returns
+    -------
+    list of numpy.ndarray
+        Per transfer function, shape (n_samples, n_out_k), C-contiguous.
+    """
+    hs = [np.asarray(h, dtype=complex) for h in transfers]
+    weight = (components.amplitude * np.exp(1j * components.phase))[:, None]
     if components.on_grid:
         n_fft_f = 2 * math.pi / (components.d_omega * dt)
         n_fft = int(round(n_fft_f))
         index = np.rint(components.omega / components.d_omega).astype(int)
         if abs(n_fft - n_fft_f) < 1e-6 * n_fft_f and index.max() < n_fft // 2:
-            spec = np.zeros((n_fft // 2 + 1, h.shape[1]), dtype=complex)
-            spec[index] = coef
-            base = np.fft.irfft(spec, n=n_fft, axis=0)
-            base *= n_fft / 2.0
-            if n_samples <= n_fft:
-                out = base[:n_samples]
-            else:  # the record repeats every n_fft samples
-                out = np.empty((n_samples, h.shape[1]))
-                for i0 in range(0, n_samples, n_fft):
+            parts = []
+            for h in hs:
+                spec = np.zeros((n_fft // 2 + 1, h.shape[1]), dtype=complex)
+                spec[index] = h * weight
+                out = np.empty((max(n_samples, n_fft), h.shape[1]))
+                base = out[:n_fft]
+                np.fft.irfft(spec, n=n_fft, axis=0, out=base)
+                base *= n_fft / 2.0
+                for i0 in range(n_fft, n_samples, n_fft):  # the record repeats every n_fft samples
                     out[i0 : i0 + n_fft] = base[: n_samples - i0]
-    if out is None:
-        t = np.arange(n_samples) * dt
-        out = np.zeros((n_samples, h.shape[1]))
-        for i0 in range(0, n_samples, 4096):
-            e = np.exp(1j * np.outer(t[i0 : i0 + 4096], components.omega))
-            out[i0 : i0 + 4096] = (e @ coef).real
-    return out[:, 0] if squeeze else out
+                parts.append(out[:n_samples])
+            return parts
+    coef = np.concatenate(hs, axis=1) * weight
+    t = np.arange(n_samples) * dt
+    whole = np.zeros((n_samples, coef.shape[1]))
+    for i0 in range(0, n_samples, 4096):
+        e = np.exp(1j * np.outer(t[i0 : i0 + 4096], components.omega))
+        whole[i0 : i0 + 4096] = (e @ coef).real
+    edges = np.cumsum([0] + [h.shape[1] for h in hs])
+    return [np.ascontiguousarray(whole[:, a:b]) for a, b in zip(edges[:-1], edges[1:])]
 
 
 def half_cosine_ramp(t: np.ndarray, ramp_duration: float) -> np.ndarray:
