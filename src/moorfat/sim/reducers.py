@@ -120,7 +120,7 @@ def reduce_record(ds: Any, spec: RecordSpec) -> RecordResult:
         # the fairlead history after the transient, made once for the summary, the count and the peaks
         start = float(summary.get("summary_start_s", 0.0)) - float(time[0])
         history = _history(ds, "tension_fairlead", max(start, 0.0))
-    duration, fatigue = _fatigue(ds, spec, history) if spec.fatigue else (None, {})
+    duration, fatigue = _fatigue(ds, spec, history, summary) if spec.fatigue else (None, {})
     counts, peaks = _thresholds(ds, spec, history) if thresholds else (None, None)
     return RecordResult(summary=summary, fatigue_duration=duration, fatigue=fatigue, thresholds=counts, peaks=peaks)
 
@@ -188,13 +188,16 @@ def fatigue_columns(ds: Any, spec: RecordSpec, *, history: Any = None) -> dict[s
     return RecordResult(fatigue_duration=duration, fatigue=fatigue).to_row()
 
 
-def _fatigue(ds: Any, spec: RecordSpec, history: Any) -> tuple[float, dict[str, ComponentFatigue]]:
-    """The record length after the transient [s] and each component's fatigue (:func:`fatigue_columns`)."""
+def _fatigue(ds: Any, spec: RecordSpec, history: Any,
+             summary: dict | None = None) -> tuple[float, dict[str, ComponentFatigue]]:
+    """The record length after the transient [s] and each component's fatigue (:func:`fatigue_columns`;
+    ``summary``: the record's summary when the caller has read it, for its ``summary_start_s``)."""
     from ..fatigue.damage import run_fatigue_rows
 
     a = spec.assessment
     given = None if history is None else {"tension_fairlead": history.value}
-    rows = run_fatigue_rows(ds, a.fatigue, n_ref=a.n_ref, m=a.del_m, spectral=False, histories=given)
+    start = None if summary is None else float(summary.get("summary_start_s", 0.0))  # as run_fatigue_rows reads it
+    rows = run_fatigue_rows(ds, a.fatigue, start=start, n_ref=a.n_ref, m=a.del_m, spectral=False, histories=given)
     out = {}
     for r in rows:
         # sum n S^m of the record (S the tension range [N], m the DEL slope): lets
