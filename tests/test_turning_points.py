@@ -118,11 +118,14 @@ def test_compiled_merge_is_the_numpy_merge_bit_for_bit(seed):
 def test_compiled_record_window_is_the_numpy_window(seed):
     """record_window's compiled pass (fatigue/history_compiled.py) gives the NumPy form's kept
     samples and length bit for bit: uniform grids (whose float steps differ in the last bits),
-    uneven steps, an even and an odd number of steps, starts before, on and between samples."""
+    uneven steps from a few values and all distinct, an even and an odd number of steps,
+    starts before, on and between samples."""
     rng = np.random.default_rng(seed)
     n = int(rng.integers(3, 400))
     dt = float(rng.choice([0.1, 0.05, 0.3, 0.7]))
-    t = np.arange(n) * dt if seed % 2 else np.cumsum(rng.choice([dt, 2 * dt, 0.5 * dt], size=n)) + 3.0
+    t = [np.arange(n) * dt, np.cumsum(rng.choice([dt, 2 * dt, 0.5 * dt], size=n)) + 3.0,
+         np.cumsum(rng.uniform(0.5, 1.5, size=n)) * dt,  # every step its own value: the selection
+         np.arange(n) * dt + 1e4][seed % 4]
     for start in (0.0, float(t[n // 3] - t[0]), float(rng.uniform(0.0, t[-4] - t[0]))):
         keep, duration = counting.record_window(t, start=start)
         keep_ref, duration_ref = counting._record_window_numpy(t, start)
