@@ -13,6 +13,7 @@ spec asks for included), timed in the same calls. :mod:`moorfat.bench.benchmark`
 from __future__ import annotations
 
 import contextlib
+import math
 import statistics
 import time
 import types
@@ -78,7 +79,9 @@ def integrator_share(spec: RecordSpec, hydro: Any, repeats: int = 5, *,
 
     Each call of ``worker(spec, hydro)`` is timed whole and the compiled
     :func:`moorfat.sim.integrator.integrate` call inside it on its own (the same record,
-    side by side); the share is the ratio of the best of each.
+    side by side); the share is the ratio of the best of each. Wall time and this thread's
+    CPU time are both taken (on a shared machine the wall time of a call includes the time
+    the thread waited for a core; its CPU time does not).
 
     Parameters
     ----------
@@ -95,28 +98,41 @@ def integrator_share(spec: RecordSpec, hydro: Any, repeats: int = 5, *,
     dict
         ``record_seconds``, ``integrate_seconds`` [s] (best of ``repeats``),
         ``integrate_share`` [-] (their ratio), ``record_seconds_all`` and
-        ``integrate_seconds_all`` [s] (every call).
+        ``integrate_seconds_all`` [s] (every call), and the same CPU times
+        ``record_cpu_seconds_all``, ``integrate_cpu_seconds_all`` [s].
     """
     compiled = integrator.integrate
     spent: list[float] = []
+    spent_cpu: list[float] = []
 
     def timed(*args: Any) -> Any:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         try:
             return compiled(*args)
         finally:
             spent.append(time.perf_counter() - t0)
+            spent_cpu.append(time.thread_time() - c0)
+
+    total_cpu: list[float] = []
+
+    def call() -> Any:
+        c0 = time.thread_time()
+        try:
+            return worker(spec, hydro)
+        finally:
+            total_cpu.append(time.thread_time() - c0)
 
     integrator.integrate = timed
     try:
-        total, _ = timed_calls(lambda: worker(spec, hydro), repeats=repeats)
+        total, _ = timed_calls(call, repeats=repeats)
     finally:
         integrator.integrate = compiled
     if not spent:
         return {"record_seconds": min(total), "integrate_seconds": None, "integrate_share": None,
                 "record_seconds_all": total, "integrate_seconds_all": []}
     return {"record_seconds": min(total), "integrate_seconds": min(spent), "integrate_share": min(spent) / min(total),
-            "record_seconds_all": total, "integrate_seconds_all": spent}
+            "record_seconds_all": total, "integrate_seconds_all": spent,
+            "record_cpu_seconds_all": total_cpu, "integrate_cpu_seconds_all": spent_cpu}
 
 
 def kernel_fraction(spec: RecordSpec, hydro: Any, repeats: int = 5) -> dict:
@@ -135,16 +151,24 @@ def kernel_fraction(spec: RecordSpec, hydro: Any, repeats: int = 5) -> dict:
         ``record_kernel_fraction`` [-] (best kernel / best worker record),
         ``record_kernel_fraction_median`` [-] (median of the per-call ratios),
         ``worker_record_seconds``, ``kernel_seconds`` [s] (best), ``worker_rest_seconds``
-        [s] (their difference: waves, forcing, arrays, summary, reducers, row).
+        [s] (their difference: waves, forcing, arrays, summary, reducers, row), and in CPU
+        time of the thread ``record_kernel_fraction_cpu`` [-] (best over best),
+        ``record_kernel_fraction_cpu_median`` [-], ``worker_record_cpu_seconds``,
+        ``kernel_cpu_seconds`` [s] (best).
     """
     share = integrator_share(spec, hydro, repeats=repeats, worker=study_worker)
     if share["integrate_share"] is None:
         return {"record_kernel_fraction": None}
     ratios = [k / r for k, r in zip(share["integrate_seconds_all"], share["record_seconds_all"])]
+    cpu_k, cpu_r = share["integrate_cpu_seconds_all"], share["record_cpu_seconds_all"]
     return {"record_kernel_fraction": share["integrate_share"],
             "record_kernel_fraction_median": statistics.median(ratios),
             "worker_record_seconds": share["record_seconds"], "kernel_seconds": share["integrate_seconds"],
-            "worker_rest_seconds": share["record_seconds"] - share["integrate_seconds"]}
+            "worker_rest_seconds": share["record_seconds"] - share["integrate_seconds"],
+            "record_kernel_fraction_cpu": min(cpu_k) / min(cpu_r) if min(cpu_r) > 0 else None,
+            "record_kernel_fraction_cpu_median": statistics.median([k / r for k, r in zip(cpu_k, cpu_r) if r > 0]
+                                                                   or [math.nan]),
+            "worker_record_cpu_seconds": min(cpu_r), "kernel_cpu_seconds": min(cpu_k)}
 
 
 @contextlib.contextmanager

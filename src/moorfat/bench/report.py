@@ -178,9 +178,14 @@ def render_report(result: dict) -> str:
          f"{d['kernel_fraction']['kernel_seconds'] * 1e3:.1f} ms of the study's worker record, "
          f"{d['kernel_fraction']['worker_record_seconds'] * 1e3:.1f} ms (`moorfat.bench.kernel.study_worker`: "
          "`evaluate_record` without the xarray dataset, the example's rainflow fatigue reducer and the store "
-         "row; best of the calls, timed in the same calls); without the fatigue reducer "
+         "row; best of the calls, timed in the same calls); in the thread's CPU time (the wall time less the "
+         f"waits for a core) {d['kernel_fraction']['kernel_cpu_seconds'] * 1e3:.1f} of "
+         f"{d['kernel_fraction']['worker_record_cpu_seconds'] * 1e3:.1f} ms, fraction "
+         f"{d['kernel_fraction']['record_kernel_fraction_cpu']:.3f} (median of the calls "
+         f"{d['kernel_fraction']['record_kernel_fraction_cpu_median']:.3f}); without the fatigue reducer "
          f"{d['kernel_fraction_no_fatigue']['kernel_seconds'] * 1e3:.1f} of "
-         f"{d['kernel_fraction_no_fatigue']['worker_record_seconds'] * 1e3:.1f} ms."
+         f"{d['kernel_fraction_no_fatigue']['worker_record_seconds'] * 1e3:.1f} ms (CPU fraction "
+         f"{d['kernel_fraction_no_fatigue']['record_kernel_fraction_cpu']:.3f})."
          if d.get("kernel_fraction", {}).get("kernel_seconds") and
          d.get("kernel_fraction_no_fatigue", {}).get("kernel_seconds") else "- kernel fraction: not measured."),
         (f"- end-stop record: bundled `{ENDSTOP_EXAMPLE}` ({d['endstop_summary']['end_stop_law']} stops), "
