@@ -59,10 +59,10 @@ def test_worker_killed_by_the_os(reference, tmp_path, monkeypatch):
     real = batch.evaluate_record
     target = "c001-ss001-tide0-seed3"
 
-    def dying(spec, hydro):
+    def dying(spec, hydro, **kwargs):
         if spec.label == target:  # runs in the forked pool worker: the OS takes it down
             os.kill(os.getpid(), signal.SIGKILL)
-        return real(spec, hydro)
+        return real(spec, hydro, **kwargs)
 
     monkeypatch.setattr(batch, "evaluate_record", dying)
     first = Study.from_toml(path).run(out=out, n_workers=2)
