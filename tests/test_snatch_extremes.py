@@ -228,11 +228,22 @@ def test_without_events_the_composition_is_the_existing_weibull_route():
 
 def test_few_events_are_empirical_and_capped_beyond_the_records():
     rng = np.random.default_rng(4)
-    s = pool_populations([mixture_record(rng, 600.0) for _ in range(3)])  # ~18 events, 1800 s
+    s = pool_populations([mixture_record(rng, 200.0) for _ in range(3)])  # 5 events, 600 s
+    assert s.event_peaks.size == 5  # 2 above their median: too few for the exponential tail as well
     storm = competing_risk_storm(s, storm_duration=STORM)
     assert storm.event_tail is None and storm.capped and "too few for a GPD tail" in storm.notes[0]
     assert float(storm.quantile(0.99)) <= max(s.event_peaks.max(), float(storm.ordinary.quantile(0.99)))
-    assert not storm.over(1800.0).capped  # a storm no longer than the records is inside the data
+    assert not storm.over(600.0).capped  # a storm no longer than the records is inside the data
+
+
+def test_events_too_few_for_a_gpd_get_an_exponential_tail_above_their_median():
+    rng = np.random.default_rng(4)
+    s = pool_populations([mixture_record(rng, 600.0) for _ in range(3)])  # 20 events, 1800 s
+    storm = competing_risk_storm(s, storm_duration=STORM)
+    tail, ev = storm.event_tail, np.sort(s.event_peaks)
+    assert not storm.capped and tail.shape == 0.0 and "exponential above" in storm.notes[0]
+    assert tail.threshold == pytest.approx(np.median(ev)) and tail.n_exceedances == np.count_nonzero(ev > np.median(ev))
+    assert tail.scale == pytest.approx(np.mean(ev[ev > tail.threshold] - tail.threshold), rel=1e-12)
 
 
 def test_long_term_return_tension_takes_a_competing_risk_cell():
@@ -344,10 +355,10 @@ def test_failed_or_capped_estimates_make_a_cell_not_assessable():
     failed = CellEstimates(5e6, 3, 1800.0, STORM, 0.01, errors={"competing_risk": "InputError: too few peaks"})
     v = assess_cell(failed)
     assert not v.assessable and "too few peaks" in v.reason and "seeds" in v.remedy
-    capped = cell_estimates(_competing(rng, n_records=3, duration=600.0), storm_duration=STORM)
+    capped = cell_estimates(_competing(rng, n_records=3, duration=200.0), storm_duration=STORM)
     v = assess_cell(capped)
     assert not v.assessable and "too few to fit their tail" in v.reason
-    assert "simulate at least 10800 s in the cell (18 seeds of 600 s)" in v.remedy
+    assert "simulate at least 10800 s in the cell (54 seeds of 200 s)" in v.remedy
     with pytest.raises(InputError):
         assess_cell(CellEstimates(math.nan, 3, 1800.0, STORM))
 

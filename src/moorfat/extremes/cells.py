@@ -36,7 +36,7 @@ from .snatch import MIN_SEEDS, CompetingRiskStorm, PopulationSample, pool_popula
 from .verdict import CellEstimates, CellVerdict, assess_cell, cell_estimates
 
 __all__ = ["VERDICT_COLUMNS", "UNLABELLED_REASON", "GumbelStorm", "CellAssessment", "population_of_rows",
-           "assess_samples", "reason_counts"]
+           "assess_samples", "pooled_cell_tails", "reason_counts"]
 
 #: Columns :meth:`CellAssessment.columns` adds to a cell's row (``extremes.csv``), in this order.
 VERDICT_COLUMNS: tuple[str, ...] = (
@@ -164,7 +164,8 @@ def _storm(est: CellEstimates, verdict: CellVerdict) -> CompetingRiskStorm | Gum
 
 def assess_samples(samples: Sequence[Mapping], *, storm_duration: float = STORM_DURATION, n_parameters: int = 3,
                    method: str = "mle", tail_quantile: float | None = None, min_seeds: int = MIN_SEEDS,
-                   max_relative_width: float | None = None, n_resamples: int = 200) -> CellAssessment:
+                   max_relative_width: float | None = None, n_resamples: int = 200,
+                   pooled_tail=None) -> CellAssessment:
     """The verdict of one cell from its records' labelled peaks (module notes).
 
     Parameters
@@ -182,6 +183,8 @@ def assess_samples(samples: Sequence[Mapping], *, storm_duration: float = STORM_
         Seed maxima governing: the widest accepted bootstrap interval of the MPM, relative to it [-].
     n_resamples : int
         Bootstrap resamples of the seed maxima.
+    pooled_tail : moorfat.extremes.event_tail.PooledTail, optional
+        The events' tail pooled from the cell's neighbours (:func:`pooled_cell_tails`).
 
     Returns
     -------
@@ -197,13 +200,37 @@ def assess_samples(samples: Sequence[Mapping], *, storm_duration: float = STORM_
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # overflow of a runaway fit: judged by the rule
         est = cell_estimates(pooled, storm_duration=float(storm_duration), n_parameters=int(n_parameters),
-                             method=method, tail_quantile=tail_quantile, n_resamples=int(n_resamples))
+                             method=method, tail_quantile=tail_quantile, n_resamples=int(n_resamples),
+                             pooled_tail=pooled_tail)
     try:
         verdict = assess_cell(est, min_seeds=min_seeds, max_relative_width=max_relative_width)
     except InputError as exc:  # no positive largest peak: nothing to judge against
         verdict = CellVerdict(False, "none", math.nan, math.nan, est.largest_peak, str(exc),
                               "check the records' tension (no positive peak)")
     return CellAssessment(verdict, est, _storm(est, verdict), pooled.counts, pooled.event_counts)
+
+
+def pooled_cell_tails(cells: Mapping[tuple, Sequence[Mapping]]) -> dict:
+    """Event tails pooled over the cells of one configuration and tide case (:func:`~moorfat.extremes.event_tail.pooled_event_tails`).
+
+    Parameters
+    ----------
+    cells : mapping
+        Cell key ``(configuration, sea state or design point, tide)`` -> its records' ``peaks``.
+
+    Returns
+    -------
+    dict
+        Cell key -> :class:`~moorfat.extremes.event_tail.PooledTail` for the cells it gives one.
+    """
+    from .event_tail import pooled_event_tails
+
+    pooled = {}
+    for key, rows in cells.items():
+        s = population_of_rows(rows) if rows else None
+        if s is not None:
+            pooled[key] = s
+    return pooled_event_tails(pooled, group=lambda key: (key[0], key[-1]))
 
 
 def reason_counts(reasons: Sequence[str]) -> list[tuple[str, int]]:

@@ -29,8 +29,9 @@ Competing risks (:func:`competing_risk_storm`)
     leaves :data:`~moorfat.extremes.distributions.MIN_EXCEEDANCES` events or more: the GPD is the
     limit law of exceedances of any parent with a limiting maximum (Pickands-Balkema-de
     Haan), so it assumes nothing of how closing speed maps to tension, and the body needs
-    no model. With fewer events ``G`` is empirical, nothing above the largest event
-    (``capped`` when the storm is longer than the records).
+    no model. With fewer, an exponential tail above their median (the shape fixed at 0,
+    :mod:`moorfat.extremes.event_tail`); with under two above it, ``G`` is empirical,
+    nothing above the largest event (``capped`` when the storm is longer than the records).
 Seed maxima (:func:`seed_maxima_interval`, :func:`seeds_needed`)
     The Gumbel of the seeds' record maxima (:func:`moorfat.extremes.gumbel_seed_maxima`)
     and a percentile bootstrap of its MPM over the seeds; the interval narrows as
@@ -60,6 +61,7 @@ from ..output import plain_json
 from .distributions import (MIN_EXCEEDANCES, MIN_PEAKS, MPM_QUANTILE, Q90_QUANTILE, STORM_DURATION, GPDFit,
                             StormMaximum, as_finite_series, fit_gpd, fit_weibull, storm_maximum)
 from .short_term import BootstrapInterval, PeakSample, SeedMaxima, gumbel_seed_maxima, pool_peaks
+from .event_tail import PooledTail, exponential_event_tail
 
 __all__ = ["POPULATIONS", "EVENT_WINDOW", "MIN_SEEDS", "EVENT_TAIL_QUANTILE", "POT_QUANTILE", "POT_STABILITY",
            "POT_STABLE_SPREAD", "PopulationSample", "CompetingRiskStorm", "SeedSufficiency", "PotEstimate",
@@ -377,7 +379,8 @@ class CompetingRiskStorm:
 
 def competing_risk_storm(sample: PopulationSample, *, storm_duration: float = STORM_DURATION, n_parameters: int = 3,
                          method: str = "mle", tail_quantile: float | None = None,
-                         event_tail_quantile: float = EVENT_TAIL_QUANTILE) -> CompetingRiskStorm:
+                         event_tail_quantile: float = EVENT_TAIL_QUANTILE,
+                         pooled_tail: PooledTail | None = None) -> CompetingRiskStorm:
     """Storm maximum of a cell with ordinary peaks and snatch events competing (module notes).
 
     Parameters
@@ -392,6 +395,9 @@ def competing_risk_storm(sample: PopulationSample, *, storm_duration: float = ST
         Fit only the ordinary peaks above this quantile of theirs (2-parameter MLE).
     event_tail_quantile : float
         The event peaks' GPD tail lies above this quantile of theirs.
+    pooled_tail : PooledTail, optional
+        The events' tail from the cell's neighbours (:func:`moorfat.extremes.event_tail.pooled_event_tails`),
+        used when the cell's events are too few for a tail of their own.
 
     Returns
     -------
@@ -411,11 +417,14 @@ def competing_risk_storm(sample: PopulationSample, *, storm_duration: float = ST
     ev = sample.event_peaks
     if ev.size:
         u = float(np.quantile(ev, event_tail_quantile))
+        few = f"{ev.size} events, too few for a GPD tail ({MIN_EXCEEDANCES} above their {event_tail_quantile:g} quantile)"
         if np.count_nonzero(ev > u) >= MIN_EXCEEDANCES:
             tail = fit_gpd(ev, threshold=u)
+        elif (tail := exponential_event_tail(ev) or (pooled_tail and pooled_tail.tail)) is not None:  # shape 0
+            notes.append(f"{few}: exponential above {tail.threshold:.4g} N ({tail.n_exceedances} exceedances"
+                         + (f"), {pooled_tail.describe()}" if pooled_tail and tail is pooled_tail.tail else ")"))
         else:
-            notes.append(f"{ev.size} events, too few for a GPD tail ({MIN_EXCEEDANCES} above their "
-                         f"{event_tail_quantile:g} quantile): empirical, none above the largest, {ev.max():.4g} N")
+            notes.append(f"{few}: empirical, none above the largest, {ev.max():.4g} N")
     return CompetingRiskStorm(ordinary, ev, tail, sample.event_rate, storm_duration, tuple(notes))
 
 

@@ -17,7 +17,8 @@ The cell is **not assessable**, with the reason and what would settle it (seeds 
 length, longer records, seeds for enough events), when the governing estimate failed, is
 not finite, exceeds :data:`MAX_PEAK_RATIO` (2) times the cell's largest simulated peak, or
 rests on an event distribution that cannot reach the storm (``capped``: too few events to
-fit a tail and a storm longer than the records), or, when the caller states a width,
+fit a tail of their own, none pooled from the cell's neighbours by
+:mod:`moorfat.extremes.event_tail`, and a storm longer than the records), or, when the caller states a width,
 when the seed maxima's bootstrap interval is wider. The other estimates' failures and
 runaways are kept as notes; no number from them enters the verdict.
 """
@@ -32,6 +33,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..output import plain_json
+from .event_tail import MIN_EXPONENTIAL_EXCEEDANCES, PooledTail
 from .distributions import MIN_EXCEEDANCES, MPM_QUANTILE, Q90_QUANTILE, STORM_DURATION
 from .short_term import BootstrapInterval, SeedMaxima
 from .snatch import (EVENT_TAIL_QUANTILE, MIN_SEEDS, POT_QUANTILE, CompetingRiskStorm, PopulationSample,
@@ -65,6 +67,8 @@ class CellEstimates:
         The estimates; None when not made or failed.
     errors : dict
         Method name -> why it failed or was not made.
+    mean_tension : float
+        Mean tension of the pooled records [N] (the ULS check's ``T_mean``).
     """
 
     largest_peak: float
@@ -77,6 +81,7 @@ class CellEstimates:
     competing_risk: CompetingRiskStorm | None = None
     pot: PotEstimate | None = None
     errors: dict = field(default_factory=dict)
+    mean_tension: float = math.nan
 
     def values(self) -> dict[str, tuple[float, float]]:
         """Method -> (MPM, q90) [N] of the estimates made."""
@@ -94,13 +99,15 @@ class CellEstimates:
 def cell_estimates(sample: PopulationSample, *, storm_duration: float = STORM_DURATION, n_parameters: int = 3,
                    method: str = "mle", tail_quantile: float | None = None,
                    event_tail_quantile: float = EVENT_TAIL_QUANTILE, pot_quantile: float = POT_QUANTILE,
-                   n_resamples: int = 200, confidence: float = 0.90, seed: int = 0) -> CellEstimates:
+                   n_resamples: int = 200, confidence: float = 0.90, seed: int = 0,
+                   pooled_tail: PooledTail | None = None) -> CellEstimates:
     """Every estimate of a cell: seed maxima (two or more equal records), competing risks, POT.
 
     A method that fails is recorded in ``errors`` with its reason, not raised. Parameters
     as :func:`~moorfat.extremes.snatch.competing_risk_storm`,
     :func:`~moorfat.extremes.snatch.pot_extremes` (``pot_quantile``) and
-    :func:`~moorfat.extremes.snatch.seed_maxima_interval`.
+    :func:`~moorfat.extremes.snatch.seed_maxima_interval`; ``pooled_tail`` the events'
+    tail from the cell's neighbours (:func:`moorfat.extremes.event_tail.pooled_event_tails`).
 
     Returns
     -------
@@ -121,7 +128,8 @@ def cell_estimates(sample: PopulationSample, *, storm_duration: float = STORM_DU
         errors["seed_maxima"] = f"not made: {d.size} record(s)" if d.size < 2 else "not made: records of unequal lengths"
     try:
         crs = competing_risk_storm(sample, storm_duration=storm_duration, n_parameters=n_parameters, method=method,
-                                   tail_quantile=tail_quantile, event_tail_quantile=event_tail_quantile)
+                                   tail_quantile=tail_quantile, event_tail_quantile=event_tail_quantile,
+                                   pooled_tail=pooled_tail)
     except (InputError, ArithmeticError) as exc:
         errors["competing_risk"] = str(exc)
     try:
@@ -132,7 +140,7 @@ def cell_estimates(sample: PopulationSample, *, storm_duration: float = STORM_DU
     for name, text in errors.items():
         logger.debug("cell estimate %s: %s", name, text)
     return CellEstimates(sample.largest_peak, d.size, float(d.mean()) if equal else math.nan, float(storm_duration),
-                         sample.event_rate, seeds, interval, crs, pot, errors)
+                         sample.event_rate, seeds, interval, crs, pot, errors, float(sample.level))
 
 
 @dataclass(frozen=True)
@@ -216,8 +224,10 @@ def assess_cell(estimates: CellEstimates, *, min_seeds: int = MIN_SEEDS, max_rat
     if governing == "competing_risk" and crs.capped:
         rec = d if math.isfinite(d) else est.storm_duration
         tail_seeds = math.ceil(MIN_EXCEEDANCES / (1.0 - EVENT_TAIL_QUANTILE) / (est.event_rate * rec))
-        return refuse(f"{crs.event_peaks.size} events, too few to fit their tail, and the {storm:g} s storm "
-                      f"expects {est.event_rate * storm:.3g}: the empirical event distribution does not extrapolate",
+        return refuse(f"{crs.event_peaks.size} events, too few to fit their tail (fewer than "
+                      f"{MIN_EXPONENTIAL_EXCEEDANCES} above their median, none pooled from the cells of its "
+                      f"configuration and tide), and the {storm:g} s storm expects {est.event_rate * storm:.3g}: "
+                      "the empirical event distribution does not extrapolate",
                       f"simulate at least {storm:g} s in the cell ({math.ceil(storm / rec - 1e-9)} seeds of "
                       f"{rec:g} s), or {tail_seeds} seeds for enough events to fit a tail; or {seeds_text}")
     if governing == "seed_maxima" and max_relative_width is not None:
@@ -227,4 +237,6 @@ def assess_cell(estimates: CellEstimates, *, min_seeds: int = MIN_SEEDS, max_rat
             return refuse(f"the MPM's {100 * est.seed_interval.confidence:g} % bootstrap interval is "
                           f"{100 * ok.relative_width:.3g} % of it wide (target {100 * ok.target_width:.3g} %)",
                           f"run {ok.seeds_needed} seeds of {storm:g} s (the width falls as 1/sqrt(seeds))")
+    if governing == "competing_risk":  # what the estimate rests on (an exponential or pooled event tail)
+        notes = [*crs.notes, *notes]
     return CellVerdict(True, governing, float(mpm), float(q90), largest, None, None, tuple(notes))

@@ -24,18 +24,21 @@ __all__ = ["MAX_GOVERNING_SEEDS", "assess_cell_samples", "governing_cells", "gov
            "refine_governing_cells"]
 
 
-def assess_cell_samples(samples: list, opts: dict, *, max_relative_width: float | None = None):
+def assess_cell_samples(samples: list, opts: dict, *, max_relative_width: float | None = None, pooled_tail=None):
     """The verdict of one cell (:func:`moorfat.extremes.cells.assess_samples`) with the ``[extremes]`` choices.
 
     The ordinary peaks get the Weibull of ``n_parameters`` and ``method`` over all of them:
     ``tail_quantile``, the Weibull route's remedy for a sample that mixes wave peaks with
     snatch spikes, is not applied, since the verdict takes the spikes out by their labels
     (an upper-tail fit of the ordinary peaks alone would throw away nine tenths of them).
+    ``pooled_tail``: the events' tail pooled from the cell's neighbours
+    (:func:`moorfat.extremes.cells.pooled_cell_tails`).
     """
     from ..extremes.cells import assess_samples
 
     return assess_samples(samples, storm_duration=float(opts["storm_duration"]), n_parameters=int(opts["n_parameters"]),
-                          method=opts["method"], tail_quantile=None, max_relative_width=max_relative_width)
+                          method=opts["method"], tail_quantile=None, max_relative_width=max_relative_width,
+                          pooled_tail=pooled_tail)
 
 
 def governing_cells(table: pd.DataFrame, returns: pd.DataFrame, opts: dict) -> dict:

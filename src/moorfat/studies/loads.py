@@ -106,8 +106,8 @@ def _fit_job(job):
     """(Weibull extremes or None, why not, the cell's verdict) of one cell."""
     import warnings
 
-    samples, opts = job
-    assessment = assess_cell_samples(samples, opts)
+    samples, opts, pooled_tail = job
+    assessment = assess_cell_samples(samples, opts, pooled_tail=pooled_tail)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)  # overflow of a runaway fit: judged below
@@ -180,7 +180,10 @@ def cell_extremes(frame: pd.DataFrame, peaks: list, opts: dict, *, exposure=None
     idx = frame.groupby(list(group), sort=True).indices
     jobs = [(key, where, [peaks[i] for i in where if peaks[i] is not None]) for key, where in idx.items()]
     jobs = [j for j in jobs if j[2]]
-    results = _fit_all([(samples, opts) for _, _, samples in jobs])
+    from ..extremes.cells import pooled_cell_tails  # cells with too few events: a tail from their neighbours
+
+    pooled = pooled_cell_tails({key: samples for key, _, samples in jobs})
+    results = _fit_all([(samples, opts, pooled.get(key)) for key, _, samples in jobs])
     seconds = {} if exposure is None else {
         (int(ss), int(t)): float(v) for ss, row in zip(exposure["sea_state"].values, exposure.transpose(
             "sea_state", "tide").values) for t, v in zip(exposure["tide"].values, row)}
@@ -401,16 +404,20 @@ def verdict_return_tensions(table: pd.DataFrame, assessments: dict, opts: dict) 
 
 
 def verdict_uls_table(configurations: pd.DataFrame, extremes: pd.DataFrame, returns: pd.DataFrame, factors,
-                      components, opts: dict) -> pd.DataFrame:
+                      components, opts: dict, mean_tension: dict | None = None) -> pd.DataFrame:
     """The ULS check of :func:`uls_table` on the verdict's numbers (``basis`` ``verdict``).
 
     ``T_c`` the ``verdict_long_term`` tension of the design return period, ``T_mean`` the
-    mean tension of the assessable cell of largest verdict MPM; a configuration with no
+    mean tension of the assessable cell of largest verdict MPM (``mean_tension``: cell key
+    -> its pooled records' mean [N], the Weibull route may not have fitted it); a configuration with no
     assessable cell gets no row, one with some weighted cells not assessable a utilisation
     over the others (``complete`` false, a lower bound): ``pass`` False when it exceeds 1,
     else None (not assessed).
     """
     cells = extremes[extremes["assessable"]].assign(mpm_N=lambda d: d["verdict_mpm_N"])
+    if mean_tension is not None:  # the pooled records' mean: the Weibull route may not have fitted the cell
+        keys = zip(cells["configuration"], cells["sea_state"], cells["tide"])
+        cells = cells.assign(mean_tension_N=[mean_tension.get(tuple(int(v) for v in k), math.nan) for k in keys])
     lt = returns[returns["method"] == "verdict_long_term"] if len(returns) else returns
     uls = uls_table(configurations, cells, lt, factors, components, opts)
     if len(uls):
@@ -560,8 +567,9 @@ def study_loads(study, frame: pd.DataFrame, peaks: list, configurations: pd.Data
                            "consequence_class": factors.consequence_class, "source": factors.source,
                            "factor_set": factors.factor_set, "return_period_years": rp}
         if len(table):  # the verdict's check (basis "verdict"), after the Weibull route's rows
+            means = {k: a.estimates.mean_tension for k, a in assessments.items() if a.estimates is not None}
             vuls = verdict_uls_table(conf, table, verdict_returns, factors, study.records_by_configuration[0].fatigue,
-                                     opts)
+                                     opts, means)
             uls = pd.concat([uls.assign(basis="weibull") if len(uls) else uls, vuls], ignore_index=True)
     # the verdict's rows and columns after the Weibull route's (not-assessable cells counted, never in a number)
     returns = pd.concat([weibull, verdict_returns, returns[~returns.index.isin(weibull.index)]],
