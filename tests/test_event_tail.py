@@ -169,3 +169,31 @@ def test_the_bundled_reduced_case_study_2_keeps_95_percent_of_its_cells_assessab
     peaks = ok["largest_peak_N"].where(ok["largest_peak_N"].notna())
     # the Weibull route's largest peak is empty where it fitted nothing: then the verdict's own ratio is in its notes
     assert (ok["verdict_mpm_N"][peaks.notna()] <= MAX_PEAK_RATIO * peaks.dropna()).all()
+
+
+def _raw(lt, ct, *, survival=None, covered=0.9):
+    conf = pd.DataFrame({"configuration": range(len(lt)), "verdict_return_tension_50y_N": lt,
+                         "verdict_contour_tension_50y_N": ct})
+    ret = pd.DataFrame({"configuration": [0], "method": ["verdict_contour"], "hs": [9.0], "tp": [12.0],
+                        "survival_tp_low_s": [10.7], "survival_tp_high_s": [13.8]})
+    ext = pd.DataFrame({"hm0": [1.25, 2.75, 6.0], "exposure_s": [1.0, 1.0, 0.0]})
+    device = {"control": "none"} if survival is None else {"control": "none", "survival_hm0": survival}
+    return {"study": {"extremes": {"design_return_period": 50}, "base_device": device,
+                      "site": {"covered_probability": covered}},
+            "configurations": conf, "return_tension": ret, "extremes": ext}
+
+
+def test_the_report_says_whether_contour_and_long_term_agree_and_why_not():
+    from moorfat.report.assessment import AGREEMENT_FACTOR, contour_long_term
+
+    same = contour_long_term(_raw([4.0e6, 5.0e6], [5.0e6, 6.0e6]))
+    assert same["agree"] and same["factor"] == pytest.approx((1.2, 1.25)) and f"{AGREEMENT_FACTOR:g}" in same["text"]
+    far = contour_long_term(_raw([4.0e6, 5.0e6], [20.0e6, 25.0e6]))
+    assert not far["agree"] and far["factor"] == pytest.approx((5.0, 5.0))
+    text = far["text"]
+    assert "20-25 MN from the environmental contour" in text and "4-5 MN from the long-term" in text
+    assert "Hs 9 m" in text and "largest simulated sea state of the table (Hm0 2.75 m)" in text  # weighted cells only
+    assert "90 % of the time" in text and "no survival mode" in text and "device.survival_hm0" in text
+    with_survival = contour_long_term(_raw([4.0e6], [20.0e6], survival=4.0, covered=1.0))["text"]
+    assert "no survival mode" not in with_survival and "Hm0 4 m" in with_survival and "% of the time" not in with_survival
+    assert contour_long_term(_raw([4.0e6], [float("nan")])) is None
