@@ -115,6 +115,28 @@ def test_weibull_fit_recovers_parameters(method):
     assert w3.n_parameters == 3
 
 
+@pytest.mark.parametrize("k", [1.2, 2.0, 3.5])
+def test_the_profiled_three_parameter_mle_is_scipys_maximum(k):
+    """The profile over the location (moorfat's 3-parameter MLE) against scipy's own search of
+    the same likelihood: parameters within 1e-3, the likelihood at least scipy's, over samples
+    of 100 peaks (a record's) of three shapes; a sample whose likelihood grows towards the
+    smallest peak (shape below one) is left to scipy, as before."""
+    from moorfat.extremes.peak_fits import _fit_mle3_profile, _fit_pwm
+
+    rng = np.random.default_rng(int(10 * k))
+    for _ in range(5):
+        x = 1.0e6 + stats.weibull_min.rvs(k, scale=2.0e5, size=100, random_state=rng)
+        w = ex.fit_weibull(x, n_parameters=3, method="mle")
+        a0, b0, k0 = _fit_pwm(x, 3)  # scipy's search as moorfat ran it before: from the PWM estimate
+        ks, a_s, b_s = stats.weibull_min.fit(x, k0, loc=min(a0, x.min() - 1e-6 * np.ptp(x)), scale=b0)
+        assert (w.shape, w.scale) == pytest.approx((ks, b_s), rel=1e-3)
+        assert w.location == pytest.approx(a_s, abs=1e-3 * b_s)
+        ll = stats.weibull_min.logpdf(x, w.shape, loc=w.location, scale=w.scale).sum()
+        assert ll >= stats.weibull_min.logpdf(x, ks, loc=a_s, scale=b_s).sum() - 1e-6
+    heavy = 1.0e6 + stats.weibull_min.rvs(0.6, scale=2.0e5, size=100, random_state=rng)
+    assert _fit_mle3_profile(heavy) is None and ex.fit_weibull(heavy, n_parameters=3).shape > 0
+
+
 def test_gumbel_fit_recovers_parameters():
     rng = np.random.default_rng(12)
     x = stats.gumbel_r.rvs(loc=3.0e6, scale=1.5e5, size=2000, random_state=rng)

@@ -197,6 +197,63 @@ def _fit_tail_mle(x: np.ndarray, u: float) -> tuple[float, float]:
     return b, k
 
 
+def _weibull_profile(z: np.ndarray, a: np.ndarray, k0: np.ndarray | None = None):
+    """The 3-parameter Weibull log-likelihood profiled over the location, at locations ``a`` (shape (m,)).
+
+    For a location ``a`` the shape ``k`` solves ``sum(y^k ln y) / sum(y^k) - 1/k = mean(ln y)``
+    (``y = z - a``; the left side increases with ``k``: one root, found by a safeguarded
+    Newton iteration), the scale is ``b = mean(y^k)^(1/k)`` and
+    ``ln L = n ln k - n k ln b + (k - 1) sum(ln y) - n``. Returns (ln L, k, b), shape (m,) each.
+    """
+    ly = np.log(z[None, :] - a[:, None])
+    n, lmax = z.size, ly.max(axis=1)
+    d, mly = ly - lmax[:, None], ly.mean(axis=1)
+    k = np.full(a.size, 2.0) if k0 is None else np.array(k0, dtype=float)
+    lo, hi = np.full(a.size, 1e-3), np.full(a.size, 1e3)
+    for _ in range(60):
+        w = np.exp(k[:, None] * d)
+        sw, wl = w.sum(axis=1), w * ly
+        m1, m2 = wl.sum(axis=1) / sw, (wl * ly).sum(axis=1) / sw
+        g = m1 - 1.0 / k - mly
+        hi, lo = np.where(g > 0, np.minimum(hi, k), hi), np.where(g <= 0, np.maximum(lo, k), lo)
+        kn = k - g / (m2 - m1 * m1 + 1.0 / k**2)
+        kn = np.where((kn > lo) & (kn < hi), kn, np.sqrt(lo * hi))
+        step, k = float(np.max(np.abs(kn - k) / k)), kn
+        if step <= 1e-12:
+            break
+    lnb = lmax + (np.log(np.exp(k[:, None] * d).sum(axis=1)) - math.log(n)) / k
+    return n * np.log(k) - n * k * lnb + (k - 1.0) * ly.sum(axis=1) - n, k, np.exp(lnb)
+
+
+def _fit_mle3_profile(z: np.ndarray) -> tuple[float, float, float] | None:
+    """3-parameter maximum likelihood by the profile over the location -> (a, b, k), None off the grid.
+
+    The location is searched as ``a = min(z) - std(z) exp(t)``, ``t`` on a grid of 31
+    points in [-12, 3], refined twice about the best point (9 points) and by a parabola
+    through the last three: the same maximum as :func:`scipy.stats.weibull_min.fit`
+    (within 1.1e-5 of the storm MPM over 1 103 fits of the bundled case-study-2's cells,
+    ordinary and all peaks, 47 sea states and the contour), about twice as fast. None when the best
+    point is at the grid's end (the likelihood grows towards ``a = min(z)``, a shape below
+    one, or the location lies farther than 20 standard deviations below the peaks).
+    """
+    zmin, s = float(z.min()), float(z.std())
+    ts = np.linspace(-12.0, 3.0, 31)
+    ll, k, _ = _weibull_profile(z, zmin - s * np.exp(ts))
+    for _ in range(2):
+        i = int(np.argmax(ll))
+        if i in (0, ts.size - 1) or not np.isfinite(ll[i]):
+            return None
+        ts = np.linspace(ts[i - 1], ts[i + 1], 9)
+        ll, k, _ = _weibull_profile(z, zmin - s * np.exp(ts), np.full(9, k[i]))
+    i = int(np.argmax(ll))
+    t = float(ts[i])
+    if 0 < i < ts.size - 1 and (den := ll[i - 1] - 2.0 * ll[i] + ll[i + 1]) < 0:
+        t += 0.5 * (ts[1] - ts[0]) * (ll[i - 1] - ll[i + 1]) / den
+    a = zmin - s * math.exp(t)
+    _, k1, b1 = _weibull_profile(z, np.array([a]), k[i:i + 1])
+    return a, float(b1[0]), float(k1[0])
+
+
 def fit_weibull(values, *, n_parameters: int = 3, method: str = "mle", location: float = 0.0,
                 threshold: float | None = None) -> WeibullFit:
     """Fit a Weibull distribution to a sample of peaks.
@@ -208,8 +265,9 @@ def fit_weibull(values, *, n_parameters: int = 3, method: str = "mle", location:
     n_parameters : {2, 3}
         2: location fixed at ``location``; 3: location fitted.
     method : {"mle", "pwm"}
-        Maximum likelihood (:func:`scipy.stats.weibull_min.fit`, started from the PWM
-        estimate) or probability-weighted moments (qats ``pwm``/``pwm2`` [1]_; closed
+        Maximum likelihood (3 parameters: the likelihood profiled over the location,
+        :func:`scipy.stats.weibull_min.fit` from the PWM estimate when its maximum is not
+        inside the profile's grid; 2: :func:`scipy.stats.weibull_min.fit`) or probability-weighted moments (qats ``pwm``/``pwm2`` [1]_; closed
         form, fast; biased low by about 3 % on the MPM of broad-band peaks, see
         :mod:`moorfat.extremes`).
     location : float
@@ -267,7 +325,9 @@ def fit_weibull(values, *, n_parameters: int = 3, method: str = "mle", location:
             a, b, k = _fit_pwm(z, n_parameters)
         elif n_parameters == 2:
             k, a, b = stats.weibull_min.fit(z, floc=0.0)
-        else:
+        elif (prof := _fit_mle3_profile(z)) is not None:
+            a, b, k = prof
+        else:  # the likelihood's maximum is not inside the location grid: scipy's search from the PWM start
             a0, b0, k0 = _fit_pwm(z, 3)
             if not (np.isfinite([a0, b0, k0]).all() and b0 > 0 and k0 > 0):
                 a0, b0, k0 = z.min() - z.std(), z.std(), 2.0
