@@ -211,7 +211,9 @@ def assess_samples(samples: Sequence[Mapping], *, storm_duration: float = STORM_
 
 
 def pooled_cell_tails(cells: Mapping[tuple, Sequence[Mapping]]) -> dict:
-    """Event tails pooled over the cells of one configuration and tide case (:func:`~moorfat.extremes.event_tail.pooled_event_tails`).
+    """Event tails pooled over the cells of one configuration and tide case.
+
+    :func:`~moorfat.extremes.event_tail.pooled_event_tails` over the cells' pooled seeds.
 
     Parameters
     ----------

@@ -267,7 +267,8 @@ def fit_weibull(values, *, n_parameters: int = 3, method: str = "mle", location:
     method : {"mle", "pwm"}
         Maximum likelihood (3 parameters: the likelihood profiled over the location,
         :func:`scipy.stats.weibull_min.fit` from the PWM estimate when its maximum is not
-        inside the profile's grid; 2: :func:`scipy.stats.weibull_min.fit`) or probability-weighted moments (qats ``pwm``/``pwm2`` [1]_; closed
+        inside the profile's grid; 2: :func:`scipy.stats.weibull_min.fit`) or
+        probability-weighted moments (qats ``pwm``/``pwm2`` [1]_; closed
         form, fast; biased low by about 3 % on the MPM of broad-band peaks, see
         :mod:`moorfat.extremes`).
     location : float

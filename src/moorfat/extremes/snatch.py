@@ -417,7 +417,8 @@ def competing_risk_storm(sample: PopulationSample, *, storm_duration: float = ST
     ev = sample.event_peaks
     if ev.size:
         u = float(np.quantile(ev, event_tail_quantile))
-        few = f"{ev.size} events, too few for a GPD tail ({MIN_EXCEEDANCES} above their {event_tail_quantile:g} quantile)"
+        few = f"{ev.size} events, too few for a GPD tail ({MIN_EXCEEDANCES} above their {event_tail_quantile:g} " \
+              "quantile)"
         if np.count_nonzero(ev > u) >= MIN_EXCEEDANCES:
             tail = fit_gpd(ev, threshold=u)
         elif (tail := exponential_event_tail(ev) or (pooled_tail and pooled_tail.tail)) is not None:  # shape 0
