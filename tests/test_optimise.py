@@ -316,3 +316,23 @@ def test_objectives_and_the_best_design_by_hand():
     none = best_design(infeasible, v, ["aep"], ["maximize"], strict)
     assert not none["feasible"] and none["trial"] == 0
     assert "fatigue_life_years >= 40: 30" in none["reason"]
+
+
+def test_set_optimise_keys_from_the_command_line():
+    """``--set optimise.n_trials=8`` sets the [optimise] table's own key (CI runs the bundled
+    demo-optimise.toml that way); its variables and constraints stay the file's; the trials
+    never see the override (tested end to end by .ci/run)."""
+    from moorfat.errors import InputError
+    from moorfat.datafiles import examples_folder
+    from moorfat.studies.spec import load_study
+
+    path = examples_folder() / "demo-optimise.toml"
+    spec = load_study(path, overrides=["optimise.n_trials=8", "optimise.seed=3"])
+    assert spec.optimise["n_trials"] == 8 and spec.optimise["seed"] == 3
+    assert load_study(path).optimise["n_trials"] == 40
+    with pytest.raises(InputError) as err:
+        load_study(path, overrides=["optimise.variables=3"])
+    assert err.value.key == "optimise.variables"
+    with pytest.raises(InputError) as err:
+        load_study(path, overrides=["optimise.n_trials=0"])
+    assert "n_trials" in str(err.value)

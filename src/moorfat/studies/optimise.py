@@ -403,6 +403,8 @@ def optimise(path: str | Path, out: str | Path, *, overrides: list[str] | None =
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise InputError(f"not valid TOML ({exc})", source=str(path)) from exc
     spec = parse_study(data, source=str(path), overrides=overrides)  # the whole file, [optimise] included
+    # --set optimise.KEY acts on the [optimise] table here; the trials get the other overrides
+    trial_overrides = [o for o in overrides if not o.lstrip().startswith("optimise.")]
     if spec.optimise is None:
         raise InputError("no [optimise] table: give variables, an objective and a trial budget (README "
                          "'Design optimisation')", source=str(path), key="optimise", rule="missing")
@@ -449,7 +451,7 @@ def optimise(path: str | Path, out: str | Path, *, overrides: list[str] | None =
 
             designs, _ = candidate_designs(variables)
             screening = screen_designs(designs, lambda p: Study(parse_study(trial_data(data, p), source=str(path),
-                                                                             overrides=overrides)))
+                                                                             overrides=trial_overrides)))
             from ..output import atomic_write
 
             atomic_write(out / SCREENING, lambda tmp: screening.to_csv(tmp, index=False))
@@ -514,13 +516,13 @@ def optimise(path: str | Path, out: str | Path, *, overrides: list[str] | None =
                         break
                     continue
                 try:
-                    rows = _evaluate(data, [p for _, p in batch], source=str(path), overrides=overrides, store=out,
+                    rows = _evaluate(data, [p for _, p in batch], source=str(path), overrides=trial_overrides, store=out,
                                      executor=ex, compiled=compiled)
                 except InputError:
                     rows = []
                     for trial, params in batch:  # find the design the input layer refuses: one at a time
                         try:
-                            rows.append(_evaluate(data, [params], source=str(path), overrides=overrides, store=out,
+                            rows.append(_evaluate(data, [params], source=str(path), overrides=trial_overrides, store=out,
                                                   executor=ex)[0])
                         except InputError as exc:  # a design the input layer refuses: a failed trial, said why
                             rows.append(exc)
@@ -544,7 +546,7 @@ def optimise(path: str | Path, out: str | Path, *, overrides: list[str] | None =
         write_json(out / BEST, _plain(best))
         result = None
         if best.get("params") is not None:
-            best_spec = parse_study(trial_data(data, best["params"]), source=str(path), overrides=overrides)
+            best_spec = parse_study(trial_data(data, best["params"]), source=str(path), overrides=trial_overrides)
             result = Study(best_spec).run(out=out, executor=executor, n_workers=n_workers, scheduler=scheduler,
                                           report=report)
     return OptimisationResult(trials=frame, best=best, n_evaluated=n_evaluated, study=result)

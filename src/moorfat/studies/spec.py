@@ -126,7 +126,8 @@ class StudySpec:
 def load_study(path: str | Path, overrides: list[str] | None = None) -> StudySpec:
     """Read and validate a study file; ``overrides`` are ``section.key=value`` strings (``--set``).
 
-    ``--set`` applies to the ``[study]`` table (``study.n_seeds=2``), to the values of a
+    ``--set`` applies to the ``[study]`` table (``study.n_seeds=2``), to a key of the
+    ``[optimise]`` table (``optimise.n_trials=12``), to the values of a
     swept key of the ``[sweep]`` table (``sweep.device.pto_damping=[4e5, 1.8e6]``, the
     swept key itself dotted) or to the base configuration (``simulation.duration=600``).
     """
@@ -171,6 +172,8 @@ def parse_study(data: Mapping[str, Any], *, source: str = "<study>", overrides: 
         elif key.startswith("sweep."):
             _override_sweep(data, key[len("sweep."):], value, source=source)
             sweep_overrides.add(key[len("sweep."):])
+        elif key.startswith("optimise."):
+            _override_optimise(data, key[len("optimise."):], value, source=source)
         else:
             run_overrides.append(text)
     raise_problems(check_study_table(study, source=source))
@@ -308,6 +311,20 @@ def parse_study(data: Mapping[str, Any], *, source: str = "<study>", overrides: 
         swept_keys=tuple(swept), uls=uls, extremes=extremes, uls_factors=uls_factors, records=tuple(records),
         optimise=optimise,
     )
+
+
+def _override_optimise(data: dict, name: str, value: Any, *, source: str) -> None:
+    """``--set optimise.KEY=VALUE``: one scalar key of the ``[optimise]`` table (``n_trials``,
+    ``seed``, ``objective``, ...); the table's checks run on the result as on the file."""
+    table = data.get("optimise")
+    if not isinstance(table, dict):
+        raise InputError("the study file has no [optimise] table to override", source="--set",
+                         key=f"optimise.{name}", value=value, rule="missing")
+    if "." in name or isinstance(table.get(name), dict) or name in ("variables", "constraints"):
+        raise InputError("only the [optimise] table's own keys can be set (n_trials, seed, objective, warm_start, "
+                         "parallel_trials); edit variables and constraints in the file", source="--set",
+                         key=f"optimise.{name}", value=value, rule="unknown-key")
+    table[name] = value
 
 
 def _override_sweep(data: dict, key: str, value: Any, *, source: str) -> None:
