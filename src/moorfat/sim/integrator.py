@@ -14,6 +14,35 @@ peaks and troughs reach the counts whatever the output step; and it *locates* th
 switches of the study's damper end stop (stop crossings, slack onset, re-tightening)
 within a step instead of sub-stepping blindly near the stops.
 
+The step (:func:`integrate`): away from events each step is one RK4 step of ``dt``. A
+step that starts with a stop engaged or about to engage, the line slack or nearly so, or
+a damper lock, is split into sub-steps of at most ``p[P_DT_FINE]`` (local sub-stepping,
+so a stiff contact neither blows up nor needs a globally tiny step); excitation inside the
+step is the quadratic through its three half-step samples. Switches of the line state
+(taut / slack) and of the spring-damper contact are taken at (sub-)step boundaries.
+
+The damper end stop (the study's law: a 5e7 N s/m damper engaged beyond the stop)
+switches a force of order 100 MN on and off, so its switch is *located* instead: each
+(sub-)step is integrated with the contact state held; if the stroke crossed a stop during
+it (cubic Hermite interpolation of the stroke and its rate at both ends,
+:func:`moorfat.sim.tracking.first_crossing`), the step is redone up to the crossing, the
+contact switched there and the rest of the step integrated in the new state (sub-stepped
+while engaged). No RK4 stage then straddles the switch, and the steps away from the stops
+stay ``dt``; the slack onsets and re-tightenings are located the same way, so with this
+law a slack or nearly slack line is not sub-stepped (against sub-steps 8 times finer
+everywhere, 40 campaign-2 records change by at most 1.1e-3 in rainflow damage and 4e-4 in
+peak tension).
+
+Every evaluated tension (each step and sub-step start, and the value just before a
+located switch) is one point of the record's history (:func:`_record_point`, the one
+place the extremes, turning points and event peaks are kept); its turning points (local
+maxima and minima, with their times), the first and the last point and the point at the
+summary start go into ``tp`` whatever the output step, so that the counts and extremes of
+the record see the contact and slack peaks. The loop's parts are compiled helpers of this
+module (the sub-step plan :func:`_n_substeps` / :func:`_next_fraction`, the stop events
+:func:`_stop_event`, the switch search :func:`_locate_switch`, the line-state switch
+:func:`_line_switch`, the interval's sums :func:`_accumulate`).
+
 The parameter vector ``p`` is assembled by :func:`moorfat.sim.simulation._parameters`; its
 slots are the ``P_*`` constants below.
 """
@@ -56,8 +85,15 @@ def _quad(f0, f1, f2, u):
     return f0 + u * (-3.0 * f0 + 4.0 * f1 - f2) + u * u * (2.0 * f0 - 4.0 * f1 + 2.0 * f2)
 
 
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _excitation(fex, j, u):
+    """Excitation ``(F_x, F_z)`` [N] at fraction ``u`` of the step whose half-step samples start at row ``j``."""
+    return (_quad(fex[j, 0], fex[j + 1, 0], fex[j + 2, 0], u), _quad(fex[j, 1], fex[j + 1, 1], fex[j + 2, 1], u))
+
+
 @numba.njit(cache=True, error_model="numpy")
 def _open_event(events, stats, kind, t, entry):
+    """Open an event of ``kind`` at ``t`` [s] with entry tension ``entry`` [N]; returns its row."""
     k = int(stats[S_N_EVENTS])
     stats[S_N_EVENTS] += 1.0
     if k < events.shape[0]:
@@ -71,33 +107,332 @@ def _open_event(events, stats, kind, t, entry):
 
 
 @numba.njit(cache=True, error_model="numpy")
+def _close_event(events, k, t):
+    """Close the open event in row ``k`` (-1: none) at ``t`` [s]; returns -1 (no event open)."""
+    if k >= 0 and k < events.shape[0]:
+        events[k, 2] = t
+    return -1
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _update_peaks(events, stats, first_active, t, tension, after):
+    """Raise the peaks of the open events and of those closed less than ``after`` [s] before ``t``.
+
+    Returns the first row still active (the rows before it closed more than ``after`` ago).
+    """
+    last = min(int(stats[S_N_EVENTS]), events.shape[0])
+    while first_active < last and events[first_active, 2] >= 0.0 and events[first_active, 2] + after < t:
+        first_active += 1
+    for e in range(first_active, last):
+        if events[e, 2] < 0.0 or t <= events[e, 2] + after:
+            if tension > events[e, 3]:
+                events[e, 3] = tension
+                events[e, 4] = t
+    return first_active
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _record_point(stats, tp, n_tp, tp_state, events, first_active, t, tension, counted, force, peaks, after):
+    """One point ``(t, tension)`` of the evaluated tension history (the statistics, written once).
+
+    The extremes with their times (if ``counted``, i.e. past the summary start), the
+    turning-point tracker (``force`` stores the point whatever it is) and, if ``peaks``,
+    the peaks of the active events (:func:`_update_peaks`). Returns ``(tp, n_tp,
+    first_active)``.
+    """
+    if counted:
+        if tension > stats[S_MAX]:
+            stats[S_MAX] = tension
+            stats[S_T_MAX] = t
+        if tension < stats[S_MIN]:
+            stats[S_MIN] = tension
+            stats[S_T_MIN] = t
+    tp, n_tp = track_turning_point(tp, n_tp, tp_state, t, tension, force)
+    if peaks:
+        first_active = _update_peaks(events, stats, first_active, t, tension, after)
+    return tp, n_tp, first_active
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _stop_event(events, stats, p, extra, engaged, ev_stop, t, t_from):
+    """The engaged stop changed to ``engaged`` at ``t`` [s]: close the open stop event, open a new one.
+
+    A new contact past the summary start ``t_from`` [s] counts as a hit and records its
+    entry tension (the tension jump of a damper stop entered at rate q', a model property).
+    Returns the open stop event's row (-1: none).
+    """
+    ev_stop = _close_event(events, ev_stop, t)
+    if engaged != 0 and t >= t_from:
+        if engaged > 0:
+            stats[S_HITS_UP] += 1.0
+        else:
+            stats[S_HITS_LO] += 1.0
+        entry = p[P_FP] + p[P_K] * extra[0] + pto_force(p, extra[1]) + (
+            p[P_C_STOP] * extra[1] if p[P_STOP_LAW] == 1.0 else 0.0)
+        if entry < 0.0:
+            entry = 0.0
+        if entry > stats[S_MAX_ENTRY] and engaged > 0:
+            stats[S_MAX_ENTRY] = entry
+        ev_stop = _open_event(events, stats, float(engaged), t, entry)
+    return ev_stop
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _write_output(out, k, y, extra, p, slack):
+    """Row ``k`` of the output (the ``N_OUT`` columns) from the state and its derivative's ``extra``."""
+    out[k, 0] = y[0]
+    out[k, 1] = y[1]
+    out[k, 2] = extra[0]
+    out[k, 3] = extra[2]
+    out[k, 4] = extra[3]
+    out[k, 5] = effective_power(p, extra[3])
+    out[k, 6] = extra[4]
+    out[k, 7] = extra[5] + 2.0 * slack
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _n_substeps(extra, p, dt, dt_fine, lock, lock_switch, slack, locate):
+    """Number of regular sub-steps of a step from its start (``extra`` of the step's first derivative).
+
+    Engaged stops, damper locks, the lock schedule switching (``lock_switch``) and, unless
+    the damper law locates its slack switches (``locate``), a slack or nearly slack line
+    are sub-stepped to ``dt_fine`` [s], as is a spring or progressive stop within reach;
+    an elastic tether away from contacts only to its own stiff translator mode
+    (``P_DT_LINE``, the rate (EA/L + K) / C), not to the stops' contact rates.
+    """
+    if dt_fine >= dt:
+        return 1
+    q = extra[0]
+    qd = extra[1]
+    near = (extra[5] != 0.0 or lock == 1
+            or (not locate and (slack == 1 or extra[2] < 0.25 * p[P_FP])))
+    if p[P_STOP_LAW] >= 2.0:
+        reach = 2.0 * abs(qd) * dt + 0.02
+        if q + reach > p[P_Q_UP] or q - reach < p[P_Q_LO]:
+            near = True
+    if lock_switch:
+        near = True
+    if near:
+        return int(math.ceil(dt / dt_fine))
+    if p[P_KT] > 0.0 and p[P_DT_LINE] < dt:
+        return int(math.ceil(dt / p[P_DT_LINE]))
+    return 1
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _next_fraction(extra, p, u, dt, dt_fine, contact, lock, lock_switch, slack, locate):
+    """End fraction of the next interval of a step re-planned from fraction ``u`` after a located switch."""
+    need = (contact != 0 or lock == 1 or p[P_KT] > 0.0
+            or (not locate and (slack == 1 or extra[2] < 0.25 * p[P_FP]))
+            or lock_switch)
+    n_rem = 1
+    if need and dt_fine < dt:
+        n_rem = max(1, int(math.ceil((1.0 - u) * dt / dt_fine - 1e-9)))
+    return 1.0 if n_rem == 1 else u + (1.0 - u) / n_rem
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _locate_switch(y, ysave, k1, k2, pre, q0, qd0, hh, f1x, f1z, slack, lock, contact, n_switch, p, ss_a, ss_b, ss_c,
+                   nsx, vol):
+    """First switch of the damper law within an interval ``ysave -> y`` of length ``hh`` [s].
+
+    Stop crossings (stroke from ``(q0, qd0)`` to its end value, cubic Hermite,
+    :func:`moorfat.sim.tracking.first_crossing`), slack onset (the unit's force ``F_p + f``
+    crossing zero downwards) and re-tightening (``ell - s`` crossing zero upwards). ``k1``
+    holds the derivative at ``ysave``; ``k2`` and ``pre`` are scratch (the derivative at
+    ``y``, end excitation ``f1x, f1z`` [N]). Past 16 switches in a step the stop switch is
+    taken at the interval end.
+
+    Returns
+    -------
+    theta : float
+        Fraction of the interval at the switch (-1: none).
+    new_contact : int
+        The held stop state after the switch.
+    tighten, loosen : bool
+        The switch is the line re-tightening / going slack.
+    """
+    fp = p[P_FP]
+    q1, qd1 = stroke_state(y, p, slack, lock, contact)
+    new_contact = contact
+    theta = -1.0
+    tighten = False
+    loosen = False
+    if n_switch >= 16:
+        new_contact = 1 if q1 > p[P_Q_UP] else (-1 if q1 < p[P_Q_LO] else 0)
+        if new_contact != contact:
+            theta = 1.0
+        return theta, new_contact, tighten, loosen
+    if contact == 0:
+        th_up = first_crossing(q0, qd0, q1, qd1, hh, p[P_Q_UP], 1.0)
+        th_lo = first_crossing(q0, qd0, q1, qd1, hh, p[P_Q_LO], -1.0)
+        if th_up > 0.0 and (th_lo < 0.0 or th_up <= th_lo):
+            theta = th_up
+            new_contact = 1
+        elif th_lo > 0.0:
+            theta = th_lo
+            new_contact = -1
+    elif contact == 1:
+        theta = first_crossing(q0, qd0, q1, qd1, hh, p[P_Q_UP], -1.0)
+        new_contact = 0
+    else:
+        theta = first_crossing(q0, qd0, q1, qd1, hh, p[P_Q_LO], 1.0)
+        new_contact = 0
+    if slack == 0 and lock != 2 and p[P_KT] == 0.0:
+        e1, ed1 = elongation(y, p)
+        f1, fs1, en1 = line_resistance(p, e1, ed1, lock, contact)
+        if fp + f1 < 0.0:
+            f0, fs0, en0 = line_resistance(p, q0, qd0, lock, contact)
+            derivative(y, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k2, pre)
+            r0 = force_rate(p, ysave, k1, qd0, lock, contact)
+            r1 = force_rate(p, y, k2, ed1, lock, contact)
+            th_s = first_crossing(-(fp + f0), -r0, -(fp + f1), -r1, hh, 0.0, 1.0)
+            if th_s > 0.0 and (theta < 0.0 or th_s < theta):
+                theta = th_s
+                new_contact = contact
+                loosen = True
+    if slack == 1 and p[P_KT] == 0.0:
+        e0, ed0 = elongation(ysave, p)
+        e1, ed1 = elongation(y, p)
+        th_t = first_crossing(e0 - q0, ed0 - qd0, e1 - q1, ed1 - qd1, hh, 0.0, 1.0)
+        if th_t > 0.0 and (theta < 0.0 or th_t < theta):
+            theta = th_t
+            new_contact = contact
+            tighten = True
+            loosen = False
+    return theta, new_contact, tighten, loosen
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _accumulate(stats, acc, w, slack0, engaged):
+    """Add an interval of ``w`` [s] to the summary: its energies and tension moments (``acc``,
+    RK4's quadrature), the time slack and engaged (rectangle rule on the interval start)."""
+    stats[S_N] += w
+    stats[S_ENERGY] += acc[0]
+    stats[S_EFFECTIVE] += acc[1]
+    stats[S_W_EXC] += acc[2]
+    stats[S_E_RAD] += acc[3]
+    stats[S_E_STOP] += acc[4]
+    stats[S_SUM] += acc[5]
+    stats[S_SUM2] += acc[6]
+    if slack0 == 1:
+        stats[S_SLACK_STEPS] += w
+    if engaged != 0:
+        stats[S_ENGAGED_STEPS] += w
+    stats[S_SPAN] += w
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _open_slack(events, stats, t, t_from):
+    """The line goes slack at ``t`` [s]: count and open a slack event past ``t_from``; returns its row (-1: none)."""
+    if t >= t_from:
+        stats[S_SLACK_EVENTS] += 1.0
+        return _open_event(events, stats, 2.0, t, 0.0)
+    return -1
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _line_switch(y, p, slack, lock, contact, loosen, tighten, t_end, t_from, stats, events, ev_slack):
+    """The line state (taut / slack) at the end of a (sub-)step at ``t_end`` [s], applied to ``y``.
+
+    An elastic tether is slack while shorter than its unstretched length. An inextensible
+    line goes slack where the unit's force ``F_p + f`` is negative (or the located switch
+    says so, ``loosen``) or, under a kinematic lock, as the floater moves in (else the held
+    state is projected back onto its constraint); a slack line re-tightens when the
+    elongation reaches the translator (``tighten``), with a plastic impact on a locked
+    translator. Returns ``(slack, ev_slack)`` (the open slack event's row, -1: none).
+    """
+    fp = p[P_FP]
+    if p[P_TETHER] == 0.0:
+        dzl = y[1] + p[P_L]
+        lp = math.sqrt(y[0] * y[0] + dzl * dzl)
+        ell = lp - p[P_L]
+        elld = (y[0] * y[2] + dzl * y[3]) / lp
+    else:
+        lp = p[P_L]
+        ell = y[1]
+        elld = y[3]
+    if p[P_KT] > 0.0:
+        now_slack = 1 if p[P_KT] * (ell - y[4]) + fp <= 0.0 else 0
+        if now_slack == 1 and slack == 0:
+            ev_slack = _open_slack(events, stats, t_end, t_from)
+        elif now_slack == 0 and slack == 1:
+            ev_slack = _close_event(events, ev_slack, t_end)
+        return now_slack, ev_slack
+    if slack == 0:
+        if lock == 2:
+            if ell < y[4] - 1e-6:  # the locked line goes slack as the floater moves in
+                return 1, _open_slack(events, stats, t_end, t_from)
+            if p[P_TETHER] == 0.0:
+                # held on the circle: remove the integration drift off the constraint
+                dzl = y[1] + p[P_L]
+                scale = (p[P_L] + y[4]) / lp
+                y[0] *= scale
+                y[1] = dzl * scale - p[P_L]
+                vr = (y[0] * y[2] + (y[1] + p[P_L]) * y[3]) / (p[P_L] + y[4])
+                if vr > 0.0:
+                    y[2] -= vr * y[0] / (p[P_L] + y[4])
+                    y[3] -= vr * (y[1] + p[P_L]) / (p[P_L] + y[4])
+            else:
+                y[1] = y[4]
+                y[3] = 0.0
+            return slack, ev_slack
+        f, fs, e = line_resistance(p, ell, elld, lock, contact)
+        if fp + f < 0.0 or loosen:
+            slack = 1
+            ev_slack = _open_slack(events, stats, t_end, t_from)
+        y[4] = ell
+        return slack, ev_slack
+    if ell >= y[4] or tighten:
+        y[4] = ell
+        if lock == 2:
+            # re-tightening on a locked translator: a rigid (plastic) impact
+            lost = plastic_stop(y, p)
+            if t_end >= t_from:
+                stats[S_E_STOP] += lost
+        return 0, _close_event(events, ev_slack, t_end)
+    return slack, ev_slack
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _redo_to(y, ysave, fex, j, u0, u_end, dt, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, k2, k3, k4,
+             tmp, extra, scratch, acc):
+    """Redo the interval from ``ysave`` (fraction ``u0`` of the step) up to ``u_end``, a located switch.
+
+    ``k1`` still holds the derivative at ``ysave``. Returns :func:`rk4_step`'s failure flag.
+    """
+    y[:] = ysave
+    fmx, fmz = _excitation(fex, j, 0.5 * (u0 + u_end))
+    f1x, f1z = _excitation(fex, j, u_end)
+    return rk4_step(y, (u_end - u0) * dt, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol,
+                    k1, k2, k3, k4, tmp, extra, scratch, acc)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _reset_stats(stats):
+    """Zero the running statistics (extremes at -/+1e300, so the first point sets them)."""
+    stats[:] = 0.0
+    stats[S_MAX] = -1e300
+    stats[S_MIN] = 1e300
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _close_open_events(events, stats, t):
+    """Close the events still open at the record's end ``t`` [s]."""
+    for e in range(min(int(stats[S_N_EVENTS]), events.shape[0])):
+        if events[e, 2] < 0.0:
+            events[e, 2] = t
+
+
+@numba.njit(cache=True, error_model="numpy")
 def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_every, stats, lock_schedule, events, tp):
     """Classic RK4 with the state-space radiation model, end stops, slack line and locks.
 
-    Away from events each step is one RK4 step of ``dt``. A step that starts with a stop
-    engaged or about to engage, the line slack or nearly so, or a damper lock, is split into
-    sub-steps of at most ``p[P_DT_FINE]`` (local sub-stepping, so a stiff contact neither
-    blows up nor needs a globally tiny step); excitation inside the step is the quadratic
-    through its three half-step samples. Switches of the line state (taut / slack) and of
-    the spring-damper contact are taken at (sub-)step boundaries.
-
-    The damper end stop (the study's law: a 5e7 N s/m damper engaged beyond the stop)
-    switches a force of order 100 MN on and off, so its switch is *located* instead:
-    each (sub-)step is integrated with the contact state held; if the stroke crossed a
-    stop during it (cubic Hermite interpolation of the stroke and its rate at both ends,
-    :func:`moorfat.sim.tracking.first_crossing`), the step is redone up to the crossing, the contact switched there
-    and the rest of the step integrated in the new state (sub-stepped while engaged). No
-    RK4 stage then straddles the switch, and the steps away from the stops stay ``dt``;
-    the slack onsets and re-tightenings are located the same way, so with this law a slack
-    or nearly slack line is not sub-stepped (against sub-steps 8 times finer everywhere,
-    40 campaign-2 records change by at most 1.1e-3 in rainflow damage and 4e-4 in peak
-    tension).
-
-    Every evaluated tension (each step and sub-step start, and the value just before a
-    located switch) is one point of the record's history; its turning points (local
-    maxima and minima, with their times), the first and the last point and the point at
-    the summary start go into ``tp`` whatever the output step, so that the counts and
-    extremes of the record see the contact and slack peaks.
+    Steps of ``dt`` [s], sub-stepped where stiff (:func:`_n_substeps`); with the damper law
+    each interval's first switch is located (:func:`_locate_switch`), the interval redone up
+    to it and the rest re-planned (:func:`_next_fraction`); every evaluated tension is a
+    history point (:func:`_record_point`); the line state switches at interval ends
+    (:func:`_line_switch`). See the module's description.
 
     Parameters
     ----------
@@ -110,13 +445,13 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
         Initial state ``(x, z, x', z', s, radiation states...)``, shape (5 + n_s,).
     p : numpy.ndarray
         Parameters, shape (N_PARAMS,).
-    ss_a, ss_b, ss_c : numpy.ndarray
+    ss_a, ss_b, ss_c, nsx : numpy.ndarray, int
         Block-diagonal radiation state space, shapes (n_s, n_s), (n_s,), (n_s,); the first
         ``nsx`` states belong to surge.
     vol : numpy.ndarray
         Submerged-volume table, shape (n_table,) [m^3].
-    out : numpy.ndarray
-        Output, shape (n_steps // out_every + 1, N_OUT).
+    out, out_every : numpy.ndarray, int
+        Output, shape (n_steps // out_every + 1, N_OUT), every ``out_every`` steps.
     stats : numpy.ndarray
         Running statistics, shape (N_STATS,), filled in place (``S_*`` slots).
     lock_schedule : numpy.ndarray
@@ -124,53 +459,34 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
     events : numpy.ndarray
         Event table, shape (max_events, N_EVENT_COLS), filled in place.
     tp : numpy.ndarray
-        Turning-point buffer, shape (n_tp_capacity, 2) (time [s], tension [N]); grown
-        (a new array returned) when full.
+        Turning-point buffer, shape (n_tp_capacity, 2) (time [s], tension [N]).
 
     Returns
     -------
     status : int
         -1 on success, else the step at which the state became non-finite or ran away
-        (the failed state is in ``stats[S_FAIL:S_FAIL + 4]``).
-    tp : numpy.ndarray
-        The turning-point buffer (``tp`` or its grown copy); rows ``[:n_tp]`` hold the
-        points in evaluation order (time non-decreasing; a located switch gives two
-        points at one time).
-    n_tp : int
-        Number of points stored.
+        (the failed state in ``stats[S_FAIL:S_FAIL + 4]``).
+    tp, n_tp : numpy.ndarray, int
+        The turning-point buffer (``tp`` or its grown copy) and its rows used ``[:n_tp]``,
+        in evaluation order (a located switch gives two points at one time).
     """
     n = y0.shape[0]
     y = y0.copy()
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    tmp = np.empty(n)
-    ysave = np.empty(n)
-    extra = np.zeros(9)
-    scratch = np.zeros(9)
-    pre = np.zeros(9)
+    k1, k2, k3, k4, tmp, ysave = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    extra, scratch, pre = np.zeros(9), np.zeros(9), np.zeros(9)
     acc = np.zeros(7)  # the (sub-)step's integrals of the powers and tension moments (rk4_step)
     tp_state = np.zeros(4)
     n_tp = 0
-    zmax = p[P_ZMAX]
     start = int(p[P_SUM_FROM])
     t_from = start * dt
-    stats[:] = 0.0
-    stats[S_MAX] = -1e300
-    stats[S_MIN] = 1e300
-    fp = p[P_FP]
+    _reset_stats(stats)
     dt_fine = p[P_DT_FINE]
     after = p[P_EVENT_AFTER]
     lock_mode = int(p[P_LOCK_MODE])
     locate = p[P_STOP_LAW] == 1.0  # damper stops: switches located, contact state held
-    slack = 0
-    contact = 0
-    prev_engaged = 0
-    prev_lock = 0
-    ev_stop = -1
-    ev_slack = -1
-    first_active = 0
+    slack, contact, prev_engaged, prev_lock = 0, 0, 0, 0
+    ev_stop, ev_slack, first_active = -1, -1, 0
+    q0, qd0 = 0.0, 0.0
     if not (lock_mode == 1 or p[P_STOP_LAW] != 0.0 or p[P_KT] > 0.0):
         dt_fine = dt
     for step in range(n_steps + 1):
@@ -184,307 +500,74 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
         prev_lock = lock
         derivative(y, fex[j, 0], fex[j, 1], slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, extra)
         if step % out_every == 0:
-            k = step // out_every
-            out[k, 0] = y[0]
-            out[k, 1] = y[1]
-            out[k, 2] = extra[0]
-            out[k, 3] = extra[2]
-            out[k, 4] = extra[3]
-            out[k, 5] = effective_power(p, extra[3])
-            out[k, 6] = extra[4]
-            out[k, 7] = extra[5] + 2.0 * slack
+            _write_output(out, step // out_every, y, extra, p, slack)
         if step == n_steps:
-            tension = extra[2]
-            if step >= start:
-                if tension > stats[S_MAX]:
-                    stats[S_MAX] = tension
-                    stats[S_T_MAX] = step * dt
-                if tension < stats[S_MIN]:
-                    stats[S_MIN] = tension
-                    stats[S_T_MIN] = step * dt
-            tp, n_tp = track_turning_point(tp, n_tp, tp_state, step * dt, tension, True)
+            tp, n_tp, first_active = _record_point(stats, tp, n_tp, tp_state, events, first_active, step * dt,
+                                                   extra[2], step >= start, True, False, after)
             break
-        # sub-stepping decision
-        q = extra[0]
-        qd = extra[1]
-        n_sub = 1
-        if dt_fine < dt:
-            # the damper law locates its slack onsets and re-tightenings, and a slack line
-            # is not stiff: only its engaged stops (and locks) are sub-stepped
-            near = (extra[5] != 0.0 or lock == 1
-                    or (not locate and (slack == 1 or extra[2] < 0.25 * fp)))
-            if p[P_STOP_LAW] >= 2.0:
-                reach = 2.0 * abs(qd) * dt + 0.02
-                if q + reach > p[P_Q_UP] or q - reach < p[P_Q_LO]:
-                    near = True
-            if lock_mode == 1 and lock_schedule[step + 1] != lock_schedule[step]:
-                near = True
-            if near:
-                n_sub = int(math.ceil(dt / dt_fine))
-            elif p[P_KT] > 0.0 and p[P_DT_LINE] < dt:
-                # an elastic tether away from contacts: only its own stiff translator mode
-                # (rate (EA/L + K) / C) needs sub-steps, not the stops' contact rates
-                n_sub = int(math.ceil(dt / p[P_DT_LINE]))
+        lock_switch = lock_mode == 1 and lock_schedule[step + 1] != lock_schedule[step]
+        n_sub = _n_substeps(extra, p, dt, dt_fine, lock, lock_switch, slack, locate)
         h = dt / n_sub
         # the step as a sequence of intervals [u0, u1] (fractions of the step): the regular
         # grid of n_sub sub-steps, or, after a located switch, the rest of the step re-planned
-        sub = 0
-        regular = True
-        u = 0.0
-        n_switch = 0
+        sub, regular, u, n_switch = 0, True, 0.0, 0
         evaluated = True  # k1 and extra hold the derivative at the interval start
         while True:
-            if regular:
-                t = step * dt + sub * h
-                u0 = sub / n_sub
-                um = (sub + 0.5) / n_sub
-                u1 = (sub + 1.0) / n_sub
-                hh = h
-            else:
-                t = step * dt + u * dt
-                u0 = u
-                if not evaluated:
-                    derivative(y, _quad(fex[j, 0], fex[j + 1, 0], fex[j + 2, 0], u0),
-                           _quad(fex[j, 1], fex[j + 1, 1], fex[j + 2, 1], u0),
-                           slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, extra)
-                    evaluated = True
-                need = (contact != 0 or lock == 1 or p[P_KT] > 0.0
-                        or (not locate and (slack == 1 or extra[2] < 0.25 * fp))
-                        or (lock_mode == 1 and lock_schedule[step + 1] != lock_schedule[step]))
-                n_rem = 1
-                if need and dt_fine < dt:
-                    n_rem = max(1, int(math.ceil((1.0 - u) * dt / dt_fine - 1e-9)))
-                u1 = 1.0 if n_rem == 1 else u + (1.0 - u) / n_rem
-                um = 0.5 * (u0 + u1)
-                hh = (u1 - u0) * dt
+            u0 = sub / n_sub if regular else u
+            t = step * dt + (sub * h if regular else u * dt)
             if not evaluated:
-                derivative(y, _quad(fex[j, 0], fex[j + 1, 0], fex[j + 2, 0], u0), _quad(fex[j, 1], fex[j + 1, 1], fex[j + 2, 1], u0),
-                       slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, extra)
+                fx, fz = _excitation(fex, j, u0)
+                derivative(y, fx, fz, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, extra)
             evaluated = False
-            tension = extra[2]
+            if regular:
+                um, u1, hh = (sub + 0.5) / n_sub, (sub + 1.0) / n_sub, h
+            else:
+                u1 = _next_fraction(extra, p, u, dt, dt_fine, contact, lock, lock_switch, slack, locate)
+                um, hh = 0.5 * (u0 + u1), (u1 - u0) * dt
             engaged = int(extra[5])
             slack0 = slack
-            # extremes on every (sub-)step point
-            if step >= start:
-                if tension > stats[S_MAX]:
-                    stats[S_MAX] = tension
-                    stats[S_T_MAX] = t
-                if tension < stats[S_MIN]:
-                    stats[S_MIN] = tension
-                    stats[S_T_MIN] = t
-            tp, n_tp = track_turning_point(tp, n_tp, tp_state, t, tension, step == start and u0 == 0.0)
-            # events: stop engagement
             if engaged != prev_engaged:
-                if ev_stop >= 0 and ev_stop < events.shape[0]:
-                    events[ev_stop, 2] = t
-                ev_stop = -1
-                if engaged != 0:
-                    if t >= t_from:
-                        if engaged > 0:
-                            stats[S_HITS_UP] += 1.0
-                        else:
-                            stats[S_HITS_LO] += 1.0
-                        # the tension jump of a damper stop entered at rate q' (model property)
-                        entry = fp + p[P_K] * extra[0] + pto_force(p, extra[1]) + (
-                            p[P_C_STOP] * extra[1] if p[P_STOP_LAW] == 1.0 else 0.0)
-                        if entry < 0.0:
-                            entry = 0.0
-                        if entry > stats[S_MAX_ENTRY] and engaged > 0:
-                            stats[S_MAX_ENTRY] = entry
-                        ev_stop = _open_event(events, stats, float(engaged), t, entry)
+                ev_stop = _stop_event(events, stats, p, extra, engaged, ev_stop, t, t_from)
                 prev_engaged = engaged
-            # peaks of open events and of those closed less than `after` ago
-            last = min(int(stats[S_N_EVENTS]), events.shape[0])
-            while first_active < last and events[first_active, 2] >= 0.0 and events[first_active, 2] + after < t:
-                first_active += 1
-            for e in range(first_active, last):
-                if events[e, 2] < 0.0 or t <= events[e, 2] + after:
-                    if tension > events[e, 3]:
-                        events[e, 3] = tension
-                        events[e, 4] = t
+            tp, n_tp, first_active = _record_point(stats, tp, n_tp, tp_state, events, first_active, t, extra[2],
+                                                   step >= start, step == start and u0 == 0.0, True, after)
             if locate:
-                for i in range(n):
-                    ysave[i] = y[i]
-                q0 = extra[0]
-                qd0 = extra[1]
-            bad = rk4_step(y, hh,
-                       _quad(fex[j, 0], fex[j + 1, 0], fex[j + 2, 0], um), _quad(fex[j, 1], fex[j + 1, 1], fex[j + 2, 1], um),
-                       _quad(fex[j, 0], fex[j + 1, 0], fex[j + 2, 0], u1), _quad(fex[j, 1], fex[j + 1, 1], fex[j + 2, 1], u1),
-                       slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, k2, k3, k4, tmp, extra, scratch, acc)
-            u_end = u1
-            tighten = False
-            loosen = False
+                ysave[:] = y
+                q0, qd0 = extra[0], extra[1]
+            fmx, fmz = _excitation(fex, j, um)
+            f1x, f1z = _excitation(fex, j, u1)
+            bad = rk4_step(y, hh, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol,
+                           k1, k2, k3, k4, tmp, extra, scratch, acc)
+            u_end, tighten, loosen = u1, False, False
             if locate and not bad:
-                q1, qd1 = stroke_state(y, p, slack, lock, contact)
-                new_contact = contact
-                theta = -1.0
-                if n_switch < 16:
-                    if contact == 0:
-                        th_up = first_crossing(q0, qd0, q1, qd1, hh, p[P_Q_UP], 1.0)
-                        th_lo = first_crossing(q0, qd0, q1, qd1, hh, p[P_Q_LO], -1.0)
-                        if th_up > 0.0 and (th_lo < 0.0 or th_up <= th_lo):
-                            theta = th_up
-                            new_contact = 1
-                        elif th_lo > 0.0:
-                            theta = th_lo
-                            new_contact = -1
-                    elif contact == 1:
-                        theta = first_crossing(q0, qd0, q1, qd1, hh, p[P_Q_UP], -1.0)
-                        new_contact = 0
-                    else:
-                        theta = first_crossing(q0, qd0, q1, qd1, hh, p[P_Q_LO], 1.0)
-                        new_contact = 0
-                    if slack == 0 and lock != 2 and p[P_KT] == 0.0:
-                        # the taut line goes slack where the unit's force F_p + f crosses zero downwards
-                        e1, ed1 = elongation(y, p)
-                        f1, fs1, en1 = line_resistance(p, e1, ed1, lock, contact)
-                        if fp + f1 < 0.0:
-                            f0, fs0, en0 = line_resistance(p, q0, qd0, lock, contact)
-                            derivative(y, _quad(fex[j, 0], fex[j + 1, 0], fex[j + 2, 0], u1),
-                                   _quad(fex[j, 1], fex[j + 1, 1], fex[j + 2, 1], u1),
-                                   slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k2, pre)
-                            r0 = force_rate(p, ysave, k1, qd0, lock, contact)
-                            r1 = force_rate(p, y, k2, ed1, lock, contact)
-                            th_s = first_crossing(-(fp + f0), -r0, -(fp + f1), -r1, hh, 0.0, 1.0)
-                            if th_s > 0.0 and (theta < 0.0 or th_s < theta):
-                                theta = th_s
-                                new_contact = contact
-                                loosen = True
-                    if slack == 1 and p[P_KT] == 0.0:
-                        # the slack line re-tightens where ell - s crosses zero upwards
-                        e0, ed0 = elongation(ysave, p)
-                        e1, ed1 = elongation(y, p)
-                        th_t = first_crossing(e0 - q0, ed0 - qd0, e1 - q1, ed1 - qd1, hh, 0.0, 1.0)
-                        if th_t > 0.0 and (theta < 0.0 or th_t < theta):
-                            theta = th_t
-                            new_contact = contact
-                            tighten = True
-                            loosen = False
-                else:
-                    # switch cap reached in this step: take the switch at the (sub-)step end
-                    new_contact = 1 if q1 > p[P_Q_UP] else (-1 if q1 < p[P_Q_LO] else 0)
-                    if new_contact != contact:
-                        theta = 1.0
+                theta, new_contact, tighten, loosen = _locate_switch(
+                    y, ysave, k1, k2, pre, q0, qd0, hh, f1x, f1z, slack, lock, contact, n_switch, p, ss_a, ss_b,
+                    ss_c, nsx, vol)
                 if theta > 0.0:
                     if theta < 1.0:
                         # redo the step up to the crossing (k1 still holds the derivative at its start)
                         u_end = u0 + theta * (u1 - u0)
-                        for i in range(n):
-                            y[i] = ysave[i]
-                        bad = rk4_step(y, (u_end - u0) * dt,
-                                   _quad(fex[j, 0], fex[j + 1, 0], fex[j + 2, 0], 0.5 * (u0 + u_end)),
-                                   _quad(fex[j, 1], fex[j + 1, 1], fex[j + 2, 1], 0.5 * (u0 + u_end)),
-                                   _quad(fex[j, 0], fex[j + 1, 0], fex[j + 2, 0], u_end),
-                                   _quad(fex[j, 1], fex[j + 1, 1], fex[j + 2, 1], u_end),
-                                   slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, k2, k3, k4, tmp, extra,
-                                   scratch, acc)
+                        bad = _redo_to(y, ysave, fex, j, u0, u_end, dt, slack, lock, contact, p, ss_a, ss_b, ss_c,
+                                       nsx, vol, k1, k2, k3, k4, tmp, extra, scratch, acc)
                     if not bad:
-                        # the history point just before the switch: it may be a turning point
-                        # (leaving a stop)
+                        # the history point just before the switch: it may be a turning point (leaving a stop)
                         t_sw = step * dt + u_end * dt
-                        derivative(y, _quad(fex[j, 0], fex[j + 1, 0], fex[j + 2, 0], u_end),
-                               _quad(fex[j, 1], fex[j + 1, 1], fex[j + 2, 1], u_end),
-                               slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k2, pre)
-                        tension = pre[2]
-                        if step >= start:
-                            if tension > stats[S_MAX]:
-                                stats[S_MAX] = tension
-                                stats[S_T_MAX] = t_sw
-                            if tension < stats[S_MIN]:
-                                stats[S_MIN] = tension
-                                stats[S_T_MIN] = t_sw
-                        tp, n_tp = track_turning_point(tp, n_tp, tp_state, t_sw, tension, False)
-                        for e in range(first_active, last):
-                            if events[e, 2] < 0.0 or t_sw <= events[e, 2] + after:
-                                if tension > events[e, 3]:
-                                    events[e, 3] = tension
-                                    events[e, 4] = t_sw
+                        fx, fz = _excitation(fex, j, u_end)
+                        derivative(y, fx, fz, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k2, pre)
+                        tp, n_tp, first_active = _record_point(stats, tp, n_tp, tp_state, events, first_active,
+                                                               t_sw, pre[2], step >= start, False, True, after)
                         contact = new_contact
                         n_switch += 1
                         regular = False
-            # the energies and tension moments of the interval actually taken (a located
-            # switch shortens it: acc then holds the redone step's); state fractions by the
-            # rectangle rule
             if step >= start:
-                w = hh if u_end == u1 else (u_end - u0) * dt
-                stats[S_N] += w
-                stats[S_ENERGY] += acc[0]
-                stats[S_EFFECTIVE] += acc[1]
-                stats[S_W_EXC] += acc[2]
-                stats[S_E_RAD] += acc[3]
-                stats[S_E_STOP] += acc[4]
-                stats[S_SUM] += acc[5]
-                stats[S_SUM2] += acc[6]
-                if slack0 == 1:
-                    stats[S_SLACK_STEPS] += w
-                if engaged != 0:
-                    stats[S_ENGAGED_STEPS] += w
-                stats[S_SPAN] += w
-            if bad or abs(y[0]) > zmax or abs(y[1]) > zmax:
-                for i in range(4):
-                    stats[S_FAIL + i] = y[i]
+                # the interval actually taken (a located switch shortens it: acc then holds the redone step's)
+                _accumulate(stats, acc, hh if u_end == u1 else (u_end - u0) * dt, slack0, engaged)
+            if bad or abs(y[0]) > p[P_ZMAX] or abs(y[1]) > p[P_ZMAX]:
+                stats[S_FAIL:S_FAIL + 4] = y[:4]
                 return step + 1, tp, n_tp
-            # line state switches at the end of the (sub-)step
-            if p[P_TETHER] == 0.0:
-                dzl = y[1] + p[P_L]
-                lp = math.sqrt(y[0] * y[0] + dzl * dzl)
-                ell = lp - p[P_L]
-                elld = (y[0] * y[2] + dzl * y[3]) / lp
-            else:
-                ell = y[1]
-                elld = y[3]
             t_end = step * dt + u_end * dt if not regular else t + h
-            if p[P_KT] > 0.0:
-                # elastic tether: slack while the tether is shorter than its unstretched length
-                now_slack = 1 if p[P_KT] * (ell - y[4]) + fp <= 0.0 else 0
-                if now_slack == 1 and slack == 0:
-                    if t_end >= t_from:
-                        stats[S_SLACK_EVENTS] += 1.0
-                        ev_slack = _open_event(events, stats, 2.0, t_end, 0.0)
-                elif now_slack == 0 and slack == 1:
-                    if ev_slack >= 0 and ev_slack < events.shape[0]:
-                        events[ev_slack, 2] = t_end
-                    ev_slack = -1
-                slack = now_slack
-            elif slack == 0:
-                if lock == 2:
-                    if ell < y[4] - 1e-6:  # the locked line goes slack as the floater moves in
-                        slack = 1
-                        if t_end >= t_from:
-                            stats[S_SLACK_EVENTS] += 1.0
-                            ev_slack = _open_event(events, stats, 2.0, t_end, 0.0)
-                    elif p[P_TETHER] == 0.0:
-                        # held on the circle: remove the integration drift off the constraint
-                        dzl = y[1] + p[P_L]
-                        scale = (p[P_L] + y[4]) / lp
-                        y[0] *= scale
-                        y[1] = dzl * scale - p[P_L]
-                        vr = (y[0] * y[2] + (y[1] + p[P_L]) * y[3]) / (p[P_L] + y[4])
-                        if vr > 0.0:
-                            y[2] -= vr * y[0] / (p[P_L] + y[4])
-                            y[3] -= vr * (y[1] + p[P_L]) / (p[P_L] + y[4])
-                    else:
-                        y[1] = y[4]
-                        y[3] = 0.0
-                else:
-                    f, fs, e = line_resistance(p, ell, elld, lock, contact)
-                    if fp + f < 0.0 or loosen:
-                        slack = 1
-                        if t_end >= t_from:
-                            stats[S_SLACK_EVENTS] += 1.0
-                            ev_slack = _open_event(events, stats, 2.0, t_end, 0.0)
-                    y[4] = ell
-            elif ell >= y[4] or tighten:
-                slack = 0
-                y[4] = ell
-                if lock == 2:
-                    # re-tightening on a locked translator: a rigid (plastic) impact
-                    lost = plastic_stop(y, p)
-                    if t_end >= t_from:
-                        stats[S_E_STOP] += lost
-                if ev_slack >= 0 and ev_slack < events.shape[0]:
-                    events[ev_slack, 2] = t_end
-                ev_slack = -1
+            slack, ev_slack = _line_switch(y, p, slack, lock, contact, loosen, tighten, t_end, t_from, stats,
+                                           events, ev_slack)
             if regular:
                 sub += 1
                 if sub >= n_sub:
@@ -493,7 +576,5 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                 u = u_end
                 if u >= 1.0:
                     break
-    for e in range(min(int(stats[S_N_EVENTS]), events.shape[0])):
-        if events[e, 2] < 0.0:
-            events[e, 2] = n_steps * dt
+    _close_open_events(events, stats, n_steps * dt)
     return -1, tp, n_tp
