@@ -33,6 +33,12 @@ RADIATION_METHODS = ("state_space", "convolution")
 #: up to 193 MN) change by at most 3e-4 in peak tension, 7e-4 in rainflow damage and 1e-5
 #: in energy; at ``lambda h = 1`` the damage changes by up to 13 %.
 DAMPER_STOP_RATE = 2.0
+#: Sub-step of an elastic tether's translator mode away from contacts, as ``lambda h`` with
+#: ``lambda = (EA/L + K) / C``: the mode itself is integrated exactly (ETD-RK4), the bound is
+#: for the accuracy of its coupling to the floater's RK4 stages. Against RK4 with sub-steps 8
+#: times finer, 8 case-study-2 records (C 2e5-6e6 N s/m, Hm0 2.75 and 5.25 m): mean PTO power
+#: within 7e-3 at lambda h = 1 and 7e-2 at 2 (C = 2e5); at 0.75 see the commit of this value.
+ETD_LAMBDA_H = 0.75
 
 #: Output variables of a record: name -> (units, long name).
 OUTPUT_VARIABLES = {
@@ -246,10 +252,18 @@ def _contact_parameters(p: np.ndarray, point: OperatingPoint, settings: Simulati
         rates.append(4.0 * (c_c + device.pto_damping) / m_eff)
     p[integrator.P_DT_LINE] = settings.dt
     if k_t > 0.0:
-        # elastic tether: the massless translator relaxes with rate (EA/L + K [+ k_c]) / C
-        # (C > 0: model_problems); away from contacts only this rate is sub-stepped
-        rates.append(4.0 * (k_t + device.spring_stiffness) / device.pto_damping)
-        p[integrator.P_DT_LINE] = 1.0 / max(settings.dt ** -1, rates[-1])
+        # elastic tether: the massless translator relaxes with rate lam = (EA/L + K [+ k_c]) / C
+        # (C > 0: model_problems); near contacts RK4 sub-steps follow it (lam h <= 1/4)
+        lam = (k_t + device.spring_stiffness) / device.pto_damping
+        rates.append(4.0 * lam)
+        line_rate = rates[-1]
+        if device.pto_exponent == 1.0 and law != 1.0:
+            # away from contacts the integrator takes that mode exactly (ETD-RK4 on the stroke,
+            # moorfat.sim.dynamics.etd_step): sub-steps only for accuracy, lam h <= ETD_LAMBDA_H,
+            # and the tension sampled 30 times per period of the floater on the tether's spring
+            line_rate = max(lam / ETD_LAMBDA_H, 30.0 * math.sqrt(k_t / m_eff) / (2 * math.pi))
+            p[integrator.P_LINE_EXACT] = 1.0
+        p[integrator.P_DT_LINE] = 1.0 / max(settings.dt ** -1, line_rate)
         if law >= 2.0:
             rates.append(4.0 * (k_t + device.spring_stiffness + k_c) / (device.pto_damping + c_c))
     lock_mode = 0.0

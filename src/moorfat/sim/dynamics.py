@@ -8,7 +8,9 @@ Compiled (numba) functions on scalars and the parameter vector ``p`` (its slots 
   damper, end stops, latching locks) taut, slack or behind an elastic tether, and the
   hydrostatic force; the one place the physics lives (see :mod:`moorfat.sim.simulation`);
 * :func:`derivative`: the state derivative with the radiation state space, and
-  :func:`rk4_step`, one classic RK4 step;
+  :func:`rk4_step`, one classic RK4 step; :func:`etd_step`, the same step with the
+  translator stroke of an elastic tether integrated exponentially (ETD-RK4, its stiff
+  linear mode exact);
 * the power unit's laws (:func:`pto_force`, :func:`stop_force`, :func:`line_resistance`,
   :func:`slack_rate`), the plastic impact of a kinematic lock (:func:`plastic_stop`) and
   the line kinematics the integrator's event location needs (:func:`elongation`,
@@ -41,7 +43,10 @@ P_DT_LINE = 33  # elastic tether away from contacts: the sub-step of the line's 
 # forces [N]); P_K_CONTACT holds its last slope and P_C_CONTACT its damping
 P_STOP_N, P_STOP_TABLE = 34, 35
 STOP_TABLE_ROWS = 8
-N_PARAMS = P_STOP_TABLE + 2 * STOP_TABLE_ROWS
+# 1: an elastic tether's translator mode is integrated exactly away from contacts (ETD-RK4,
+# :func:`etd_step`; a linear PTO and no damper stop); 0: RK4 sub-steps of P_DT_LINE
+P_LINE_EXACT = P_STOP_TABLE + 2 * STOP_TABLE_ROWS
+N_PARAMS = P_LINE_EXACT + 1
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -415,3 +420,93 @@ def stroke_state(y, p, slack, lock, contact):
     if lock == 2:
         return ell, 0.0
     return ell, elld
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _phi123(z):
+    """``phi_1, phi_2, phi_3`` of ``z`` (``phi_k(z) = sum_j z^j / (j + k)!``): series near 0, closed form else."""
+    if abs(z) < 1.0:
+        p1 = 0.0
+        p2 = 0.0
+        p3 = 0.0
+        term = 1.0  # z^j / j!
+        for j in range(24):
+            # z^j / (j + k)! = term * j! / (j + k)!
+            p1 += term / (j + 1.0)
+            p2 += term / ((j + 1.0) * (j + 2.0))
+            p3 += term / ((j + 1.0) * (j + 2.0) * (j + 3.0))
+            term *= z / (j + 1.0)
+        return p1, p2, p3
+    e = math.exp(z)
+    return (e - 1.0) / z, (e - 1.0 - z) / (z * z), (e - 1.0 - z - 0.5 * z * z) / (z * z * z)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def etd_coefficients(lam, h, co):
+    """ETD-RK4 coefficients (Cox & Matthews 2002) of the linear part ``s' = -lam s`` over a step ``h`` [s].
+
+    ``co`` (shape (6,)) receives ``e^{-lam h}``, ``e^{-lam h / 2}``, ``(h/2) phi_1(-lam h / 2)``
+    and the weights of the final combination ``h (phi_1 - 3 phi_2 + 4 phi_3)``,
+    ``h (2 phi_2 - 4 phi_3)``, ``h (4 phi_3 - phi_2)`` at ``z = -lam h``; at ``lam = 0`` they
+    are RK4's (1, 1, h/2, h/6, h/3, h/6).
+    """
+    z = -lam * h
+    p1, p2, p3 = _phi123(z)
+    q1, q2, q3 = _phi123(0.5 * z)
+    co[0] = math.exp(z)
+    co[1] = math.exp(0.5 * z)
+    co[2] = 0.5 * h * q1
+    co[3] = h * (p1 - 3.0 * p2 + 4.0 * p3)
+    co[4] = h * (2.0 * p2 - 4.0 * p3)
+    co[5] = h * (4.0 * p3 - p2)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def etd_step(y, h, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, k2, k3, k4, tmp,
+             extra, scratch, acc, lam, co):
+    """One step of length ``h`` [s]: ETD-RK4 on the translator stroke ``s``, classic RK4 on the rest.
+
+    An elastic tether in series with the massless translator makes ``s`` a stiff mode:
+    ``s' = (EA/L (ell - s) - K s) / C`` between the stops, rate ``lam = (EA/L + K) / C``.
+    Its linear part ``-lam s`` is integrated exactly (exponential time differencing,
+    Cox & Matthews 2002, J. Comput. Phys. 176: 430-455, scheme ETDRK4) and the rest of its
+    rate ``N = s' + lam s`` (here ``EA/L ell / C``, the floater's slow pull) by the
+    scheme's fourth-order stages; every other state takes RK4's stages unchanged (ETDRK4
+    with a zero linear part). ``co`` holds :func:`etd_coefficients` of ``(lam, h)``; ``k1``
+    (and ``extra``) the derivative at ``y``; ``acc`` the step's integrals as in
+    :func:`rk4_step`. Returns True if the new state is not finite.
+    """
+    n = y.shape[0]
+    for i in range(7):
+        acc[i] = 0.0
+    s0 = y[4]
+    nn = k1[4] + lam * s0
+    stage_quadrature(acc, extra, p, h / 6.0)
+    for i in range(n):
+        tmp[i] = y[i] + 0.5 * h * k1[i]
+    tmp[4] = co[1] * s0 + co[2] * nn
+    sa = tmp[4]
+    derivative(tmp, fmx, fmz, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k2, scratch)
+    na = k2[4] + lam * tmp[4]
+    stage_quadrature(acc, scratch, p, h / 3.0)
+    for i in range(n):
+        tmp[i] = y[i] + 0.5 * h * k2[i]
+    tmp[4] = co[1] * s0 + co[2] * na
+    derivative(tmp, fmx, fmz, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k3, scratch)
+    nb = k3[4] + lam * tmp[4]
+    stage_quadrature(acc, scratch, p, h / 3.0)
+    for i in range(n):
+        tmp[i] = y[i] + h * k3[i]
+    tmp[4] = co[1] * sa + co[2] * (2.0 * nb - nn)
+    derivative(tmp, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k4, scratch)
+    nc = k4[4] + lam * tmp[4]
+    stage_quadrature(acc, scratch, p, h / 6.0)
+    bad = False
+    for i in range(n):
+        if i == 4:
+            y[4] = co[0] * s0 + co[3] * nn + co[4] * (na + nb) + co[5] * nc
+        else:
+            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        if not math.isfinite(y[i]):
+            bad = True
+    return bad

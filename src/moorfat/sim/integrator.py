@@ -33,6 +33,15 @@ law a slack or nearly slack line is not sub-stepped (against sub-steps 8 times f
 everywhere, 40 campaign-2 records change by at most 1.1e-3 in rainflow damage and 4e-4 in
 peak tension).
 
+An elastic tether makes the massless translator's stroke a stiff mode (rate ``lam =
+(EA/L + K) / C``, up to 76 1/s for a 100 mm chain at C = 2e5 N s/m). Away from contacts
+(and with a linear PTO and no damper stop, ``P_LINE_EXACT``) that mode is integrated
+exactly: each sub-step is one ETD-RK4 step (:func:`moorfat.sim.dynamics.etd_step`, Cox &
+Matthews 2002), RK4 for every other state, so the sub-steps (``P_DT_LINE``) are set by
+accuracy (``lam h <= 0.75`` and 30 tension points per period of the floater on the
+tether's spring), not by RK4's stability; near contacts, slack and locks the sub-steps of
+``P_DT_FINE`` stay RK4. Rigid lines never take this path (their records are unchanged).
+
 Every evaluated tension (each step and sub-step start, and the value just before a
 located switch) is one point of the record's history (:func:`_record_point`, the one
 place the extremes, turning points and event peaks are kept); its turning points (local
@@ -60,9 +69,10 @@ import numpy as np
 from .dynamics import (  # noqa: F401  (re-exported: P_* slots and forces are used by simulation)
     N_PARAMS, P_C, P_C_CONTACT, P_C_LOCK, P_C_STOP, P_DH, P_DT_FINE, P_DX, P_DZ, P_EVENT_AFTER, P_FP, P_H0, P_HLO,
     P_HYD, P_K, P_K_CONTACT, P_KT, P_L, P_LOCK_MODE, P_LOSS, P_MX, P_MZ, P_N, P_Q_BOTTOM, P_Q_LO, P_Q_UP, P_RATED,
-    P_DT_LINE, P_RHOG, P_SLIN, P_STOP_LAW, P_STOP_N, P_STOP_TABLE, P_SUM_FROM, P_TETHER, P_V0, P_ZMAX,
+    P_DT_LINE, P_LINE_EXACT, P_RHOG, P_SLIN, P_STOP_LAW, P_STOP_N, P_STOP_TABLE, P_SUM_FROM, P_TETHER, P_V0, P_ZMAX,
     STOP_TABLE_ROWS,
-    derivative, effective_power, elongation, force_rate, forces, line_resistance, plastic_stop, pto_force, rk4_step,
+    derivative, effective_power, elongation, etd_coefficients, etd_step, force_rate, forces, line_resistance,
+    plastic_stop, pto_force, rk4_step,
     slack_rate, stage_quadrature, stop_force, stop_spring, stroke_state,
 )
 from .tracking import first_crossing, hermite, push_point, track_turning_point  # noqa: F401
@@ -72,7 +82,8 @@ S_N, S_SUM, S_SUM2, S_MAX, S_MIN, S_ENERGY, S_SLACK_STEPS, S_T_MAX, S_T_MIN = ra
 S_FAIL = 9  # 4 slots: failed state
 S_EFFECTIVE, S_W_EXC, S_E_RAD, S_E_STOP = 13, 14, 15, 16
 S_HITS_UP, S_HITS_LO, S_SLACK_EVENTS, S_N_EVENTS, S_MAX_ENTRY, S_ENGAGED_STEPS, S_SPAN = 17, 18, 19, 20, 21, 22, 23
-N_STATS = 24
+S_INTERVALS = 24  # integration intervals taken (RK4 steps, sub-steps and located pieces): the kernel's work
+N_STATS = 25
 #: event table columns: kind (1 upper stop, -1 lower stop, 2 slack), t_start, t_end, peak T, t_peak, entry T
 N_EVENT_COLS = 6
 #: output columns: surge, heave, stroke, tension, power, effective power, stop force, state
@@ -191,17 +202,25 @@ def _write_output(out, k, y, extra, p, slack):
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
-def _n_substeps(extra, p, dt, dt_fine, lock, lock_switch, slack, locate):
-    """Number of regular sub-steps of a step from its start (``extra`` of the step's first derivative).
+def _n_substeps(extra, p, dt, dt_fine, lock, lock_switch, slack, locate, exact_line):
+    """Regular sub-steps of a step from its start (``extra`` of the step's first derivative).
 
     Engaged stops, damper locks, the lock schedule switching (``lock_switch``) and, unless
     the damper law locates its slack switches (``locate``), a slack or nearly slack line
-    are sub-stepped to ``dt_fine`` [s], as is a spring or progressive stop within reach;
-    an elastic tether away from contacts only to its own stiff translator mode
-    (``P_DT_LINE``, the rate (EA/L + K) / C), not to the stops' contact rates.
+    are sub-stepped to ``dt_fine`` [s], as is a spring or progressive stop within reach.
+    An elastic tether away from contacts is stiff only in its translator mode (rate
+    ``lam = (EA/L + K) / C``): with ``exact_line`` (a linear PTO, free translator) the step
+    is one exponential step (:func:`moorfat.sim.dynamics.etd_step`, that mode exact), else
+    it is sub-stepped to ``P_DT_LINE``, not to the stops' contact rates.
+
+    Returns
+    -------
+    n_sub : int
+    etd : bool
+        The step is one ETD-RK4 step.
     """
     if dt_fine >= dt:
-        return 1
+        return 1, False
     q = extra[0]
     qd = extra[1]
     near = (extra[5] != 0.0 or lock == 1
@@ -213,10 +232,10 @@ def _n_substeps(extra, p, dt, dt_fine, lock, lock_switch, slack, locate):
     if lock_switch:
         near = True
     if near:
-        return int(math.ceil(dt / dt_fine))
+        return int(math.ceil(dt / dt_fine)), False
     if p[P_KT] > 0.0 and p[P_DT_LINE] < dt:
-        return int(math.ceil(dt / p[P_DT_LINE]))
-    return 1
+        return int(math.ceil(dt / p[P_DT_LINE])), exact_line and lock == 0 and slack == 0
+    return 1, False
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -487,6 +506,12 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
     slack, contact, prev_engaged, prev_lock = 0, 0, 0, 0
     ev_stop, ev_slack, first_active = -1, -1, 0
     q0, qd0 = 0.0, 0.0
+    # the elastic tether's stiff translator mode, integrated exactly away from contacts (linear PTO)
+    lam = (p[P_KT] + p[P_K]) / p[P_C] if (p[P_LINE_EXACT] == 1.0 and p[P_KT] > 0.0 and p[P_N] == 1.0
+                                          and p[P_C] > 0.0 and not locate) else 0.0
+    etd_co = np.zeros(6)
+    n_line = int(math.ceil(dt / p[P_DT_LINE])) if p[P_DT_LINE] < dt else 1
+    etd_coefficients(lam, dt / n_line, etd_co)
     if not (lock_mode == 1 or p[P_STOP_LAW] != 0.0 or p[P_KT] > 0.0):
         dt_fine = dt
     for step in range(n_steps + 1):
@@ -506,7 +531,7 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                                                    extra[2], step >= start, True, False, after)
             break
         lock_switch = lock_mode == 1 and lock_schedule[step + 1] != lock_schedule[step]
-        n_sub = _n_substeps(extra, p, dt, dt_fine, lock, lock_switch, slack, locate)
+        n_sub, etd = _n_substeps(extra, p, dt, dt_fine, lock, lock_switch, slack, locate, lam > 0.0)
         h = dt / n_sub
         # the step as a sequence of intervals [u0, u1] (fractions of the step): the regular
         # grid of n_sub sub-steps, or, after a located switch, the rest of the step re-planned
@@ -536,8 +561,12 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                 q0, qd0 = extra[0], extra[1]
             fmx, fmz = _excitation(fex, j, um)
             f1x, f1z = _excitation(fex, j, u1)
-            bad = rk4_step(y, hh, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol,
-                           k1, k2, k3, k4, tmp, extra, scratch, acc)
+            if etd:
+                bad = etd_step(y, hh, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol,
+                               k1, k2, k3, k4, tmp, extra, scratch, acc, lam, etd_co)
+            else:
+                bad = rk4_step(y, hh, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol,
+                               k1, k2, k3, k4, tmp, extra, scratch, acc)
             u_end, tighten, loosen = u1, False, False
             if locate and not bad:
                 theta, new_contact, tighten, loosen = _locate_switch(
@@ -559,6 +588,7 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                         contact = new_contact
                         n_switch += 1
                         regular = False
+            stats[S_INTERVALS] += 1.0
             if step >= start:
                 # the interval actually taken (a located switch shortens it: acc then holds the redone step's)
                 _accumulate(stats, acc, hh if u_end == u1 else (u_end - u0) * dt, slack0, engaged)

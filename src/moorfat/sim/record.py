@@ -38,7 +38,7 @@ from ..model.statics import OperatingPoint, equilibrium
 from ..waves.specs import PERIOD_KEYS, CalmWater, MeasuredRecord, RegularWave, SeaState, WaveSpec, waves_from_section
 from .simulation import SimulationSettings
 
-__all__ = ["MODEL_VERSION", "CalmWater", "RegularWave", "SeaState", "IrregularSea", "MeasuredRecord",
+__all__ = ["MODEL_VERSION", "LINE_INTEGRATOR", "CalmWater", "RegularWave", "SeaState", "IrregularSea", "MeasuredRecord",
            "waves_from_section", "Assessment", "RecordSpec", "record_key", "HYDRO_DEFAULTS", "BemSettings", "BemFile"]
 
 #: Version of the physical and numerical model a record's result depends on. Bump it
@@ -49,6 +49,12 @@ __all__ = ["MODEL_VERSION", "CalmWater", "RegularWave", "SeaState", "IrregularSe
 #: 4: energies and tension moments by RK4's stage quadrature; damper sub-step lambda h = 1/2.
 #: 5: BEM coefficients with a reproducible finite-depth Green function (seeded Prony range).
 MODEL_VERSION = 5
+
+#: Version of the integration of an elastic tether's translator mode, in the key of the
+#: records it concerns only (an elastic spring-line tether, see :func:`record_key`), so that
+#: rigid-line and MoorDyn records keep their keys when it changes.
+#: 1: ETD-RK4 on the stroke away from contacts, lambda h <= 0.75 (before: RK4, lambda h <= 1/4).
+LINE_INTEGRATOR = 1
 
 #: Defaults of a ``[hydrodynamics]`` table (the dataclass defaults of
 #: :class:`moorfat.hydro.library.BemSettings`, shown as a table; the default ``panel_size``
@@ -338,15 +344,18 @@ def _plain(value: Any) -> Any:
 
 
 def record_key(spec: RecordSpec) -> str:
-    """Key of a record: SHA-256 of its canonical JSON (:meth:`RecordSpec.to_dict`) and :data:`MODEL_VERSION`.
+    """Key of a record: SHA-256 of its canonical JSON (:meth:`RecordSpec.to_dict`) and :data:`MODEL_VERSION`
+    (and :data:`LINE_INTEGRATOR` for a record with an elastic spring-line tether).
 
     Returns
     -------
     str
         64 hexadecimal characters.
     """
-    text = json.dumps({"model_version": MODEL_VERSION, "record": spec.to_dict()}, sort_keys=True,
-                      separators=(",", ":"))
+    doc: dict[str, Any] = {"model_version": MODEL_VERSION, "record": spec.to_dict()}
+    if spec.device.tether_ea is not None and spec.device.tether_model != "moordyn":
+        doc["line_integrator"] = LINE_INTEGRATOR  # an elastic spring line: its integrator's version
+    text = json.dumps(doc, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()
 
 

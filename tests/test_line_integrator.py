@@ -1,0 +1,100 @@
+"""The elastic tether's translator mode integrated exactly (ETD-RK4, issue 22's speed).
+
+An elastic tether in series with the massless translator makes the stroke a stiff mode,
+``s' = (EA/L (ell - s) - K s) / C``, rate ``lam = (EA/L + K) / C`` (76 1/s for the 100 mm
+chain at C = 2e5 N s/m). :func:`moorfat.sim.dynamics.etd_step` takes its linear part
+exactly (Cox & Matthews 2002) and RK4's stages for the rest; the tests check the scheme's
+coefficients against the exact solution for a constant and a linear forcing and the
+records against RK4 with sub-steps 8 times finer than the ETD steps (an independent
+reference: the other scheme, converged).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from moorfat.sim import dynamics, integrator
+from moorfat.sim.simulation import SimulationSettings, simulate, summarize
+from moorfat.waves import irregular_wave
+from moorfat.waves.spectra import spectral_density
+
+
+def _phi(z):
+    return (math.expm1(z) / z, (math.expm1(z) - z) / z ** 2, (math.expm1(z) - z - 0.5 * z * z) / z ** 3)
+
+
+@pytest.mark.parametrize("lam_h", [0.0, 1e-6, 0.3, 0.75, 0.999999, 1.000001, 7.6, 40.0])
+def test_etd_coefficients_are_exact_for_constant_and_linear_forcing(lam_h):
+    h = 0.1
+    lam = lam_h / h
+    co = np.zeros(6)
+    dynamics.etd_coefficients(lam, h, co)
+    if lam_h == 0.0:  # classic RK4
+        assert co == pytest.approx([1.0, 1.0, h / 2, h / 6, h / 3, h / 6], rel=1e-14)
+        return
+    z = -lam_h
+    p1, p2, _ = _phi(z)
+    assert co[0] == pytest.approx(math.exp(z), rel=1e-14)
+    assert co[1] == pytest.approx(math.exp(z / 2), rel=1e-14)
+    assert co[2] == pytest.approx(0.5 * h * _phi(z / 2)[0], rel=1e-12)
+    # s' = -lam s + N0 + N1 t: exact s(h) = e^z s0 + h phi1 N0 + h^2 phi2 N1; the scheme's stages see N at
+    # 0, h/2, h/2, h
+    n0, n1, s0 = 3.0, -2.0, 0.7
+    s_h = co[0] * s0 + co[3] * n0 + co[4] * 2 * (n0 + n1 * h / 2) + co[5] * (n0 + n1 * h)
+    assert s_h == pytest.approx(math.exp(z) * s0 + h * p1 * n0 + h * h * p2 * n1, rel=1e-11, abs=1e-13)
+
+
+def test_phi_functions_join_at_the_series_bound():
+    for z in (-1.0, 1.0):
+        lo = dynamics._phi123(z * (1 - 1e-9))
+        hi = dynamics._phi123(z * (1 + 1e-9))
+        assert lo == pytest.approx(hi, rel=1e-8)
+
+
+@pytest.fixture(scope="module")
+def chain_point(cylinder_point):
+    # the realistic device on the 100 mm R4 chain with the Uppsala progressive stops, at the stiffest
+    # translator mode of case-study-2 (C = 2e5 N s/m: lam = 76 1/s, lam dt = 7.6 at dt = 0.1 s)
+    return cylinder_point.with_device(pto_damping=2.0e5, tether_material="studless-chain", tether_diameter=0.1,
+                                      tether_grade="R4", end_stop_law="progressive", end_stop_table="uu-wec-moody",
+                                      stroke_total=2.5, end_stop_height=0.6)
+
+
+def _run(point, hydro, waves, monkeypatch, *, reference):
+    compiled = integrator.integrate
+    seen = {}
+
+    def wrapped(*a):
+        a = list(a)
+        p = a[4].copy()
+        if reference:  # RK4 everywhere, sub-steps 8x finer than the ETD run's (lam h <= 0.094)
+            p[integrator.P_LINE_EXACT] = 0.0
+            p[integrator.P_DT_LINE] /= 8.0
+            p[integrator.P_DT_FINE] /= 8.0
+        a[4] = p
+        out = compiled(*a)
+        seen["intervals"] = a[12][integrator.S_INTERVALS]
+        seen["exact"] = p[integrator.P_LINE_EXACT]
+        return out
+
+    monkeypatch.setattr(integrator, "integrate", wrapped)
+    try:
+        ds = simulate(point, hydro, waves, SimulationSettings(duration=300.0, dt=0.1, output_step=0.1))
+    finally:
+        monkeypatch.setattr(integrator, "integrate", compiled)
+    return summarize(ds), seen
+
+
+def test_compliant_record_matches_rk4_with_8x_finer_substeps(chain_point, cylinder_hydro, monkeypatch):
+    waves = irregular_wave(lambda w: spectral_density(w, kind="torsethaugen", hm0=4.25, te=12.0), duration=300.0,
+                           seed=2)
+    etd, seen = _run(chain_point, cylinder_hydro, waves, monkeypatch, reference=False)
+    ref, seen_ref = _run(chain_point, cylinder_hydro, waves, monkeypatch, reference=True)
+    assert seen["exact"] == 1.0 and seen_ref["exact"] == 0.0
+    assert seen["intervals"] * 6 < seen_ref["intervals"]
+    assert etd["end_stop_hits_upper"] + etd["end_stop_hits_lower"] > 0  # contacts are in the record
+    for key in ("max_tension_N", "std_tension_N", "mean_power_W"):
+        assert etd[key] == pytest.approx(ref[key], rel=5e-3), key
