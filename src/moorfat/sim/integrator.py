@@ -71,7 +71,7 @@ from .dynamics import (  # noqa: F401  (re-exported: P_* slots and forces are us
     P_HYD, P_K, P_K_CONTACT, P_KT, P_L, P_LOCK_MODE, P_LOSS, P_MX, P_MZ, P_N, P_Q_BOTTOM, P_Q_LO, P_Q_UP, P_RATED,
     P_DT_LINE, P_LINE_EXACT, P_RHOG, P_SLIN, P_STOP_LAW, P_STOP_N, P_STOP_TABLE, P_SUM_FROM, P_TETHER, P_V0, P_ZMAX,
     STOP_TABLE_ROWS,
-    derivative, effective_power, elongation, etd_coefficients, etd_step, force_rate, forces, line_resistance,
+    _phi123, derivative, effective_power, elongation, etd_coefficients, etd_step, force_rate, forces, line_resistance,
     plastic_stop, pto_force, rk4_step,
     slack_rate, stage_quadrature, stop_force, stop_spring, stroke_state,
 )
