@@ -401,7 +401,7 @@ def verdict_return_tensions(table: pd.DataFrame, assessments: dict, opts: dict) 
 
 
 def verdict_uls_table(configurations: pd.DataFrame, extremes: pd.DataFrame, returns: pd.DataFrame, factors,
-                      components, opts: dict) -> pd.DataFrame:
+                      components, opts: dict, cases: pd.DataFrame | None = None) -> pd.DataFrame:
     """The ULS check of :func:`uls_table` on the verdict's numbers (``basis`` ``verdict``).
 
     ``T_c`` the ``verdict_long_term`` tension of the design return period, ``T_mean`` the
@@ -411,6 +411,13 @@ def verdict_uls_table(configurations: pd.DataFrame, extremes: pd.DataFrame, retu
     else None (not assessed).
     """
     cells = extremes[extremes["assessable"]].assign(mpm_N=lambda d: d["verdict_mpm_N"])
+    if cases is not None and "mean_tension_N" in cases and cells["mean_tension_N"].isna().any():
+        # a cell the verdict assesses without a Weibull fit has no fitted sample's level: its
+        # records' mean tension (the same quantity, the level of the sample they make)
+        key = ["configuration", "sea_state", "tide"]
+        means = cases.groupby(key)["mean_tension_N"].mean()
+        fill = pd.Series([means.get(tuple(k), np.nan) for k in cells[key].itertuples(index=False)], index=cells.index)
+        cells = cells.assign(mean_tension_N=cells["mean_tension_N"].fillna(fill))
     lt = returns[returns["method"] == "verdict_long_term"] if len(returns) else returns
     uls = uls_table(configurations, cells, lt, factors, components, opts)
     if len(uls):
@@ -561,7 +568,7 @@ def study_loads(study, frame: pd.DataFrame, peaks: list, configurations: pd.Data
                            "factor_set": factors.factor_set, "return_period_years": rp}
         if len(table):  # the verdict's check (basis "verdict"), after the Weibull route's rows
             vuls = verdict_uls_table(conf, table, verdict_returns, factors, study.records_by_configuration[0].fatigue,
-                                     opts)
+                                     opts, cases=frame)
             uls = pd.concat([uls.assign(basis="weibull") if len(uls) else uls, vuls], ignore_index=True)
     # the verdict's rows and columns after the Weibull route's (not-assessable cells counted, never in a number)
     returns = pd.concat([weibull, verdict_returns, returns[~returns.index.isin(weibull.index)]],
