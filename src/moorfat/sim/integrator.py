@@ -428,6 +428,29 @@ def _redo_to(y, ysave, fex, j, u0, u_end, dt, slack, lock, contact, p, ss_a, ss_
 
 
 @numba.njit(cache=True, error_model="numpy")
+def _line_mode(p, dt, locate, co):
+    """Rate ``lam = (EA/L + K) / C`` [1/s] of an elastic tether's translator mode taken exactly
+    (``P_LINE_EXACT``, a linear PTO, no damper stop; else 0) and its ETD-RK4 coefficients for
+    the sub-step ``P_DT_LINE`` in ``co`` (:func:`moorfat.sim.dynamics.etd_coefficients`)."""
+    lam = (p[P_KT] + p[P_K]) / p[P_C] if (p[P_LINE_EXACT] == 1.0 and p[P_KT] > 0.0 and p[P_N] == 1.0
+                                          and p[P_C] > 0.0 and not locate) else 0.0
+    n_line = int(math.ceil(dt / p[P_DT_LINE])) if p[P_DT_LINE] < dt else 1
+    etd_coefficients(lam, dt / n_line, co)
+    return lam
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _step(y, h, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, k2, k3, k4, tmp, extra,
+          scratch, acc, lam, co):
+    """One interval: :func:`moorfat.sim.dynamics.etd_step` if ``lam > 0`` (the translator mode exact), else RK4."""
+    if lam > 0.0:
+        return etd_step(y, h, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, k2, k3, k4,
+                        tmp, extra, scratch, acc, lam, co)
+    return rk4_step(y, h, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, k2, k3, k4, tmp,
+                    extra, scratch, acc)
+
+
+@numba.njit(cache=True, error_model="numpy")
 def _reset_stats(stats):
     """Zero the running statistics (extremes at -/+1e300, so the first point sets them)."""
     stats[:] = 0.0
@@ -506,12 +529,8 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
     slack, contact, prev_engaged, prev_lock = 0, 0, 0, 0
     ev_stop, ev_slack, first_active = -1, -1, 0
     q0, qd0 = 0.0, 0.0
-    # the elastic tether's stiff translator mode, integrated exactly away from contacts (linear PTO)
-    lam = (p[P_KT] + p[P_K]) / p[P_C] if (p[P_LINE_EXACT] == 1.0 and p[P_KT] > 0.0 and p[P_N] == 1.0
-                                          and p[P_C] > 0.0 and not locate) else 0.0
     etd_co = np.zeros(6)
-    n_line = int(math.ceil(dt / p[P_DT_LINE])) if p[P_DT_LINE] < dt else 1
-    etd_coefficients(lam, dt / n_line, etd_co)
+    lam = _line_mode(p, dt, locate, etd_co)
     if not (lock_mode == 1 or p[P_STOP_LAW] != 0.0 or p[P_KT] > 0.0):
         dt_fine = dt
     for step in range(n_steps + 1):
@@ -561,12 +580,8 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                 q0, qd0 = extra[0], extra[1]
             fmx, fmz = _excitation(fex, j, um)
             f1x, f1z = _excitation(fex, j, u1)
-            if etd:
-                bad = etd_step(y, hh, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol,
-                               k1, k2, k3, k4, tmp, extra, scratch, acc, lam, etd_co)
-            else:
-                bad = rk4_step(y, hh, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol,
-                               k1, k2, k3, k4, tmp, extra, scratch, acc)
+            bad = _step(y, hh, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol,
+                        k1, k2, k3, k4, tmp, extra, scratch, acc, lam if etd else 0.0, etd_co)
             u_end, tighten, loosen = u1, False, False
             if locate and not bad:
                 theta, new_contact, tighten, loosen = _locate_switch(
