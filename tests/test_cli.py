@@ -35,6 +35,26 @@ def test_version_and_help():
     assert out.returncode == 0 and "simulate" in out.stdout
 
 
+def test_study_and_optimise_take_the_same_executor_options():
+    """``moorfat study`` and ``moorfat optimise`` define --executor, --workers and --scheduler in
+    one place (cli/simulate.py add_executor_options): same names, defaults, choices and help."""
+    from moorfat.cli.main import build_parser
+
+    sub = next(a for a in build_parser()._actions if a.__class__.__name__ == "_SubParsersAction")
+
+    def options(command):
+        return {a.dest: (tuple(a.option_strings), a.default, a.choices, a.help, a.metavar, a.type)
+                for a in sub.choices[command]._actions if a.dest in ("executor", "workers", "scheduler")}
+
+    study, optimise = options("study"), options("optimise")
+    assert set(study) == {"executor", "workers", "scheduler"}
+    assert study == optimise
+    assert study["executor"][1:3] == ("local", ("local", "dask"))
+    args = build_parser().parse_args(["optimise", "s.toml", "--out", "o", "--executor", "dask", "--workers", "3",
+                                      "--scheduler", "tcp://h:1"])
+    assert (args.executor, args.workers, args.scheduler) == ("dask", 3, "tcp://h:1")
+
+
 def test_simulate_writes_timeseries_and_summary(tmp_path):
     cfg = _short(tmp_path)
     out = tmp_path / "run"

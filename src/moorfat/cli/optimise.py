@@ -71,14 +71,12 @@ def register(subparsers) -> None:
                     "a study configuration run against the result store in OUT; trials are kept in OUT/optuna.db, "
                     "so a rerun continues an interrupted optimisation and recomputes nothing of a finished one.",
     )
+    from .simulate import add_executor_options
+
     p.add_argument("study", help="study file (TOML) with an [optimise] table")
     p.add_argument("--out", required=True, help="output directory (result store, optuna.db, trials.csv, best.json)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override study.KEY=VALUE or a base configuration key (section.key=value), every trial")
-    p.add_argument("--executor", choices=("local", "dask"), default="local",
-                   help="local process pool (default) or a dask.distributed cluster (the records of a trial in "
-                        "parallel)")
-    p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
-    p.add_argument("--scheduler", default=None, metavar="ADDRESS", help="address of a running dask scheduler")
+    add_executor_options(p)
     p.add_argument("--no-report", action="store_true", help="do not write the best design's report")
     p.set_defaults(func=run)

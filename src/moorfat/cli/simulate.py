@@ -24,6 +24,16 @@ def add_memory_option(p: argparse.ArgumentParser) -> None:
                         "machine has available)")
 
 
+def add_executor_options(p: argparse.ArgumentParser) -> None:
+    """``--executor``, ``--workers`` and ``--scheduler``: where the records of a study run
+    (:func:`moorfat.studies.executors.executor_for`); ``moorfat study`` and ``moorfat optimise``."""
+    p.add_argument("--executor", choices=("local", "dask"), default="local",
+                   help="local process pool (default) or a dask.distributed cluster")
+    p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="address of a running dask scheduler (tcp://HOST:PORT); with --executor dask")
+
+
 def max_memory(args: argparse.Namespace) -> int | None:
     """The ``--max-memory`` option in bytes (``None`` if not given)."""
     from ..inputs.budget import parse_size

@@ -162,17 +162,15 @@ def register(subparsers) -> None:
                     "Pareto front and (damping sweeps) the control steps 0-2. Resumable and extendable: finished "
                     "records are journaled in OUT/records.jsonl under the hash of their inputs.",
     )
+    from .simulate import add_executor_options
+
     p.add_argument("study", help="study file (TOML; see the user guide, 'Design studies')")
     p.add_argument("--out", required=True, help="output directory (result store and tables)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override study.KEY=VALUE, a base configuration key (section.key=value) or the values of a "
                         "swept key (sweep.section.key=[v1, v2, ...] or {base = X, multipliers = [...]}; the swept "
                         "key must be one of the study's [sweep]), values as TOML; repeatable")
-    p.add_argument("--executor", choices=("local", "dask"), default="local",
-                   help="local process pool (default) or a dask.distributed cluster")
-    p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
-    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                   help="address of a running dask scheduler (tcp://HOST:PORT); with --executor dask")
+    add_executor_options(p)
     p.add_argument("--no-report", action="store_true", help="do not write report.html / report.pdf")
     p.add_argument("--max-memory", default=None, metavar="SIZE",
                    help="refuse a study whose workers would need more memory than this (e.g. 2G)")
