@@ -32,6 +32,7 @@ def test_every_schema_key_is_a_row_of_the_configuration_reference():
     tables[("study", "study")] = schema.study_fields()
     tables[("study", "extremes")] = schema.extremes_fields()
     tables[("study", "uls")] = schema.uls_fields()
+    tables[("study", "sizing")] = schema.sizing_fields()
     rows = schema_adapter.schema_sections()
     for where, fields in tables.items():
         shown = {k.key: k for k in rows[where]}

@@ -101,3 +101,199 @@ def test_configuration_table_sizing_columns_of_the_demo_study():
     compliant = load_study(examples_folder() / "demo.toml", ["study.min_probability=20", "device.tether_stiffness=5e8"])
     note = size_configurations(conf, uls, compliant, compliant.records).iloc[0]["sizing_note"]
     assert "compliant tether" in note and "rigid-line scaling" in note
+
+
+# ---------------------------------------------------------------- compliant line: the iteration
+def _demo_spec(*overrides):
+    from moorfat.datafiles import examples_folder
+    from moorfat.studies.spec import load_study
+
+    return load_study(examples_folder() / "demo.toml", ["study.min_probability=20", *overrides])
+
+
+def _fake_study(spec, damage_of):
+    """A ``resimulate`` whose loads give the damage ``damage_of(line)`` [1/year] (no ULS), and the
+    lines it was asked for, in order."""
+    import pandas as pd
+
+    from moorfat.studies.spec import with_lines
+
+    asked = []
+
+    def resimulate(lines):
+        asked.append({c: (ln.diameter, ln.grade) for c, ln in lines.items()})
+        sub = with_lines(spec, lines)
+        conf = pd.DataFrame({"configuration": list(lines),
+                             "annual_damage.tether": [damage_of(ln) for ln in lines.values()]})
+        return conf, None, {c: sub.records[j] for j, c in enumerate(lines)}
+
+    return resimulate, asked
+
+
+def test_with_lines_rebuilds_the_tether_and_its_fatigue_component_from_the_line():
+    from moorfat.studies.spec import with_lines
+
+    spec = _demo_spec()
+    line = [ln for ln in catalogue("studless-chain") if ln.diameter == 0.12 and ln.grade == "R3"][0]
+    sub = with_lines(spec, {1: line})
+    device = sub.records[0].device
+    assert (device.tether_diameter, device.tether_grade) == (0.12, "R3")
+    assert device.tether_ea == pytest.approx(line.ea) and device.tether_ea > spec.records[1].device.tether_ea
+    comp = sub.records[0].fatigue[0][0]
+    assert (comp.diameter, comp.mbs) == (0.12, pytest.approx(line.mbs))
+    assert sub.configurations[0]["device.pto_damping"] == spec.configurations[1]["device.pto_damping"]
+    assert sub.sizing["resimulate"] is False
+
+
+def test_an_oscillating_size_keeps_the_smallest_of_the_cycle_that_passes_with_its_own_loads():
+    import pandas as pd
+
+    from moorfat.studies.sizing import size_configurations
+
+    spec = _demo_spec()
+    # below 0.1 m the loads need a ~0.104 m line; above they are tiny: the size flips between the two
+    resimulate, asked = _fake_study(spec, lambda ln: 0.3 * (0.076 / ln.diameter) ** 6 if ln.diameter < 0.1
+                                    else 1.0e-6)
+    conf = pd.DataFrame({"configuration": [0], "annual_damage.tether": [0.3]})
+    trace: dict = {}
+    row = size_configurations(conf, None, spec, spec.records, resimulate=resimulate, trace=trace).iloc[0]
+    d_big = rigid_required_diameter(0.3, 0.076, m=3.0, dff=1.0, design_life=20.0)
+    assert asked[0][0][0] == pytest.approx(math.ceil(d_big * 500 - 1e-9) / 500)  # the rigid size first
+    assert "oscillates" in row["sizing_note"] and "kept" in row["sizing_note"]
+    assert row["required_diameter_m"] == asked[0][0][0] and row["required_diameter_m"] >= 0.1
+    assert row["sized_fatigue_life_years"] == pytest.approx(1.0e6)  # its own loads: damage 1e-6, scale 1
+    assert row["sizing_iterations"] == len(trace[0]) == 1 + len(asked)
+    assert len(asked) == 2  # the size that came back was not simulated again
+
+
+def test_the_iteration_stops_at_its_cap_and_says_so():
+    import pandas as pd
+
+    from moorfat.studies.sizing import size_configurations
+
+    spec = _demo_spec()
+    resimulate, asked = _fake_study(spec, lambda ln: 0.3 * (ln.diameter / 0.076) ** 8)  # loads outgrow the line
+    conf = pd.DataFrame({"configuration": [0], "annual_damage.tether": [0.3]})
+    row = size_configurations(conf, None, spec, spec.records, resimulate=resimulate, max_iterations=2).iloc[0]
+    assert len(asked) == 1 and row["sizing_iterations"] == 2
+    assert "not converged after the cap of 2 sizings" in row["sizing_note"]
+    # without the cap it ends at the largest catalogue line, checked with its own loads (which fail)
+    resimulate, asked = _fake_study(spec, lambda ln: 0.3 * (ln.diameter / 0.076) ** 8)
+    row = size_configurations(conf, None, spec, spec.records, resimulate=resimulate).iloc[0]
+    assert asked[-1][0] == (0.162, "R5") and math.isnan(row["required_diameter_m"])
+    assert "largest catalogue line checked with its own simulated loads" in row["sizing_note"]
+
+
+def test_without_resimulation_a_compliant_line_is_sized_by_the_scaling_and_the_note_says_so():
+    import pandas as pd
+
+    from moorfat.studies.sizing import size_configurations
+
+    spec = _demo_spec()
+    conf = pd.DataFrame({"configuration": [0], "annual_damage.tether": [0.3]})
+    row = size_configurations(conf, None, spec, spec.records).iloc[0]
+    assert "rigid-line scaling from the loads of the line run (76 mm R4; [sizing] resimulate = false)" \
+        in row["sizing_note"]
+    assert row["sizing_iterations"] == 1
+
+
+@pytest.mark.parametrize("table, key", [("max_iterations = 0", "sizing.max_iterations"),
+                                        ('resimulate = "yes"', "sizing.resimulate"),
+                                        ("iterations = 3", "sizing.iterations")])
+def test_a_bad_sizing_table_is_one_input_error_naming_the_key(tmp_path, table, key):
+    from moorfat.datafiles import examples_folder
+    from moorfat.errors import InputError
+    from moorfat.studies.spec import load_study
+
+    text = (examples_folder() / "demo.toml").read_text().replace("[sweep]", f"[sizing]\n{table}\n\n[sweep]")
+    path = tmp_path / "study.toml"
+    path.write_text(text)
+    with pytest.raises(InputError) as err:
+        load_study(path)
+    assert err.value.key == key and str(path) in str(err.value)
+    assert load_study(examples_folder() / "demo.toml").sizing == {"resimulate": True, "max_iterations": 5}
+
+
+_SITE = """# site: two energetic cells (test)
+# source: made up for the sizing test
+# period: te
+# height: hm0
+# units: m, s
+# values: percent
+# directions: merged
+# rows: period
+Te_s,2.5,3.5
+8,40,10
+10,30,20
+"""
+
+
+def _compliant_study(tmp_path):
+    """Campaign 2's device (the 100 mm R4 chain in series with the progressive stops) at one low
+    damping over two energetic sea states (stop contacts and slack snatches in every record),
+    300 s records, no tide, fatigue only, against a design life of one year (so that the size
+    lands inside the catalogue)."""
+    import re
+
+    from moorfat.datafiles import examples_folder
+
+    text = (examples_folder() / "case-study-2.toml").read_text().split("# Extreme loads")[0]
+    text = re.sub(r'(?ms)^tide = \[.*?\]\n', 'tide = "none"\n', text)
+    text = text.replace("mean_level_reference = true", "mean_level_reference = false")
+    text = re.sub(r'(?m)^"device.pto_damping" = .*$', '"device.pto_damping" = [2.0e5]', text)
+    text = text.replace("duration = 900.0", "duration = 300.0").replace('site = "douro"', 'site = "site.csv"')
+    text = text.replace("design_life_years = 20.0", "design_life_years = 1.0")
+    (tmp_path / "site.csv").write_text(_SITE)
+    path = tmp_path / "compliant.toml"
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.slow
+def test_a_compliant_line_converges_and_the_final_size_passes_with_its_own_loads(tmp_path):
+    import shutil
+
+    from moorfat.studies import Study
+
+    path = _compliant_study(tmp_path)
+    result = Study.from_toml(path).run(out=tmp_path / "a", n_workers=2)
+    row = result.configurations.iloc[0]
+    runs = result.meta["sizing"]["iterations"]["0"]
+    life = 1.0  # the study's design life [years] (dff 1)
+    # the study's line (100 mm R4) fails; the iteration re-simulated with the sized lines until the
+    # size held: the last line simulated is the size, and it passes with its own loads
+    assert runs[0]["diameter_m"] == 0.1 and result.configurations.iloc[0]["fatigue_life_years"] < life
+    assert row["sizing_iterations"] == len(runs) >= 3, runs
+    assert (runs[-1]["diameter_m"], runs[-1]["grade"]) == (row["required_diameter_m"], row["required_grade"])
+    assert "sized with its own simulated loads" in row["sizing_note"]
+    assert row["sized_fatigue_life_years"] >= life
+    assert result.meta["sizing"]["n_computed"] == 4 * (len(runs) - 1)
+    # physics: a stiffer (bigger) line raises the snatch peaks, T - F_p ~ v sqrt(k m) with k the
+    # line's EA / L in series with the stop: up with EA, by less than sqrt(EA) (the stop's compliance)
+    ea = np.array([r["ea_N"] for r in runs])
+    peak = np.array([r["max_tension_N"] for r in runs]) - 1.0e6
+    assert np.all(np.diff(ea) > 0) and np.all(np.diff(peak) > 0), runs
+    assert np.all(peak[1:] / peak[0] < np.sqrt(ea[1:] / ea[0]))
+    # the rigid-line scaling about the 100 mm loads undersizes the line: the iteration's size is larger
+    assert runs[1]["diameter_m"] < row["required_diameter_m"]
+    # the final size's study is the iteration's last records, every one served from the store, and
+    # sizes itself to the same line in one pass with the same life (its own fatigue, not a scaling)
+    for name in ("b", "c"):  # the journal alone: a study run on it, not its stored fold
+        (tmp_path / name).mkdir()
+        shutil.copy(tmp_path / "a" / "records.jsonl", tmp_path / name / "records.jsonl")
+    final = Study.from_toml(path, [f"device.tether_diameter={row['required_diameter_m']}",
+                                   f"device.tether_grade=\"{row['required_grade']}\""]).run(out=tmp_path / "b")
+    own = final.configurations.iloc[0]
+    assert final.meta["n_computed"] == 0 and final.meta["sizing"]["n_computed"] == 0
+    assert own["fatigue_life_years"] == pytest.approx(row["sized_fatigue_life_years"], rel=1e-12)
+    assert own["fatigue_life_years"] >= life and own["sizing_iterations"] == 1
+    assert (own["required_diameter_m"], own["required_grade"]) == (row["required_diameter_m"], row["required_grade"])
+    # the study again on the same journal: the records of every iteration are served, none computed
+    again = Study.from_toml(path).run(out=tmp_path / "c")
+    assert not again.reused and again.meta["n_computed"] == 0 and again.meta["sizing"]["n_computed"] == 0
+    assert again.meta["sizing"]["n_reused"] == result.meta["sizing"]["n_computed"]
+    assert again.meta["sizing"]["iterations"] == result.meta["sizing"]["iterations"]
+    assert again.configurations.iloc[0]["required_diameter_m"] == row["required_diameter_m"]
+    # and the unchanged finished study rerun in its directory keeps its fold: nothing computed at all
+    kept = Study.from_toml(path).run(out=tmp_path / "a")
+    assert kept.reused and kept.meta["sizing"]["n_computed"] == 0

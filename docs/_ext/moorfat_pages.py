@@ -73,6 +73,7 @@ _SECTION_TITLE = {
     ("study", "configurations"): "``[[configurations]]``: or an explicit list",
     ("study", "extremes"): "``[extremes]``: extreme loads",
     ("study", "uls"): "``[uls]``: the ULS check",
+    ("study", "sizing"): "``[sizing]``: how a compliant line is sized",
 }
 
 

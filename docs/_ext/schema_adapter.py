@@ -4,7 +4,8 @@
 study's base) and of a study file, each with its type, unit, range, default and meaning,
 by a loop over the schema's tables: :func:`moorfat.inputs.schema.run_schema`,
 :func:`~moorfat.inputs.schema.component_fields`, :func:`~moorfat.inputs.schema.study_fields`,
-:func:`~moorfat.inputs.schema.extremes_fields` and :func:`~moorfat.inputs.schema.uls_fields`.
+:func:`~moorfat.inputs.schema.extremes_fields`, :func:`~moorfat.inputs.schema.uls_fields` and
+:func:`~moorfat.inputs.schema.sizing_fields`.
 
 * type, required, unit (in brackets in the allowed text), range (the bounds), choices:
   the key's :class:`moorfat.inputs.schema.Field`;
@@ -172,7 +173,7 @@ def _run_keys() -> list[Key]:
 
 
 def _study_keys() -> list[Key]:
-    from moorfat.inputs.schema import extremes_fields, study_fields, uls_fields
+    from moorfat.inputs.schema import extremes_fields, sizing_fields, study_fields, uls_fields
     from moorfat.studies.spec import StudySpec
 
     out = []
@@ -183,7 +184,7 @@ def _study_keys() -> list[Key]:
         out.append(Key("study", section, "SECTION.KEY", "list" if section == "sweep" else "table", False, "",
                        "a list of values, or { base = X, multipliers = [...] }" if section == "sweep" else
                        "tables of dotted keys ([[configurations]])", "", _MEANING[section]))
-    for section, table in (("extremes", extremes_fields()), ("uls", uls_fields())):
+    for section, table in (("extremes", extremes_fields()), ("uls", uls_fields()), ("sizing", sizing_fields())):
         for key, field in table.items():
             out.append(_row("study", section, key, field, {}, {}))
     return out

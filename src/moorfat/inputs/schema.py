@@ -527,6 +527,24 @@ def uls_fields() -> dict[str, Field]:
     }
 
 
+#: The most sizings of one compliant line (``[sizing] max_iterations``) [-].
+MAX_SIZING_ITERATIONS = 20
+
+
+@functools.lru_cache(maxsize=1)
+def sizing_fields() -> dict[str, Field]:
+    """Schema of a study's ``[sizing]`` table (the line sizing of :mod:`moorfat.studies.sizing`)."""
+    f = Field
+    return {
+        "resimulate": f("bool", allowed="true: a compliant line (a described tether whose EA, MBS and mass come from "
+                        "the line data) is re-simulated with each size until the size no longer changes; false: "
+                        "sized by the rigid-line scaling of the study's loads", default=True),
+        "max_iterations": f("integer", allowed=f"the most sizings of one line from simulated loads, the study's "
+                            f"the first (1 to {MAX_SIZING_ITERATIONS})", low=1, high=MAX_SIZING_ITERATIONS,
+                            default=5),
+    }
+
+
 # ================================================================ optimisation (issue 23)
 #: Objectives of ``[optimise]``: name -> (configuration column or ratio, direction).
 OPTIMISE_OBJECTIVES = {

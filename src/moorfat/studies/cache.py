@@ -339,4 +339,8 @@ def reuse_fold(study, out: str | os.PathLike, *, evidence: bool):
     meta = result.meta
     meta = {**meta, "n_computed": 0, "n_reused": meta["n_computed"] + meta["n_reused"], "bem_seconds": 0.0,
             "records_seconds": 0.0, "wall_seconds": time.perf_counter() - t0}
+    if isinstance(meta.get("sizing"), dict):  # the sizing's re-simulations: nothing computed either
+        sizing = meta["sizing"]
+        meta["sizing"] = {**sizing, "n_computed": 0,
+                          "n_reused": int(sizing.get("n_computed", 0)) + int(sizing.get("n_reused", 0))}
     return dataclasses.replace(result, meta=meta, reused=True)

@@ -27,17 +27,31 @@ cycles into the flatter second slope) and the reason says so.
 
 Compliant line
 --------------
-A tether with ``device.tether_stiffness`` has loads that depend on its stiffness. The
-stiffness is a number in the device table, not yet the line description's ``EA``, so the
-iteration (re-simulate with the chosen line's EA until the choice no longer changes) waits for
-that wiring; until then such a line is sized with the rigid-line scaling and the reason says
-so.
+A tether described as a line (``device.tether_material``, its EA, MBS and mass from the
+line data: :func:`compliant_line`) is in series with the power unit, and its stiffness changes
+the loads: a stiffer (larger) line raises the snatch peaks at stop contact and re-tightening
+(``T - F_p ~ v sqrt(k m)``). With the study's ``[sizing] resimulate = true`` (the default:
+the size of a line should hold with the loads of that line) such a configuration is sized by
+iteration (:func:`iterate_compliant`): size from the loads simulated with the current line,
+re-run the configuration's records with the size (its EA and mass: the device rebuilt from
+the line, :func:`moorfat.studies.spec.with_lines`) through the study's runner and result
+store (a record already run is served, never computed again), until the size equals the line
+simulated; the final size then passes, or fails, with its own simulated loads. The iteration
+is capped (``[sizing] max_iterations``, default 5 sizings) and stops on a size that comes
+back (an oscillation: the smallest size of the cycle that passes with its own loads is kept);
+``sizing_note`` says which. With ``resimulate = false``, and for the control steps 1 and 2
+(which choose the damping per sea state), a compliant line is sized by the rigid-line scaling
+of the loads of the line run, and the note says so. A tether with the user's EA, MBS or mass
+(``tether_stiffness``, ``tether_mbs``, ``tether_mass``) is sized by the scaling: another
+size's EA is not known.
 
 Output columns (added to ``configurations.csv``): ``sized_material``, ``required_diameter_m``,
 ``required_grade``, ``required_mbs_N``, ``line_mass_kg`` (mass in air of the sized line over
 the tether length), ``sized_fatigue_life_years``, ``sized_uls_utilisation`` and
 ``sizing_note`` (why a row is empty, which constraint fails by how much, or the scaling
-caveats).
+caveats) and ``sizing_iterations`` (the sizings from simulated loads: 1 for the scaling of the
+study's loads, one more per re-simulation; 0 where nothing was sized). The same columns are
+added to the control steps (``steps.csv``; step 0 is the configuration it chose).
 """
 
 from __future__ import annotations
@@ -53,11 +67,11 @@ import pandas as pd
 logger = logging.getLogger(__name__)
 
 __all__ = ["SIZING_COLUMNS", "SizedLine", "material_of_curve", "damage_scale", "size_line",
-           "rigid_required_diameter", "size_configurations"]
+           "rigid_required_diameter", "compliant_line", "line_name", "size_configurations", "iterate_compliant"]
 
 #: Columns :func:`size_configurations` adds to the configuration table, in order.
 SIZING_COLUMNS = ("sized_material", "required_diameter_m", "required_grade", "required_mbs_N", "line_mass_kg",
-                  "sized_fatigue_life_years", "sized_uls_utilisation", "sizing_note")
+                  "sized_fatigue_life_years", "sized_uls_utilisation", "sizing_note", "sizing_iterations")
 
 
 @dataclass(frozen=True)
@@ -192,7 +206,110 @@ def size_line(damages: Sequence[float], components: Sequence, catalogue_lines: S
                      + "; ".join(why))
 
 
-def size_configurations(configurations: pd.DataFrame, uls: pd.DataFrame | None, spec, records) -> pd.DataFrame:
+def line_name(line) -> str:
+    """``"100 mm R4"`` of a line type (diameter in mm, the grade where it has one)."""
+    return f"{line.diameter * 1000:g} mm{' ' + line.grade if line.grade else ''}"
+
+
+def _same_line(a, b) -> bool:
+    """Two line types of one catalogue entry (material, diameter to the micrometre, grade)."""
+    return (a is not None and b is not None and a.material == b.material
+            and round(a.diameter, 6) == round(b.diameter, 6) and (a.grade or "") == (b.grade or ""))
+
+
+def compliant_line(device):
+    """The device's described tether whose stiffness the size sets, or None.
+
+    A tether described by a material (``device.tether_material``) with its EA, MBS and mass
+    from the data (no ``tether_stiffness``, ``tether_mbs`` or ``tether_mass`` of the user's)
+    is a compliant line in series with the power unit: a catalogue line of another size has
+    another EA, so other loads. A rigid tether (no EA) or one with the user's EA is sized by
+    the rigid-line scaling alone.
+    """
+    if device.tether_material is None or device.tether_ea is None:
+        return None
+    if device.tether_stiffness is not None or device.tether_mbs is not None or device.tether_mass is not None:
+        return None
+    return device.tether_line
+
+
+def _design_tensions(uls: pd.DataFrame | None, conf, components) -> list[float] | None:
+    """``T_d`` per component of one configuration's own ULS rows (not the verdict's), or None."""
+    if uls is None or not len(uls) or not isinstance(conf, (int, np.integer)):
+        return None
+    # the ULS rows of the configuration table's own check (the extremes verdict's rows,
+    # basis = "verdict", are a second estimate beside them)
+    rows = uls[uls["basis"] != "verdict"] if "basis" in uls.columns else uls
+    sel = rows[rows["configuration"] == int(conf)].set_index("component")["T_design_N"]
+    return [float(sel.get(c.name, math.nan)) for c in components]
+
+
+@dataclass
+class _Sizing:
+    """One design's sizing from one set of loads (what :func:`_size_row` found)."""
+
+    values: dict
+    sized: SizedLine | None = None
+    components: tuple = ()
+    damages: tuple = ()
+    tensions: list | None = None
+    catalogue: tuple = ()
+    tether_length: float = math.nan
+    row_damage: float = math.nan
+    max_tension: float = math.nan
+
+
+def _size_row(row: pd.Series, conf, rs, uls: pd.DataFrame | None, spec, dff: float, cache: dict) -> _Sizing:
+    """The sizing columns of one design row (configuration or control step) from its loads."""
+    from ..lines.materials import catalogue
+
+    comps = [c for c, _ in rs.fatigue]
+    material = material_of_curve(comps[0].curve.name) if comps else None
+    same = [c for c in comps if material is not None and material_of_curve(c.curve.name) == material]
+    values = dict.fromkeys(SIZING_COLUMNS, math.nan)
+    values.update(sized_material=material or "", required_grade="", sizing_note="", sizing_iterations=0)
+    damages = [float(row.get(f"annual_damage.{c.name}", math.nan)) for c in same]
+    if material is None:
+        values["sizing_note"] = (f"no catalogue material has the curve {comps[0].curve.name if comps else '-'} "
+                                 "(sizing needs a catalogue: chain of sn_curves/line_materials.toml)")
+        return _Sizing(values)
+    if not damages or not all(math.isfinite(d) for d in damages):
+        values["sizing_note"] = "no fatigue damage of the line's components"
+        return _Sizing(values)
+    if spec.design_life_years is None and spec.uls is None:
+        values["sizing_note"] = "no design life and no [uls] table: nothing to size the line against"
+        return _Sizing(values)
+    if material not in cache:
+        cache[material] = catalogue(material)
+    td = _design_tensions(uls, conf, same)
+    sized = size_line(damages, same, cache[material], dff=dff, design_life=spec.design_life_years,
+                      design_tension=td)
+    notes = [sized.note] if sized.note else []
+    if any(len(c.curve.slopes) > 1 for c in same):
+        notes.append("bilinear curve: damage scaled with its first slope m1 (conservative for larger lines)")
+    if any(c.curve.mean_load_slope for c in same):
+        notes.append("mean-load curve: the mean-load ratio's change with MBS is not scaled")
+    device = rs.device
+    if device.tether_ea is not None and compliant_line(device) is None:
+        notes.append("compliant tether with the user's EA, MBS or mass (device.tether_stiffness, tether_mbs, "
+                     "tether_mass): sized with the rigid-line scaling (another size's EA is not known)")
+    if td is None or not any(math.isfinite(t) for t in td):
+        notes.append("no ULS check of this row (a trade-off row, or no [uls] table): sized on fatigue only"
+                     if spec.uls is not None else "no ULS check in the study: sized on fatigue only")
+    values.update(sized_fatigue_life_years=sized.fatigue_life_years, sized_uls_utilisation=sized.uls_utilisation,
+                  sizing_note="; ".join(notes), sizing_iterations=1)
+    if sized.line is not None:
+        ln = sized.line
+        values.update(required_diameter_m=ln.diameter, required_grade=ln.grade or "", required_mbs_N=ln.mbs,
+                      line_mass_kg=ln.mass * rs.operating_point.tether_length)
+    return _Sizing(values, sized, tuple(same), tuple(damages), td, tuple(cache[material]),
+                   float(rs.operating_point.tether_length), float(row.get("annual_damage", math.nan)),
+                   float(row.get("max_tension_N", math.nan)))
+
+
+def size_configurations(configurations: pd.DataFrame, uls: pd.DataFrame | None, spec, records, *,
+                        resimulate=None, max_iterations: int = 5, record_of=None,
+                        trace: dict | None = None) -> pd.DataFrame:
     """The configuration table with the sizing columns (:data:`SIZING_COLUMNS`).
 
     Parameters
@@ -205,69 +322,194 @@ def size_configurations(configurations: pd.DataFrame, uls: pd.DataFrame | None, 
         The study (design life, DFF).
     records : sequence of moorfat.sim.record.RecordSpec
         Each configuration's record (its fatigue components and tether length).
+    resimulate : callable, optional
+        ``resimulate({configuration: LineType}) -> (configurations, uls, {configuration:
+        RecordSpec})``: the rows of those configurations re-run with their tether replaced
+        by the given line (the study's runner and result store, :meth:`moorfat.studies.Study.run`).
+        With it, a configuration whose tether is a compliant line (:func:`compliant_line`)
+        is sized by iteration (:func:`iterate_compliant`); without it, by the rigid-line
+        scaling alone and the note says so.
+    max_iterations : int
+        The most sizings from simulated loads per configuration (the study's loads are the
+        first) [-].
+    record_of : callable, optional
+        ``record_of(row) -> RecordSpec`` of a row whose ``configuration`` is not an
+        integer (a control step: its group's record); default the first configuration's.
+    trace : dict, optional
+        Filled with ``{configuration: [one dict per line simulated]}`` of the iterated
+        configurations: ``diameter_m`` [m], ``grade``, ``ea_N`` [N], ``annual_damage``
+        [1/year] and ``max_tension_N`` [N] of the loads simulated with that line, the first
+        the study's own.
 
     Returns
     -------
     pandas.DataFrame
         A copy with the sizing columns appended; a configuration whose line has no
         catalogue material, or that no catalogue line passes, has empty size columns and
-        the reason in ``sizing_note``.
+        the reason in ``sizing_note``; ``sizing_iterations`` counts the sizings from
+        simulated loads (0: not sized).
     """
     from ..fatigue.damage import resolve_dff
-    from ..lines.materials import catalogue
 
     out = configurations.copy()
-    cols: dict[str, list] = {c: [] for c in SIZING_COLUMNS}
     dff = resolve_dff(spec.dff)
     cache: dict[str, tuple] = {}
+    rows: list[dict] = []
+    compliant: dict[int, tuple] = {}
     for i, conf in enumerate(out["configuration"].tolist()):  # (a row Series would cast an int label to float)
         row = out.iloc[i]
         numeric = isinstance(conf, (int, np.integer))
-        rs = records[int(conf)] if numeric else records[0]
-        comps = [c for c, _ in rs.fatigue]
-        material = material_of_curve(comps[0].curve.name) if comps else None
-        same = [c for c in comps if material is not None and material_of_curve(c.curve.name) == material]
-        values = dict.fromkeys(SIZING_COLUMNS, math.nan)
-        values.update(sized_material=material or "", required_grade="", sizing_note="")
-        damages = [float(row.get(f"annual_damage.{c.name}", math.nan)) for c in same]
-        if material is None:
-            values["sizing_note"] = (f"no catalogue material has the curve {comps[0].curve.name if comps else '-'} "
-                                     "(sizing needs a catalogue: chain of sn_curves/line_materials.toml)")
-        elif not damages or not all(math.isfinite(d) for d in damages):
-            values["sizing_note"] = "no fatigue damage of the line's components"
-        elif spec.design_life_years is None and spec.uls is None:
-            values["sizing_note"] = "no design life and no [uls] table: nothing to size the line against"
-        else:
-            if material not in cache:
-                cache[material] = catalogue(material)
-            td = None
-            if uls is not None and len(uls) and numeric:
-                # the ULS rows of the configuration table's own check (the extremes verdict's rows,
-                # basis = "verdict", are a second estimate beside them)
-                rows = uls[uls["basis"] != "verdict"] if "basis" in uls.columns else uls
-                sel = rows[rows["configuration"] == int(conf)].set_index("component")["T_design_N"]
-                td = [float(sel.get(c.name, math.nan)) for c in same]
-            sized = size_line(damages, same, cache[material], dff=dff, design_life=spec.design_life_years,
-                              design_tension=td)
-            notes = [sized.note] if sized.note else []
-            if any(len(c.curve.slopes) > 1 for c in same):
-                notes.append("bilinear curve: damage scaled with its first slope m1 (conservative for larger lines)")
-            if any(c.curve.mean_load_slope for c in same):
-                notes.append("mean-load curve: the mean-load ratio's change with MBS is not scaled")
-            if rs.device.tether_stiffness is not None:
-                notes.append("compliant tether (device.tether_stiffness): sized with the rigid-line scaling; the "
-                             "re-simulated iteration waits for the line description's EA")
-            if td is None or not any(math.isfinite(t) for t in td):
-                notes.append("no ULS check of this row (a trade-off row, or no [uls] table): sized on fatigue only"
-                             if spec.uls is not None else "no ULS check in the study: sized on fatigue only")
-            values.update(sized_fatigue_life_years=sized.fatigue_life_years,
-                          sized_uls_utilisation=sized.uls_utilisation, sizing_note="; ".join(notes))
-            if sized.line is not None:
-                ln = sized.line
-                values.update(required_diameter_m=ln.diameter, required_grade=ln.grade or "",
-                              required_mbs_N=ln.mbs, line_mass_kg=ln.mass * rs.operating_point.tether_length)
-        for k in SIZING_COLUMNS:
-            cols[k].append(values[k])
+        rs = records[int(conf)] if numeric else (record_of(row) if record_of is not None else records[0])
+        first = _size_row(row, conf, rs, uls, spec, dff, cache)
+        rows.append(first.values)
+        line = compliant_line(rs.device)
+        if line is not None and first.sized is not None and first.catalogue and \
+                first.catalogue[0].material == line.material:
+            if resimulate is not None and numeric:
+                compliant[i] = (int(conf), line, first)
+            else:
+                why = ("[sizing] resimulate = false" if numeric else
+                       "a control step chooses its damping per sea state: not re-simulated")
+                first.values["sizing_note"] = "; ".join(n for n in (
+                    first.values["sizing_note"], "compliant line: sized with the rigid-line scaling from the loads "
+                    f"of the line run ({line_name(line)}; {why})") if n)
+    if compliant:
+        iterated = iterate_compliant({conf: (line, first) for conf, line, first in compliant.values()}, resimulate,
+                                     spec=spec, dff=dff, cache=cache, max_iterations=max_iterations, trace=trace)
+        for i, (conf, _, _) in compliant.items():
+            rows[i] = iterated[conf]
     for k in SIZING_COLUMNS:
-        out[k] = cols[k]
+        out[k] = [r[k] for r in rows]
     return out
+
+
+def _candidate(sizing: _Sizing):
+    """The line to re-simulate next: the sized one, or the largest catalogue line when none passes."""
+    if sizing.sized is None:
+        return None
+    return sizing.sized.line if sizing.sized.line is not None else sizing.catalogue[-1]
+
+
+def iterate_compliant(designs: dict, resimulate, *, spec, dff: float, cache: dict, max_iterations: int = 5,
+                      trace: dict | None = None) -> dict:
+    """Size compliant lines by iteration: size, re-simulate with the size, until it no longer changes.
+
+    Each pass sizes every configuration from the loads simulated with its current line (the
+    rigid-line scaling about them, :func:`size_line`); a configuration whose size differs from
+    the line its loads were simulated with is re-run with the size (its tether's EA and mass)
+    through ``resimulate``, all of them in one call per pass (the study's runner and result
+    store: a record already run is served from the store, never computed again). It stops
+    when the size equals the line simulated (converged: the final size passes, or fails, with
+    its own simulated loads), when a size comes back that was simulated before (it
+    oscillates: the smallest of the sizes in the cycle that passes with its own loads is kept,
+    else the largest, and the note names the sizes), or after ``max_iterations`` sizings
+    (the cap: the last size, sized from the loads of the line before, and the note says so).
+    When no catalogue line passes, the largest is re-simulated to check it with its own loads.
+
+    Parameters
+    ----------
+    designs : dict
+        ``{configuration: (line run, first sizing)}``: the line the study ran and the sizing
+        of its loads (:func:`_size_row`).
+    resimulate : callable
+        See :func:`size_configurations`.
+    spec : StudySpec
+    dff : float
+        Design fatigue factor [-].
+    cache : dict
+        Catalogues by material.
+    max_iterations : int
+        The most sizings from simulated loads per configuration [-] (>= 1).
+    trace : dict, optional
+        Filled as :func:`size_configurations` says.
+
+    Returns
+    -------
+    dict
+        ``{configuration: sizing columns}`` (with ``sizing_iterations``).
+    """
+    history = {c: [(line, first)] for c, (line, first) in designs.items()}  # (line simulated, its sizing)
+    final: dict[int, dict] = {}
+    active = set(designs)
+    passes = dict.fromkeys(designs, 1)
+    while active:
+        todo = {}
+        for c in sorted(active):
+            run_line, sizing = history[c][-1]
+            cand = _candidate(sizing)
+            if cand is None:  # the re-simulated records gave no damage (failed records: the note says why)
+                final[c] = _with_note(dict(sizing.values, sizing_iterations=passes[c]),
+                                      f"compliant line: the re-simulation with {line_name(run_line)} gave no loads "
+                                      "to size from")
+                continue
+            if _same_line(cand, run_line):  # converged: sized from its own loads
+                final[c] = _finish(sizing, passes[c], converged=True, run_line=run_line)
+                continue
+            seen = [j for j, (ln, _) in enumerate(history[c]) if _same_line(ln, cand)]
+            if seen:  # a size simulated before comes back: a cycle
+                final[c] = _oscillation(history[c][seen[0]:], passes[c], spec=spec, dff=dff)
+                continue
+            if passes[c] >= max_iterations:
+                final[c] = _finish(sizing, passes[c], converged=False, run_line=run_line, cand=cand,
+                                   cap=max_iterations)
+                continue
+            todo[c] = cand
+        active = set(todo)
+        if not todo:
+            break
+        logger.info("sizing: re-simulating %d configuration(s) with their sized line", len(todo))
+        conf_rows, uls_rows, specs = resimulate(todo)
+        for c, line in todo.items():
+            row = conf_rows[conf_rows["configuration"] == c].iloc[0]
+            sizing = _size_row(row, c, specs[c], uls_rows, spec, dff, cache)
+            passes[c] += 1
+            history[c].append((line, sizing))
+    if trace is not None:
+        for c, runs in history.items():
+            trace[c] = [{"diameter_m": float(ln.diameter), "grade": ln.grade or "", "ea_N": float(ln.ea),
+                         "annual_damage": float(sz.row_damage), "max_tension_N": float(sz.max_tension)}
+                        for ln, sz in runs]
+    return final
+
+
+def _with_note(values: dict, note: str) -> dict:
+    out = dict(values)
+    out["sizing_note"] = "; ".join(n for n in (note, out.get("sizing_note") or "") if n)
+    return out
+
+
+def _finish(sizing: _Sizing, passes: int, *, converged: bool, run_line, cand=None, cap: int = 0) -> dict:
+    values = dict(sizing.values, sizing_iterations=passes)
+    if converged:
+        what = "sized" if sizing.sized.line is not None else "the largest catalogue line checked"
+        return _with_note(values, f"compliant line: {what} with its own simulated loads ({line_name(run_line)}; "
+                                  f"{passes} sizing(s), {passes - 1} re-simulation(s))")
+    return _with_note(values, f"compliant line: not converged after the cap of {cap} sizings ([sizing] "
+                              f"max_iterations): the loads of {line_name(run_line)} size {line_name(cand)}; the size "
+                              f"given is from the loads of {line_name(run_line)}, not its own")
+
+
+def _oscillation(cycle: list, passes: int, *, spec, dff: float) -> dict:
+    """The sizing of a cycle of sizes: each line of ``cycle`` checked with its own loads."""
+    checks = []
+    for line, sizing in cycle:
+        own = size_line(sizing.damages, sizing.components, [line], dff=dff, design_life=spec.design_life_years,
+                        design_tension=sizing.tensions)
+        checks.append((line, sizing, own))
+    passing = [x for x in checks if x[2].line is not None]
+    line, sizing, own = min(passing, key=lambda x: (x[0].diameter, x[0].mbs)) if passing else \
+        max(checks, key=lambda x: (x[0].diameter, x[0].mbs))
+    values = dict(sizing.values, sizing_iterations=passes, sized_fatigue_life_years=own.fatigue_life_years,
+                  sized_uls_utilisation=own.uls_utilisation, sizing_note=own.note)
+    names = " and ".join(line_name(ln) for ln, _, _ in checks)
+    if own.line is not None:
+        values.update(required_diameter_m=line.diameter, required_grade=line.grade or "", required_mbs_N=line.mbs,
+                      line_mass_kg=line.mass * sizing.tether_length)
+        kept = f"kept {line_name(line)}, the smallest of them that passes with its own simulated loads"
+    else:
+        for k in ("required_diameter_m", "required_mbs_N", "line_mass_kg"):
+            values[k] = math.nan
+        values["required_grade"] = ""
+        kept = f"none passes with its own simulated loads (the largest, {line_name(line)}, shown)"
+    return _with_note(values, f"compliant line: the size oscillates between {names} (each sized from the other's "
+                              f"loads; {passes} sizings): {kept}")

@@ -39,11 +39,11 @@ from typing import Any
 from ..errors import InputError, raise_problems, suggest
 from ..inputs.schema import MAX_SEEDS, TP_METHODS, study_fields  # noqa: F401 (re-exported)
 
-__all__ = ["StudySpec", "load_study", "parse_study", "apply_config"]
+__all__ = ["StudySpec", "load_study", "parse_study", "apply_config", "configuration_records", "with_lines"]
 
 _NUMBER = (int, float)
 RUN_SECTIONS = ("device", "environment", "hydrodynamics", "waves", "simulation", "fatigue")
-OTHER_SECTIONS = ("study", "sweep", "configurations", "uls", "extremes", "optimise")
+OTHER_SECTIONS = ("study", "sweep", "configurations", "uls", "extremes", "optimise", "sizing")
 #: Bounds that keep a study file from asking for more records than any machine holds.
 MAX_CONFIGURATIONS = 100_000
 MAX_RECORDS = 10_000_000
@@ -98,6 +98,10 @@ class StudySpec:
     optimise : dict or None
         The ``[optimise]`` table with its defaults (``moorfat optimise``), validated;
         ``moorfat study`` ignores it.
+    sizing : dict
+        The ``[sizing]`` table with its defaults (:func:`moorfat.inputs.schema.sizing_fields`):
+        ``resimulate`` (default true: a compliant line is sized by re-simulating it with
+        each size, :func:`moorfat.studies.sizing.iterate_compliant`) and ``max_iterations``.
     """
 
     source: str
@@ -121,6 +125,7 @@ class StudySpec:
     uls_factors: Any = None
     records: tuple = ()
     optimise: dict | None = None
+    sizing: dict | None = None
 
 
 def load_study(path: str | Path, overrides: list[str] | None = None) -> StudySpec:
@@ -284,19 +289,17 @@ def parse_study(data: Mapping[str, Any], *, source: str = "<study>", overrides: 
 
         raise_problems(check_optimise_table(data["optimise"], source=source))
         optimise = with_defaults(data["optimise"], optimise_fields())
+    from ..inputs.schema import sizing_fields
+
+    sizing = data.get("sizing", {})
+    raise_problems(check_table(sizing, sizing_fields(), prefix="sizing", source=source))
+    sizing = with_defaults(sizing, sizing_fields())
     # every configuration is a valid run configuration: validated once, now, before any run
     thr = study.get("peak_threshold_N")
     low = None if extremes is None else extremes["low_tension_threshold_N"]
-    records = []
-    for i, conf in enumerate(configurations):
-        try:
-            cfg = validate(apply_config(base, conf), source=base_source) if conf else base_cfg
-        except InputError as exc:
-            where = ", ".join(f"{k} = {v!r}" for k, v in conf.items()) or "base"
-            raise InputError(f"configuration {i} ({where}): {exc}", source=source, key=exc.key,
-                             value=exc.value, rule=exc.rule) from None
-        records.append(cfg.spec.with_assessment(peak_threshold=None if thr is None else float(thr),
-                                                extremes=extremes is not None, low_tension_threshold=low))
+    records = configuration_records(base, configurations, base_source=base_source, source=source,
+                                    base_cfg=base_cfg, peak_threshold=thr, extremes=extremes is not None,
+                                    low_tension_threshold=low)
     min_p, life = study.get("min_probability"), study.get("design_life_years")
     return StudySpec(
         source=source, name=str(study.get("name") or Path(source).stem),
@@ -306,8 +309,74 @@ def parse_study(data: Mapping[str, Any], *, source: str = "<study>", overrides: 
         design_life_years=None if life is None else float(life), dff=study["dff"],
         peak_threshold=None if thr is None else float(thr), configurations=tuple(configurations),
         swept_keys=tuple(swept), uls=uls, extremes=extremes, uls_factors=uls_factors, records=tuple(records),
-        optimise=optimise,
+        optimise=optimise, sizing=sizing,
     )
+
+
+def configuration_records(base: Mapping[str, Any], configurations, *, base_source: str, source: str,
+                          base_cfg=None, peak_threshold: float | None, extremes: bool,
+                          low_tension_threshold: float | None) -> list:
+    """Each configuration's validated record at the mean level, with the study's assessment.
+
+    Parameters
+    ----------
+    base : mapping
+        The base run configuration (plain TOML data).
+    configurations : sequence of dict
+        ``{dotted key: value}`` per configuration.
+    base_source, source : str
+        The base's file and the study file (messages).
+    base_cfg : moorfat.inputs.config.RunConfig, optional
+        The validated base (used for an empty configuration).
+    peak_threshold, low_tension_threshold : float or None
+        [N].
+    extremes : bool
+        Whether the records keep their peaks for the extreme loads.
+
+    Returns
+    -------
+    list of moorfat.sim.record.RecordSpec
+    """
+    from ..inputs.config import validate
+
+    records = []
+    for i, conf in enumerate(configurations):
+        try:
+            cfg = validate(apply_config(base, conf), source=base_source) if conf or base_cfg is None else base_cfg
+        except InputError as exc:
+            where = ", ".join(f"{k} = {v!r}" for k, v in conf.items()) or "base"
+            raise InputError(f"configuration {i} ({where}): {exc}", source=source, key=exc.key,
+                             value=exc.value, rule=exc.rule) from None
+        records.append(cfg.spec.with_assessment(
+            peak_threshold=None if peak_threshold is None else float(peak_threshold), extremes=extremes,
+            low_tension_threshold=low_tension_threshold))
+    return records
+
+
+def with_lines(spec: StudySpec, lines: Mapping[int, Any]) -> StudySpec:
+    """The study of the configurations ``lines`` names, each with its tether replaced by a line.
+
+    The sizing's re-simulation (:func:`moorfat.studies.sizing.iterate_compliant`): configuration
+    ``c`` of ``spec`` with ``device.tether_diameter`` and ``device.tether_grade`` of
+    ``lines[c]`` (a :class:`moorfat.lines.materials.LineType` of the tether's material), its
+    records validated as the study file's are. The new study's configuration ``j`` is the
+    ``j``-th key of ``lines``; it does not iterate itself (``[sizing] resimulate = false``).
+    """
+    from dataclasses import replace
+
+    configurations = []
+    for c, line in lines.items():
+        conf = dict(spec.configurations[c])
+        conf["device.tether_diameter"] = float(line.diameter)
+        if line.grade is not None:
+            conf["device.tether_grade"] = line.grade
+        configurations.append(conf)
+    low = None if spec.extremes is None else spec.extremes["low_tension_threshold_N"]
+    records = configuration_records(spec.base, configurations, base_source=spec.base_source, source=spec.source,
+                                    peak_threshold=spec.peak_threshold, extremes=spec.extremes is not None,
+                                    low_tension_threshold=low)
+    return replace(spec, configurations=tuple(configurations), records=tuple(records),
+                   sizing={**(spec.sizing or {}), "resimulate": False})
 
 
 def _override_sweep(data: dict, key: str, value: Any, *, source: str) -> None:

@@ -283,10 +283,10 @@ class Study:
                             exposure, executor=ex, out=out if store is None else store, progress=progress,
                             records=records)
         configurations, frame = loads.pop("configurations"), loads.pop("cases")
-        # hook (issue 23): the smallest catalogue line that passes, per configuration (studies/sizing.py)
-        from .sizing import size_configurations
-
-        configurations = size_configurations(configurations, loads.get("uls"), spec, specs)
+        # the smallest catalogue line that passes, per configuration and control step (studies/sizing.py);
+        # a compliant line re-simulated with its size until the size holds ([sizing] resimulate)
+        configurations, steps, sizing_meta = self._size(configurations, steps, loads.get("uls"), ex,
+                                                        store=out if store is None else store)
         if "mpm_N" in frame:  # each cell's MPM on its records (study.nc)
             ds["mpm_N"] = (ds["probability"].dims, np.full(ds["probability"].shape, np.nan), {"units": "N"})
             from .fold import record_index
@@ -294,6 +294,7 @@ class Study:
             ds["mpm_N"].values[record_index(frame)[0]] = frame["mpm_N"].to_numpy(dtype=float)
         meta = study_meta(self, run, numbers, ds, configurations, steps, time.perf_counter() - t0)
         meta["uls"] = loads.pop("uls_meta")
+        meta["sizing"] = sizing_meta
         complete = not loads.pop("n_failed_contour") and not meta["n_failed"]  # (a rerun retries failed records)
         meta["extremes"] = spec.extremes
         result = StudyResult(configurations=configurations, cases=frame, tides=numbers.tides, annual=annual,
@@ -309,8 +310,75 @@ class Study:
                 save_fold(out, fold_key(self, out), result, tables, proofs)
         return result
 
+    def _size(self, configurations: pd.DataFrame, steps: pd.DataFrame | None, uls: pd.DataFrame | None, ex, *,
+              store) -> tuple[pd.DataFrame, pd.DataFrame | None, dict]:
+        """The sizing columns of the configurations and the control steps (:mod:`.sizing`).
+
+        A compliant line is re-simulated (``[sizing] resimulate``, default true) through this
+        study's runner, executor and result store (:meth:`run` with ``store``): the study of
+        the configurations to re-run, each with its sized line (:func:`.spec.with_lines`).
+        A control step 0 is its configuration (the same sizing); steps 1 and 2 choose the
+        damping per sea state, and are sized by the rigid-line scaling of their own loads.
+        """
+        from .sizing import SIZING_COLUMNS, size_configurations
+        from .spec import with_lines
+
+        spec, specs = self.spec, self.records_by_configuration
+        options = spec.sizing or {"resimulate": True, "max_iterations": 5}
+        counts = {"resimulate": bool(options["resimulate"]), "max_iterations": int(options["max_iterations"]),
+                  "n_resimulations": 0, "n_computed": 0, "n_reused": 0, "iterations": {}}
+
+        def resimulate(lines: dict):
+            sub = with_lines(spec, lines)
+            order = list(lines)
+            result = Study(sub).run(out=None, store=store, executor=ex)
+            counts["n_resimulations"] += 1
+            counts["n_computed"] += int(result.meta["n_computed"])
+            counts["n_reused"] += int(result.meta["n_reused"])
+            conf = result.configurations.copy()
+            conf["configuration"] = [order[int(c)] for c in conf["configuration"]]
+            rows = None if result.uls is None else result.uls.copy()
+            if rows is not None and len(rows):
+                rows["configuration"] = [order[int(c)] if isinstance(c, (int, np.integer)) else c
+                                         for c in rows["configuration"]]
+            return conf, rows, {c: sub.records[j] for j, c in enumerate(order)}
+
+        configurations = size_configurations(configurations, uls, spec, specs,
+                                             resimulate=resimulate if options["resimulate"] else None,
+                                             max_iterations=int(options["max_iterations"]),
+                                             trace=counts["iterations"])
+        counts["iterations"] = {str(c): runs for c, runs in counts["iterations"].items()}
+        if steps is not None and len(steps):
+            steps = _size_steps(steps, configurations, uls, spec, specs, SIZING_COLUMNS)
+        return configurations, steps, counts
+
 
 # ====================================================================== helpers
+def _size_steps(steps: pd.DataFrame, configurations: pd.DataFrame, uls, spec, specs, columns) -> pd.DataFrame:
+    """The sizing columns of the control steps: step 0 is the configuration it chose (its sizing);
+    steps 1 and 2 are sized from their own damage (``annual_damage.<component>``) by the
+    rigid-line scaling (no ULS: a step has no design tension), on the record of their group."""
+    from .sizing import size_configurations
+    from .tradeoffs import DAMPING_KEY
+
+    others = [k for k in spec.swept_keys if k != DAMPING_KEY]
+
+    def record_of(row):
+        match = np.ones(len(configurations), dtype=bool)
+        for k in others:
+            match &= (configurations[k] == row[k]).to_numpy()
+        return specs[int(configurations["configuration"][match].iloc[0])] if match.any() else specs[0]
+
+    out = size_configurations(steps.assign(configuration=None), None, spec, specs, record_of=record_of)
+    out["configuration"] = steps["configuration"]
+    by_conf = configurations.set_index("configuration")
+    step0 = (steps["step"] == "step0").to_numpy()
+    for i in np.flatnonzero(step0):
+        c = int(steps["configuration"].iloc[i])
+        for k in columns:
+            out.loc[out.index[i], k] = by_conf.at[c, k]
+    return out
+
 def _bring_report(out: str | Path, report: bool) -> None:
     """The report of ``out`` brought up to date (rebuilt only if its inputs changed), or removed:
     never a report of other tables."""
