@@ -126,6 +126,35 @@ def test_the_damping_steps_table_is_steps_csv_and_a_step_can_be_the_recommended_
     assert "Recommended design.</strong> PTO damping step1" in html
 
 
+def test_the_verdict_of_a_recommended_step_gives_its_sized_line(hand):
+    """steps.csv carries the sizing columns (moorfat.studies.sizing, issue 23): when the
+    recommended design is a control step, the verdict's sized line is that step's."""
+    steps = pd.read_csv(hand / "steps.csv", dtype={"configuration": str}, float_precision="round_trip")
+    pick = (steps["step"] == "step1") & (steps["device.immersion"] == 7.5)
+    sized = {"sized_material": "studless-chain", "required_diameter_m": 0.0, "required_grade": "",
+             "required_mbs_N": float("nan"), "line_mass_kg": float("nan"), "sized_fatigue_life_years": float("nan"),
+             "sized_uls_utilisation": float("nan"), "sizing_note": "", "sizing_iterations": 0}
+    for k, v in sized.items():
+        steps[k] = [v] * len(steps)
+    steps.loc[pick, ["required_diameter_m", "required_grade", "required_mbs_N", "line_mass_kg",
+                     "sized_fatigue_life_years", "sizing_note", "sizing_iterations"]] = \
+        [0.12, "R3", 9.94e6, 16500.0, 24.5, "a step: sized by the rigid-line scaling of its loads", 1]
+    steps.to_csv(hand / "steps.csv", index=False)
+    study = json.loads((hand / "study.json").read_text())
+    study["recommended"] = {"configuration": None, "step": "step1", "group": {"device.immersion": 7.5},
+                            "reason": "a test", "aep_MWh": 0.0, "fatigue_life_years": 0.0}
+    (hand / "study.json").write_text(json.dumps(study))
+    ctx = build_context(hand)
+    v = ctx["verdict"]
+    assert v["step"] == "step1" and v["sized"]["diameter_m"] == 0.12 and v["sized"]["grade"] == "R3"
+    assert v["sized"]["mbs_N"] == 9.94e6 and v["sized"]["life_years"] == 24.5
+    html = render_html(ctx)
+    assert report_status(html) == []
+    sizing = unescape(html.split('id="verdict-sizing"', 1)[1].split("</p>", 1)[0])
+    assert "that passes: 120 mm R3, MBS " in sizing and "24.5 years without the DFF" in sizing, sizing
+    assert "a step: sized by the rigid-line scaling of its loads" in sizing
+
+
 def test_verdict_configuration_without_extremes_or_damage_rows_says_so(hand):
     """The recommended configuration has no row in extremes.csv, return_tension.csv, uls.csv and,
     for one component, damage_by_sea_state.csv: each part says so instead of an empty table."""
