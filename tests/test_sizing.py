@@ -229,8 +229,8 @@ Te_s,2.5,3.5
 
 
 def _compliant_study(tmp_path):
-    """Campaign 2's device (the 100 mm R4 chain in series with the progressive stops) at one low
-    damping over two energetic sea states (stop contacts and slack snatches in every record),
+    """Campaign 2's device (the 100 mm R4 chain in series with the progressive stops) at two low
+    dampings (so control steps 0-2) over two energetic sea states (stop contacts and slack snatches in every record),
     300 s records, no tide, fatigue only, against a design life of one year (so that the size
     lands inside the catalogue)."""
     import re
@@ -240,7 +240,7 @@ def _compliant_study(tmp_path):
     text = (examples_folder() / "case-study-2.toml").read_text().split("# Extreme loads")[0]
     text = re.sub(r'(?ms)^tide = \[.*?\]\n', 'tide = "none"\n', text)
     text = text.replace("mean_level_reference = true", "mean_level_reference = false")
-    text = re.sub(r'(?m)^"device.pto_damping" = .*$', '"device.pto_damping" = [2.0e5]', text)
+    text = re.sub(r'(?m)^"device.pto_damping" = .*$', '"device.pto_damping" = [2.0e5, 4.0e5]', text)
     text = text.replace("duration = 900.0", "duration = 300.0").replace('site = "douro"', 'site = "site.csv"')
     text = text.replace("design_life_years = 20.0", "design_life_years = 1.0")
     (tmp_path / "site.csv").write_text(_SITE)
@@ -253,7 +253,10 @@ def _compliant_study(tmp_path):
 def test_a_compliant_line_converges_and_the_final_size_passes_with_its_own_loads(tmp_path):
     import shutil
 
+    import pandas as pd
+
     from moorfat.studies import Study
+    from moorfat.studies.sizing import SIZING_COLUMNS
 
     path = _compliant_study(tmp_path)
     result = Study.from_toml(path).run(out=tmp_path / "a", n_workers=2)
@@ -267,7 +270,6 @@ def test_a_compliant_line_converges_and_the_final_size_passes_with_its_own_loads
     assert (runs[-1]["diameter_m"], runs[-1]["grade"]) == (row["required_diameter_m"], row["required_grade"])
     assert "sized with its own simulated loads" in row["sizing_note"]
     assert row["sized_fatigue_life_years"] >= life
-    assert result.meta["sizing"]["n_computed"] == 4 * (len(runs) - 1)
     # physics: a stiffer (bigger) line raises the snatch peaks, T - F_p ~ v sqrt(k m) with k the
     # line's EA / L in series with the stop: up with EA, by less than sqrt(EA) (the stop's compliance)
     ea = np.array([r["ea_N"] for r in runs])
@@ -281,17 +283,35 @@ def test_a_compliant_line_converges_and_the_final_size_passes_with_its_own_loads
     for name in ("b", "c"):  # the journal alone: a study run on it, not its stored fold
         (tmp_path / name).mkdir()
         shutil.copy(tmp_path / "a" / "records.jsonl", tmp_path / name / "records.jsonl")
-    final = Study.from_toml(path, [f"device.tether_diameter={row['required_diameter_m']}",
-                                   f"device.tether_grade=\"{row['required_grade']}\""]).run(out=tmp_path / "b")
+    final = Study.from_toml(path, [f"device.tether_diameter={row['required_diameter_m']}",  # configuration 0 alone
+                                   f"device.tether_grade=\"{row['required_grade']}\"",
+                                   "sweep.device.pto_damping=[2.0e5]"]).run(out=tmp_path / "b")
     own = final.configurations.iloc[0]
     assert final.meta["n_computed"] == 0 and final.meta["sizing"]["n_computed"] == 0
     assert own["fatigue_life_years"] == pytest.approx(row["sized_fatigue_life_years"], rel=1e-12)
     assert own["fatigue_life_years"] >= life and own["sizing_iterations"] == 1
     assert (own["required_diameter_m"], own["required_grade"]) == (row["required_diameter_m"], row["required_grade"])
+    # the control steps 1 and 2 are iterated too (the group re-run with the step's size, the step
+    # chosen again); the final size's study gives each step the same life from its own records
+    for i in np.flatnonzero((result.steps["step"] != "step0").to_numpy()):
+        step = result.steps.iloc[i]
+        assert step["sizing_iterations"] >= 2 and "sized with its own simulated loads" in step["sizing_note"]
+        (tmp_path / f"step{i}").mkdir()
+        shutil.copy(tmp_path / "a" / "records.jsonl", tmp_path / f"step{i}" / "records.jsonl")
+        mine = Study.from_toml(path, [f"device.tether_diameter={step['required_diameter_m']}",
+                                      f"device.tether_grade=\"{step['required_grade']}\""]).run(out=tmp_path / f"step{i}")
+        assert mine.meta["n_computed"] == 0 and mine.steps.iloc[i]["step"] == step["step"]
+        assert mine.steps.iloc[i]["fatigue_life_years"] == pytest.approx(step["sized_fatigue_life_years"], rel=1e-12)
+        assert mine.steps.iloc[i]["fatigue_life_years"] >= life
+    step0 = result.steps[result.steps["step"] == "step0"].iloc[0]
+    chosen = result.configurations.iloc[int(step0["configuration"])]
+    assert all(step0[k] == chosen[k] or (pd.isna(step0[k]) and pd.isna(chosen[k])) for k in SIZING_COLUMNS)
     # the study again on the same journal: the records of every iteration are served, none computed
     again = Study.from_toml(path).run(out=tmp_path / "c")
     assert not again.reused and again.meta["n_computed"] == 0 and again.meta["sizing"]["n_computed"] == 0
-    assert again.meta["sizing"]["n_reused"] == result.meta["sizing"]["n_computed"]
+    first = result.meta["sizing"]
+    assert again.meta["sizing"]["n_reused"] == first["n_computed"] + first["n_reused"]
+    assert first["n_reused"] > 0  # the steps' re-runs took the configurations' iterations' records
     assert again.meta["sizing"]["iterations"] == result.meta["sizing"]["iterations"]
     assert again.configurations.iloc[0]["required_diameter_m"] == row["required_diameter_m"]
     # and the unchanged finished study rerun in its directory keeps its fold: nothing computed at all

@@ -81,6 +81,10 @@ def print_study(result, out) -> None:
               "step2: step 1 under the peak limit)")
         print(format_configurations(result.steps, meta["swept_keys"], first=("step", *others, "configuration"),
                                     file="steps.csv"))
+    sizing = meta.get("sizing") or {}
+    if sizing.get("n_resimulations"):
+        print(f"  sizing      compliant line re-simulated with its sizes: {sizing['n_resimulations']} run(s), "
+              f"{sizing['n_computed']} records computed, {sizing['n_reused']} reused")
     rec = meta.get("recommended")
     if rec:
         print(f"  recommended {design_name(rec)}: {rec['reason']} "

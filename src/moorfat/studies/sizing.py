@@ -39,9 +39,10 @@ store (a record already run is served, never computed again), until the size equ
 simulated; the final size then passes, or fails, with its own simulated loads. The iteration
 is capped (``[sizing] max_iterations``, default 5 sizings) and stops on a size that comes
 back (an oscillation: the smallest size of the cycle that passes with its own loads is kept);
-``sizing_note`` says which. With ``resimulate = false``, and for the control steps 1 and 2
-(which choose the damping per sea state), a compliant line is sized by the rigid-line scaling
-of the loads of the line run, and the note says so. A tether with the user's EA, MBS or mass
+``sizing_note`` says which. The control steps 1 and 2 iterate the same way (their group's
+configurations re-run with the step's size, the step chosen again: ``moorfat.studies.study``).
+With ``resimulate = false`` a compliant line is sized by the rigid-line scaling of the loads
+of the line run, and the note says so. A tether with the user's EA, MBS or mass
 (``tether_stiffness``, ``tether_mbs``, ``tether_mass``) is sized by the scaling: another
 size's EA is not known.
 
@@ -51,7 +52,7 @@ the tether length), ``sized_fatigue_life_years``, ``sized_uls_utilisation`` and
 ``sizing_note`` (why a row is empty, which constraint fails by how much, or the scaling
 caveats) and ``sizing_iterations`` (the sizings from simulated loads: 1 for the scaling of the
 study's loads, one more per re-simulation; 0 where nothing was sized). The same columns are
-added to the control steps (``steps.csv``; step 0 is the configuration it chose).
+added to the control steps (``steps.csv``; step 0 is the configuration it chose, with its sizing).
 """
 
 from __future__ import annotations
@@ -333,8 +334,9 @@ def size_configurations(configurations: pd.DataFrame, uls: pd.DataFrame | None, 
         The most sizings from simulated loads per configuration (the study's loads are the
         first) [-].
     record_of : callable, optional
-        ``record_of(row) -> RecordSpec`` of a row whose ``configuration`` is not an
-        integer (a control step: its group's record); default the first configuration's.
+        ``record_of(row) -> RecordSpec`` of each row (the control steps: their group's
+        record, ``configuration`` then the row's key); default ``records[configuration]``
+        (the first configuration's for a row without an integer one).
     trace : dict, optional
         Filled with ``{configuration: [one dict per line simulated]}`` of the iterated
         configurations: ``diameter_m`` [m], ``grade``, ``ea_N`` [N], ``annual_damage``
@@ -359,7 +361,7 @@ def size_configurations(configurations: pd.DataFrame, uls: pd.DataFrame | None, 
     for i, conf in enumerate(out["configuration"].tolist()):  # (a row Series would cast an int label to float)
         row = out.iloc[i]
         numeric = isinstance(conf, (int, np.integer))
-        rs = records[int(conf)] if numeric else (record_of(row) if record_of is not None else records[0])
+        rs = record_of(row) if record_of is not None else records[int(conf)] if numeric else records[0]
         first = _size_row(row, conf, rs, uls, spec, dff, cache)
         rows.append(first.values)
         line = compliant_line(rs.device)
@@ -368,8 +370,7 @@ def size_configurations(configurations: pd.DataFrame, uls: pd.DataFrame | None, 
             if resimulate is not None and numeric:
                 compliant[i] = (int(conf), line, first)
             else:
-                why = ("[sizing] resimulate = false" if numeric else
-                       "a control step chooses its damping per sea state: not re-simulated")
+                why = "[sizing] resimulate = false" if numeric else "a row without a configuration: not re-simulated"
                 first.values["sizing_note"] = "; ".join(n for n in (
                     first.values["sizing_note"], "compliant line: sized with the rigid-line scaling from the loads "
                     f"of the line run ({line_name(line)}; {why})") if n)
@@ -501,7 +502,7 @@ def _oscillation(cycle: list, passes: int, *, spec, dff: float) -> dict:
         max(checks, key=lambda x: (x[0].diameter, x[0].mbs))
     values = dict(sizing.values, sizing_iterations=passes, sized_fatigue_life_years=own.fatigue_life_years,
                   sized_uls_utilisation=own.uls_utilisation, sizing_note=own.note)
-    names = " and ".join(line_name(ln) for ln, _, _ in checks)
+    names = ", ".join(line_name(ln) for ln, _, _ in checks[:-1]) + f" and {line_name(checks[-1][0])}"
     if own.line is not None:
         values.update(required_diameter_m=line.diameter, required_grade=line.grade or "", required_mbs_N=line.mbs,
                       line_mass_kg=line.mass * sizing.tether_length)
@@ -511,5 +512,6 @@ def _oscillation(cycle: list, passes: int, *, spec, dff: float) -> dict:
             values[k] = math.nan
         values["required_grade"] = ""
         kept = f"none passes with its own simulated loads (the largest, {line_name(line)}, shown)"
-    return _with_note(values, f"compliant line: the size oscillates between {names} (each sized from the other's "
-                              f"loads; {passes} sizings): {kept}")
+    how = "each sized from the other's loads" if len(checks) == 2 else "each sized from the loads of the one before"
+    return _with_note(values, f"compliant line: the size oscillates between {names} ({how}; {passes} sizings): "
+                              f"{kept}")

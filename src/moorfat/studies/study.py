@@ -317,8 +317,8 @@ class Study:
         A compliant line is re-simulated (``[sizing] resimulate``, default true) through this
         study's runner, executor and result store (:meth:`run` with ``store``): the study of
         the configurations to re-run, each with its sized line (:func:`.spec.with_lines`).
-        A control step 0 is its configuration (the same sizing); steps 1 and 2 choose the
-        damping per sea state, and are sized by the rigid-line scaling of their own loads.
+        A control step 0 is its configuration (the same sizing); steps 1 and 2 iterate on the
+        study of their group's configurations with the step's size (:func:`_size_steps`).
         """
         from .sizing import SIZING_COLUMNS, size_configurations
         from .spec import with_lines
@@ -348,36 +348,81 @@ class Study:
                                              max_iterations=int(options["max_iterations"]),
                                              trace=counts["iterations"])
         counts["iterations"] = {str(c): runs for c, runs in counts["iterations"].items()}
+        def resimulate_group(todo: dict):
+            # one study per distinct line: the configurations of the steps' groups, each with that line
+            rows, records = [], {}
+            by_line: dict = {}
+            for i, (step, group, line) in todo.items():
+                by_line.setdefault((line.diameter, line.grade), (line, {}))[1][i] = (step, group)
+            for line, wanted in by_line.values():
+                confs = sorted({c for _, group in wanted.values() for c in group})
+                sub = with_lines(spec, dict.fromkeys(confs, line))
+                result = Study(sub).run(out=None, store=store, executor=ex)
+                counts["n_resimulations"] += 1
+                counts["n_computed"] += int(result.meta["n_computed"])
+                counts["n_reused"] += int(result.meta["n_reused"])
+                for i, (step, group) in wanted.items():
+                    chosen = result.steps[result.steps["step"] == step]
+                    for k in [k for k in spec.swept_keys if k in chosen.columns and k != "device.pto_damping"]:
+                        chosen = chosen[chosen[k] == steps[k].iloc[i]]
+                    row = chosen.iloc[0].copy()
+                    row["configuration"] = i
+                    rows.append(row)
+                    records[i] = sub.records[confs.index(group[0])]
+            return pd.DataFrame(rows), None, records
+
         if steps is not None and len(steps):
-            steps = _size_steps(steps, configurations, uls, spec, specs, SIZING_COLUMNS)
+            steps = _size_steps(steps, configurations, spec, specs, SIZING_COLUMNS,
+                                resimulate_group if options["resimulate"] else None)
         return configurations, steps, counts
 
 
 # ====================================================================== helpers
-def _size_steps(steps: pd.DataFrame, configurations: pd.DataFrame, uls, spec, specs, columns) -> pd.DataFrame:
-    """The sizing columns of the control steps: step 0 is the configuration it chose (its sizing);
-    steps 1 and 2 are sized from their own damage (``annual_damage.<component>``) by the
-    rigid-line scaling (no ULS: a step has no design tension), on the record of their group."""
+def _size_steps(steps: pd.DataFrame, configurations: pd.DataFrame, spec, specs, columns, resimulate_group
+                ) -> pd.DataFrame:
+    """The sizing columns of the control steps.
+
+    Step 0 is the configuration it chose: its sizing. Steps 1 and 2 choose the damping per sea
+    state among their group's configurations; they are sized from their own damage
+    (``annual_damage.<component>``, fatigue only: a step has no design tension) on their
+    group's record and, for a compliant line with ``resimulate_group``, by the same iteration
+    as a configuration: every configuration of the group re-run with the step's size, the
+    step chosen again from them (:func:`moorfat.studies.tradeoffs.control_steps`).
+    """
     from .sizing import size_configurations
     from .tradeoffs import DAMPING_KEY
 
     others = [k for k in spec.swept_keys if k != DAMPING_KEY]
 
-    def record_of(row):
+    def group_of(row) -> list[int]:
         match = np.ones(len(configurations), dtype=bool)
         for k in others:
             match &= (configurations[k] == row[k]).to_numpy()
-        return specs[int(configurations["configuration"][match].iloc[0])] if match.any() else specs[0]
+        return [int(c) for c in configurations["configuration"][match]]
 
-    out = size_configurations(steps.assign(configuration=None), None, spec, specs, record_of=record_of)
-    out["configuration"] = steps["configuration"]
+    rows = steps.reset_index(drop=True)
+    keyed = rows.assign(configuration=list(range(len(rows))))
+
+    def resimulate(lines: dict):
+        return resimulate_group({i: (str(rows["step"].iloc[i]), group_of(rows.iloc[i]), line)
+                                 for i, line in lines.items()})
+
+    step0 = (rows["step"] == "step0").to_numpy()
+    sized = size_configurations(keyed[~step0], None, spec, specs, record_of=lambda row: specs[group_of(row)[0]],
+                                resimulate=resimulate if resimulate_group is not None else None,
+                                max_iterations=int((spec.sizing or {}).get("max_iterations", 5)))
     by_conf = configurations.set_index("configuration")
-    step0 = (steps["step"] == "step0").to_numpy()
-    for i in np.flatnonzero(step0):
-        c = int(steps["configuration"].iloc[i])
+    values = {k: [] for k in columns}
+    later = iter(sized.to_dict("records"))
+    for i in range(len(rows)):
+        row = by_conf.loc[int(rows["configuration"].iloc[i])] if step0[i] else next(later)
         for k in columns:
-            out.loc[out.index[i], k] = by_conf.at[c, k]
+            values[k].append(row[k])
+    out = steps.copy()
+    for k in columns:
+        out[k] = values[k]
     return out
+
 
 def _bring_report(out: str | Path, report: bool) -> None:
     """The report of ``out`` brought up to date (rebuilt only if its inputs changed), or removed:
