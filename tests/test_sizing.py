@@ -212,6 +212,12 @@ def test_a_bad_sizing_table_is_one_input_error_naming_the_key(tmp_path, table, k
         load_study(path)
     assert err.value.key == key and str(path) in str(err.value)
     assert load_study(examples_folder() / "demo.toml").sizing == {"resimulate": True, "max_iterations": 5}
+    # --set sizing.KEY=VALUE, checked as the file's table is
+    assert load_study(examples_folder() / "demo.toml", ["sizing.resimulate=false"]).sizing == \
+        {"resimulate": False, "max_iterations": 5}
+    with pytest.raises(InputError) as err:
+        load_study(examples_folder() / "demo.toml", ["sizing.max_iterations=99"])
+    assert err.value.key == "sizing.max_iterations"
 
 
 _SITE = """# site: two energetic cells (test)

@@ -171,7 +171,7 @@ def register(subparsers) -> None:
     p.add_argument("study", help="study file (TOML; see the user guide, 'Design studies')")
     p.add_argument("--out", required=True, help="output directory (result store and tables)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="override study.KEY=VALUE, a base configuration key (section.key=value) or the values of a "
+                   help="override study.KEY=VALUE, sizing.KEY=VALUE, a base configuration key (section.key=value) or the values of a "
                         "swept key (sweep.section.key=[v1, v2, ...] or {base = X, multipliers = [...]}; the swept "
                         "key must be one of the study's [sweep]), values as TOML; repeatable")
     add_executor_options(p)

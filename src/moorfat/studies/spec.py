@@ -131,9 +131,10 @@ class StudySpec:
 def load_study(path: str | Path, overrides: list[str] | None = None) -> StudySpec:
     """Read and validate a study file; ``overrides`` are ``section.key=value`` strings (``--set``).
 
-    ``--set`` applies to the ``[study]`` table (``study.n_seeds=2``), to the values of a
-    swept key of the ``[sweep]`` table (``sweep.device.pto_damping=[4e5, 1.8e6]``, the
-    swept key itself dotted) or to the base configuration (``simulation.duration=600``).
+    ``--set`` applies to the ``[study]`` table (``study.n_seeds=2``), to the ``[sizing]``
+    table (``sizing.resimulate=false``), to the values of a swept key of the ``[sweep]``
+    table (``sweep.device.pto_damping=[4e5, 1.8e6]``, the swept key itself dotted) or to the
+    base configuration (``simulation.duration=600``).
     """
     path = Path(path)
     if not path.is_file():
@@ -176,6 +177,10 @@ def parse_study(data: Mapping[str, Any], *, source: str = "<study>", overrides: 
         elif key.startswith("sweep."):
             _override_sweep(data, key[len("sweep."):], value, source=source)
             sweep_overrides.add(key[len("sweep."):])
+        elif key.startswith("sizing."):  # checked with the table (inputs.schema.sizing_fields)
+            if not isinstance(data.setdefault("sizing", {}), dict):
+                raise InputError("must be a table", source=source, key="sizing", rule="type")
+            data["sizing"][key[len("sizing."):]] = value
         else:
             run_overrides.append(text)
     raise_problems(check_study_table(study, source=source))
