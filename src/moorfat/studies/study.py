@@ -283,10 +283,10 @@ class Study:
                             exposure, executor=ex, out=out if store is None else store, progress=progress,
                             records=records)
         configurations, frame = loads.pop("configurations"), loads.pop("cases")
-        # hook (issue 23): the smallest catalogue line that passes, per configuration (studies/sizing.py)
-        from .sizing import size_configurations
-
-        configurations = size_configurations(configurations, loads.get("uls"), spec, specs)
+        # the smallest catalogue line that passes, per configuration and control step (studies/sizing.py);
+        # a compliant line re-simulated with its size until the size holds ([sizing] resimulate)
+        configurations, steps, sizing_meta = self._size(configurations, steps, loads.get("uls"), ex,
+                                                        store=out if store is None else store)
         if "mpm_N" in frame:  # each cell's MPM on its records (study.nc)
             ds["mpm_N"] = (ds["probability"].dims, np.full(ds["probability"].shape, np.nan), {"units": "N"})
             from .fold import record_index
@@ -294,6 +294,7 @@ class Study:
             ds["mpm_N"].values[record_index(frame)[0]] = frame["mpm_N"].to_numpy(dtype=float)
         meta = study_meta(self, run, numbers, ds, configurations, steps, time.perf_counter() - t0)
         meta["uls"] = loads.pop("uls_meta")
+        meta["sizing"] = sizing_meta
         complete = not loads.pop("n_failed_contour") and not meta["n_failed"]  # (a rerun retries failed records)
         meta["extremes"] = spec.extremes
         result = StudyResult(configurations=configurations, cases=frame, tides=numbers.tides, annual=annual,
@@ -309,8 +310,120 @@ class Study:
                 save_fold(out, fold_key(self, out), result, tables, proofs)
         return result
 
+    def _size(self, configurations: pd.DataFrame, steps: pd.DataFrame | None, uls: pd.DataFrame | None, ex, *,
+              store) -> tuple[pd.DataFrame, pd.DataFrame | None, dict]:
+        """The sizing columns of the configurations and the control steps (:mod:`.sizing`).
+
+        A compliant line is re-simulated (``[sizing] resimulate``, default true) through this
+        study's runner, executor and result store (:meth:`run` with ``store``): the study of
+        the configurations to re-run, each with its sized line (:func:`.spec.with_lines`).
+        A control step 0 is its configuration (the same sizing); steps 1 and 2 iterate on the
+        study of their group's configurations with the step's size (:func:`_size_steps`).
+        """
+        from .sizing import SIZING_COLUMNS, size_configurations
+        from .spec import with_lines
+
+        spec, specs = self.spec, self.records_by_configuration
+        options = spec.sizing or {"resimulate": True, "max_iterations": 5}
+        counts = {"resimulate": bool(options["resimulate"]), "max_iterations": int(options["max_iterations"]),
+                  "n_resimulations": 0, "n_computed": 0, "n_reused": 0, "iterations": {}}
+
+        def resimulate(lines: dict):
+            sub = with_lines(spec, lines)
+            order = list(lines)
+            result = Study(sub).run(out=None, store=store, executor=ex)
+            counts["n_resimulations"] += 1
+            counts["n_computed"] += int(result.meta["n_computed"])
+            counts["n_reused"] += int(result.meta["n_reused"])
+            conf = result.configurations.copy()
+            conf["configuration"] = [order[int(c)] for c in conf["configuration"]]
+            rows = None if result.uls is None else result.uls.copy()
+            if rows is not None and len(rows):
+                rows["configuration"] = [order[int(c)] if isinstance(c, (int, np.integer)) else c
+                                         for c in rows["configuration"]]
+            return conf, rows, {c: sub.records[j] for j, c in enumerate(order)}
+
+        configurations = size_configurations(configurations, uls, spec, specs,
+                                             resimulate=resimulate if options["resimulate"] else None,
+                                             max_iterations=int(options["max_iterations"]),
+                                             trace=counts["iterations"])
+        counts["iterations"] = {str(c): runs for c, runs in counts["iterations"].items()}
+        def resimulate_group(todo: dict):
+            # one study per distinct line: the configurations of the steps' groups, each with that line
+            rows, records = [], {}
+            by_line: dict = {}
+            for i, (step, group, line) in todo.items():
+                by_line.setdefault((line.diameter, line.grade), (line, {}))[1][i] = (step, group)
+            for line, wanted in by_line.values():
+                confs = sorted({c for _, group in wanted.values() for c in group})
+                sub = with_lines(spec, dict.fromkeys(confs, line))
+                result = Study(sub).run(out=None, store=store, executor=ex)
+                counts["n_resimulations"] += 1
+                counts["n_computed"] += int(result.meta["n_computed"])
+                counts["n_reused"] += int(result.meta["n_reused"])
+                for i, (step, group) in wanted.items():
+                    chosen = result.steps[result.steps["step"] == step]
+                    for k in [k for k in spec.swept_keys if k in chosen.columns and k != "device.pto_damping"]:
+                        chosen = chosen[chosen[k] == steps[k].iloc[i]]
+                    row = chosen.iloc[0].copy()
+                    row["configuration"] = i
+                    rows.append(row)
+                    records[i] = sub.records[confs.index(group[0])]
+            return pd.DataFrame(rows), None, records
+
+        if steps is not None and len(steps):
+            steps = _size_steps(steps, configurations, spec, specs, SIZING_COLUMNS,
+                                resimulate_group if options["resimulate"] else None)
+        return configurations, steps, counts
+
 
 # ====================================================================== helpers
+def _size_steps(steps: pd.DataFrame, configurations: pd.DataFrame, spec, specs, columns, resimulate_group
+                ) -> pd.DataFrame:
+    """The sizing columns of the control steps.
+
+    Step 0 is the configuration it chose: its sizing. Steps 1 and 2 choose the damping per sea
+    state among their group's configurations; they are sized from their own damage
+    (``annual_damage.<component>``, fatigue only: a step has no design tension) on their
+    group's record and, for a compliant line with ``resimulate_group``, by the same iteration
+    as a configuration: every configuration of the group re-run with the step's size, the
+    step chosen again from them (:func:`moorfat.studies.tradeoffs.control_steps`).
+    """
+    from .sizing import size_configurations
+    from .tradeoffs import DAMPING_KEY
+
+    others = [k for k in spec.swept_keys if k != DAMPING_KEY]
+
+    def group_of(row) -> list[int]:
+        match = np.ones(len(configurations), dtype=bool)
+        for k in others:
+            match &= (configurations[k] == row[k]).to_numpy()
+        return [int(c) for c in configurations["configuration"][match]]
+
+    rows = steps.reset_index(drop=True)
+    keyed = rows.assign(configuration=list(range(len(rows))))
+
+    def resimulate(lines: dict):
+        return resimulate_group({i: (str(rows["step"].iloc[i]), group_of(rows.iloc[i]), line)
+                                 for i, line in lines.items()})
+
+    step0 = (rows["step"] == "step0").to_numpy()
+    sized = size_configurations(keyed[~step0], None, spec, specs, record_of=lambda row: specs[group_of(row)[0]],
+                                resimulate=resimulate if resimulate_group is not None else None,
+                                max_iterations=int((spec.sizing or {}).get("max_iterations", 5)))
+    by_conf = configurations.set_index("configuration")
+    values = {k: [] for k in columns}
+    later = iter(sized.to_dict("records"))
+    for i in range(len(rows)):
+        row = by_conf.loc[int(rows["configuration"].iloc[i])] if step0[i] else next(later)
+        for k in columns:
+            values[k].append(row[k])
+    out = steps.copy()
+    for k in columns:
+        out[k] = values[k]
+    return out
+
+
 def _bring_report(out: str | Path, report: bool) -> None:
     """The report of ``out`` brought up to date (rebuilt only if its inputs changed), or removed:
     never a report of other tables."""
