@@ -173,3 +173,24 @@ def test_governing_cell_gets_storm_length_seeds_until_the_interval_holds():
     assert {r.settings.duration for r in asked} == {storm + 50.0}
     assert sorted(r.seed for r in asked) == list(range(2, 2 + len(asked)))  # seeds the study has not used
     assert assessments2[(0, 0, 0)].storm is not None and table.iloc[0]["verdict_method"] == "competing_risk"
+
+
+def test_a_long_term_value_below_a_simulated_peak_is_not_assessable():
+    """The verdict's N-year tension (N >= 1) is held against the largest peak simulated in a
+    weighted cell: below it, the value is refused with the reason (the cell's record peak is
+    exceeded within a year), never shown as a result; a value above it is kept as it is."""
+    import pandas as pd
+
+    from moorfat.studies.loads import _held_against_peaks
+
+    cells = pd.DataFrame({"sea_state": [0, 1, 2], "tide": [0, 0, 1], "largest_peak_N": [1.0e6, 2.6e6, 1.2e6]})
+    rt = pd.DataFrame({"return_period_years": [0.5, 1.0, 50.0, 100.0], "tension_N": [1.1e6, 2.0e6, 2.5e6, 2.7e6],
+                       "cells_not_assessable": [2, 2, 2, 2]})
+    out = _held_against_peaks(rt, cells)
+    assert out["tension_N"].tolist()[0] == 1.1e6  # under a year: not held against a yearly cell's peak
+    assert out["tension_N"].isna().tolist() == [False, True, True, False]
+    assert out.loc[3, "tension_N"] == 2.7e6 and out.loc[3, "not_assessable_reason"] == ""
+    reason = out.loc[2, "not_assessable_reason"]
+    assert "2.5 MN is below the largest simulated peak, 2.6 MN (sea state 1, tide 0)" in reason
+    assert "2 weighted cells not assessable" in reason and "governing_seeds" in reason
+    assert (out["largest_peak_N"] == 2.6e6).all()

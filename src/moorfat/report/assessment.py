@@ -9,7 +9,7 @@ from typing import Any
 
 from .tables import as_number, column, table_of
 
-__all__ = ["AGREEMENT_FACTOR", "cell_assessment", "study_warnings", "contour_long_term"]
+__all__ = ["AGREEMENT_FACTOR", "cell_assessment", "study_warnings", "contour_long_term", "long_term_refusals"]
 
 #: The verdict's contour and long-term return tensions agree when within this factor of each other [-]
 #: (moorfat's choice: the two routes answer different questions, see :func:`contour_long_term`).
@@ -173,3 +173,30 @@ def contour_long_term(raw: dict) -> dict[str, Any] | None:
                  "table's cells.")
     return {"long_term_N": (float(lt.min()), float(lt.max())), "contour_N": (float(ct.min()), float(ct.max())),
             "factor": (float(factor.min()), float(factor.max())), "agree": False, "text": text}
+
+
+def long_term_refusals(raw: dict) -> list[str]:
+    """Why the verdict's long-term return tension of a configuration is not assessable.
+
+    :func:`moorfat.studies.loads.verdict_return_tensions` refuses a value of one year or
+    more that lies below the largest peak simulated in a weighted cell
+    (``not_assessable_reason`` of ``return_tension.csv``); the report says so per
+    configuration instead of showing a number.
+
+    Parameters
+    ----------
+    raw : dict
+        The study's files (:func:`moorfat.report.context.read_study`): ``return_tension``.
+
+    Returns
+    -------
+    list of str
+        One sentence per configuration and return period refused (empty when none is).
+    """
+    ret = raw.get("return_tension")
+    if ret is None or "not_assessable_reason" not in ret or "method" not in ret:
+        return []
+    rows = ret[(ret["method"].astype(str) == "verdict_long_term")
+               & ret["not_assessable_reason"].fillna("").astype(str).str.len().gt(0)]
+    return [f"Configuration {int(r['configuration'])}: the {float(r['return_period_years']):g}-year long-term "
+            f"tension of the verdict is not assessable: {r['not_assessable_reason']}." for _, r in rows.iterrows()]

@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from .assessment import contour_long_term, study_warnings
+from .assessment import contour_long_term, long_term_refusals, study_warnings
 from .crosstabs import optimal_damping_table, tide_table
 from .designs import design_of as _design_of, designs as _designs, step_component_rows, steps_table as _steps_table, verdict_design
 from .tables import (as_bool, as_number, column, configuration_label, device_rows, key_columns, key_label, plain,
@@ -252,7 +252,7 @@ def _verdict(raw: dict, config: str, why: str, keys: list[str]) -> dict[str, Any
             "components": comps, "fatigue_pass": fatigue_pass, "uls_pass": uls_pass,
             "annual_damage": as_number(crow.get("annual_damage")), "governing_component": plain(crow.get("governing_component")),
             "fatigue_life_years": as_number(crow.get("fatigue_life_years")), "aep_MWh": as_number(crow.get("aep_MWh")),
-            "warnings": warnings, "contour": contour_long_term(raw)}
+            "warnings": warnings, "contour": contour_long_term(raw), "refused": long_term_refusals(raw)}
 
 
 def _governing(raw: dict, keys: list[str]) -> dict[str, Any] | None:

@@ -332,8 +332,33 @@ def verdict_return_tensions(table: pd.DataFrame, assessments: dict, opts: dict) 
         rt.insert(0, "configuration", c)
         for k, v in counts.items():
             rt[k] = v
-        out.append(rt)
+        out.append(_held_against_peaks(rt, g))
     return pd.concat(out, ignore_index=True) if out else pd.DataFrame()
+
+
+def _held_against_peaks(rt: pd.DataFrame, cells: pd.DataFrame) -> pd.DataFrame:
+    """A return tension of one year or more below the largest peak simulated in a weighted
+    cell is not assessable (NaN, with the reason): the cell occurs every year for longer
+    than its record, so its record's peak is exceeded within a year; a long-term value
+    below it says the distribution misses that cell's loads (typically a not-assessable cell
+    left out of it, or an ordinary-peak fit the contacts do not follow)."""
+    rt = rt.copy()
+    peaks = cells["largest_peak_N"].astype(float) if "largest_peak_N" in cells else pd.Series(dtype=float)
+    rt["largest_peak_N"] = float(peaks.max()) if peaks.notna().any() else np.nan
+    rt["not_assessable_reason"] = ""
+    if peaks.notna().any():
+        top = cells.loc[peaks.idxmax()]
+        below = (rt["return_period_years"].astype(float) >= 1.0) & (rt["tension_N"].astype(float) < peaks.max())
+        for i in rt.index[below]:
+            rt.loc[i, "not_assessable_reason"] = (
+                f"{rt.loc[i, 'tension_N'] / 1e6:.3g} MN is below the largest simulated peak, "
+                f"{peaks.max() / 1e6:.3g} MN (sea state {int(top['sea_state'])}, tide {int(top['tide'])}), of a cell "
+                f"that occurs every year: the long-term distribution misses that cell's loads"
+                + (f" ({int(rt.loc[i, 'cells_not_assessable'])} weighted cells not assessable are left out of it; "
+                   "more seeds or longer records for them, [extremes] governing_seeds, would settle it)"
+                   if rt.loc[i, "cells_not_assessable"] else ""))
+        rt.loc[below, "tension_N"] = np.nan
+    return rt
 
 
 def verdict_uls_table(configurations: pd.DataFrame, extremes: pd.DataFrame, returns: pd.DataFrame, factors,
@@ -360,7 +385,10 @@ def verdict_uls_table(configurations: pd.DataFrame, extremes: pd.DataFrame, retu
         out = extremes[(extremes["exposure_s"] > 0) & ~extremes["assessable"].astype(bool)]["configuration"]
         incomplete = uls["configuration"].isin(set(out))
         uls["pass"] = uls["pass"].astype(object).where(~incomplete | ~uls["pass"].astype(bool), None)
-        uls["complete"] = ~incomplete
+        # no design tension (a long-term value not assessable): no utilisation, no pass
+        unknown = uls["utilisation"].astype(float).isna()
+        uls["pass"] = uls["pass"].astype(object).where(~unknown, None)
+        uls["complete"] = ~incomplete & ~unknown
     return uls
 
 
