@@ -172,7 +172,7 @@ def test_cli_interrupted_by_ctrl_c_keeps_every_finished_record(toy, tmp_path):
 
     out = tmp_path / "long"
     cmd = [sys.executable, "-m", "moorfat.cli", "site-fatigue", str(EXAMPLE), "--site", toy.path, "--out", str(out),
-           "--n-seeds", "150"]  # 600 thirty-minute records: far longer than the wait below
+           "--n-seeds", "600"]  # 2 400 thirty-minute records (about 20 ms each, 2 workers): far longer than the wait
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     journal = out / JOURNAL
     deadline = time.monotonic() + 120
@@ -185,14 +185,14 @@ def test_cli_interrupted_by_ctrl_c_keeps_every_finished_record(toy, tmp_path):
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130 and "interrupted" in err
     lines = journal.read_text().splitlines()
-    assert 20 <= len(lines) < 600
+    assert 20 <= len(lines) < 2400
     rows = [json.loads(line) for line in lines]  # every line is a complete record
     assert len({r["key"] for r in rows}) == len(rows)
     assert not (out / "site_fatigue.json").exists()
     again = subprocess.run(cmd, capture_output=True, text=True)
     assert again.returncode == 0, again.stderr
     summary = json.loads((out / "site_fatigue.json").read_text())
-    assert summary["n_reused"] == len(rows) and summary["n_computed"] == 600 - len(rows)
+    assert summary["n_reused"] == len(rows) and summary["n_computed"] == 2400 - len(rows)
 
 
 def test_mean_level_reference_is_reported_not_weighted(toy, tmp_path):
