@@ -104,8 +104,9 @@ def _frame(cells):
 def test_a_cell_whose_weibull_runs_away_is_not_assessable_with_its_reason():
     """Ordinary peaks of a heavy Weibull (shape 0.4): the storm maximum of their fit is 2.7 x
     the largest simulated peak; the verdict refuses the cell (reason, remedy, no number),
-    the Weibull route's columns keep their value, and the verdict's long-term tension is
-    that of the other cell alone, with the refused cell counted."""
+    the Weibull route's columns keep their value, and the verdict's long-term tension, that
+    of the other cell alone with the refused cell counted, is refused in turn: it lies below
+    the refused cell's largest simulated peak."""
     from moorfat.constants import SECONDS_PER_YEAR
     from moorfat.extremes.long_term import long_term_return_tension
     from moorfat.studies.loads import cell_extremes, verdict_return_tensions
@@ -128,7 +129,13 @@ def test_a_cell_whose_weibull_runs_away_is_not_assessable_with_its_reason():
     assert row["exposure_not_assessed"] == pytest.approx(0.1)
     alone = long_term_return_tension([fits[(0, 0, 0)].storm], exposure=[0.1 * SECONDS_PER_YEAR],
                                      return_periods=(50.0,))
-    assert row["tension_N"] == pytest.approx(float(alone["tension_N"].iloc[0]), rel=1e-9)
+    # the value over the assessable cell alone lies below the refused cell's largest simulated
+    # peak (a cell that occurs every year): the verdict refuses it and says so, with the value
+    t_alone = float(alone["tension_N"].iloc[0])
+    assert t_alone < bad["largest_peak_N"]
+    assert math.isnan(row["tension_N"]) and row["largest_peak_N"] == pytest.approx(bad["largest_peak_N"])
+    assert row["not_assessable_reason"].startswith(f"{t_alone / 1e6:.3g} MN is below the largest simulated peak, "
+                                                   f"{bad['largest_peak_N'] / 1e6:.3g} MN (sea state 1, tide 0)")
 
 
 def test_records_without_labels_are_not_assessable():

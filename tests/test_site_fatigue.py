@@ -173,7 +173,16 @@ def test_cli_interrupted_by_ctrl_c_keeps_every_finished_record(toy, tmp_path):
     out = tmp_path / "long"
     cmd = [sys.executable, "-m", "moorfat.cli", "site-fatigue", str(EXAMPLE), "--site", toy.path, "--out", str(out),
            "--n-seeds", "600"]  # 2 400 thirty-minute records (about 20 ms each, 2 workers): far longer than the wait
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    def as_a_terminal_starts_it():
+        # Ctrl-C as a user's shell delivers it: SIGINT at its default and not blocked in the
+        # child, whatever the test process inherited (a child started with SIGINT ignored or
+        # blocked never raises KeyboardInterrupt: in a full CI suite the run then finished
+        # and exited 0)
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=as_a_terminal_starts_it)
     journal = out / JOURNAL
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:
@@ -183,7 +192,8 @@ def test_cli_interrupted_by_ctrl_c_keeps_every_finished_record(toy, tmp_path):
     assert proc.poll() is None, "the run ended before it could be interrupted"
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130 and "interrupted" in err
+    assert proc.returncode == 130 and "interrupted" in err, (
+        proc.returncode, err[-300:], signal.getsignal(signal.SIGINT), signal.pthread_sigmask(signal.SIG_BLOCK, []))
     lines = journal.read_text().splitlines()
     assert 20 <= len(lines) < 2400
     rows = [json.loads(line) for line in lines]  # every line is a complete record
