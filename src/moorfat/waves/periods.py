@@ -260,10 +260,16 @@ def _closest_tp(
     except InputError:
         pass
     grid = np.linspace(bounds[0], bounds[1], int(round((bounds[1] - bounds[0]) / 0.05)) + 1)
-    miss = np.array([abs(te_of(t) - te) for t in grid])
-    i = int(np.argmin(miss))
+    # the scan's best grid point, found on every 10th point and then on the points about the
+    # best of those (Te(Tp) of a shape is smooth on 0.5 s): the 0.05 s scan's answer at a
+    # sixth of its spectra (each a numerical moment integral, 0.5 ms for a Torsethaugen shape)
+    coarse = np.unique(np.r_[np.arange(0, grid.size, _SCAN_STRIDE), grid.size - 1])
+    j = int(coarse[np.argmin([abs(te_of(grid[c]) - te) for c in coarse])])
+    near = np.arange(max(j - _SCAN_STRIDE, 0), min(j + _SCAN_STRIDE, grid.size - 1) + 1)
+    miss = np.array([abs(te_of(grid[c]) - te) for c in near])
+    i = int(near[np.argmin(miss)])
     lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
-    best_tp, best_miss = float(grid[i]), float(miss[i])
+    best_tp, best_miss = float(grid[i]), float(miss.min())
     if hi > lo:
         res = minimize_scalar(lambda t: abs(te_of(t) - te), bounds=(lo, hi), method="bounded",
                               options={"xatol": 1e-6})
@@ -271,6 +277,9 @@ def _closest_tp(
             best_tp, best_miss = float(res.x), float(res.fun)
     return best_tp, float(te_of(best_tp))
 
+
+#: Stride of :func:`_closest_tp`'s coarse scan over its 0.05 s grid [-].
+_SCAN_STRIDE: int = 10
 
 #: The usual fixed ratio Te / Tp for JONSWAP-like seas (model.md section 8: Tp = Te / 0.9).
 TE_OVER_TP_RATIO = 0.9
