@@ -80,6 +80,12 @@ class GumbelStorm:
         """Quantile of the storm maximum [N]."""
         return self.gumbel.ppf(q)
 
+    def quantile_bounds(self, q: float, *, form: str = "gumbel") -> tuple[float, float]:
+        """``(quantile(q), quantile(q))`` [N] (closed form; the interface of
+        :meth:`moorfat.extremes.snatch.CompetingRiskStorm.quantile_bounds`)."""
+        v = float(self.quantile(q))
+        return v, v
+
     def over(self, duration: float) -> GumbelStorm:
         """The same seeds' Gumbel over another duration [s] (location moves by ``scale ln(D'/D)``)."""
         return GumbelStorm(self.gumbel.shifted(float(duration) / self.duration), float(duration))

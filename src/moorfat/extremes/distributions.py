@@ -52,6 +52,7 @@ from .peak_fits import (  # noqa: F401 (re-exported: the fits of the peaks live 
 )
 
 __all__ = [
+    "narrow_to_crossing",
     "MPM_QUANTILE",
     "Q90_QUANTILE",
     "STORM_DURATION",
@@ -232,6 +233,12 @@ class StormMaximum:
             return w.location + w.scale * zk ** (1.0 / w.shape)
         raise InputError("allowed: gumbel, exact", key="form", value=form)
 
+    def quantile_bounds(self, q: float, *, form: str = "gumbel") -> tuple[float, float]:
+        """``(quantile(q), quantile(q))`` [N]: the closed form bounds itself (the interface of
+        :meth:`moorfat.extremes.snatch.CompetingRiskStorm.quantile_bounds`)."""
+        v = float(self.quantile(q, form=form))
+        return v, v
+
     def over(self, duration: float) -> StormMaximum:
         """The same peak distribution over another duration [s] (peaks scale with it)."""
         if not (math.isfinite(duration) and duration > 0):
@@ -261,6 +268,51 @@ def storm_maximum(weibull: WeibullFit, *, peak_rate: float, storm_duration: floa
     if not (math.isfinite(peak_rate) and peak_rate > 0):
         raise InputError("must be > 0 [1/s]", key="peak_rate", value=peak_rate)
     return StormMaximum(weibull, peak_rate * weibull.tail_fraction * storm_duration, float(storm_duration))
+
+
+def narrow_to_crossing(reached, lo: np.ndarray, hi: np.ndarray, *, rtol: float, n_grid: int = 64) -> np.ndarray:
+    """Smallest points found where a non-decreasing test turns true, for several brackets at once.
+
+    Each round puts ``n_grid`` points on every open bracket ``(lo, hi]`` (the last one ``hi``
+    itself), asks ``reached(x, rows)`` once for all of them (``x`` shape (n_open, n_grid), ``rows``
+    the open brackets' indices; returns a bool array of that shape, true where the crossing is
+    at or below the point) and keeps the grid interval where it turns true: a bisection's
+    answer to the same width in ``1 / log2(n_grid)`` of its calls, each call vectorised.
+    ``hi`` is taken as reached; a bracket closes when narrower than ``rtol max(|hi|, 1)``.
+
+    Parameters
+    ----------
+    reached : callable
+        ``reached(x, rows) -> bool array`` of ``x``'s shape.
+    lo, hi : numpy.ndarray
+        Brackets, shape (n,), in the test's unit (a tension [N]); a bracket with a non-finite
+        end is not narrowed (its ``hi`` returned as it is).
+    rtol : float
+        Relative width at which a bracket closes [-].
+    n_grid : int
+        Points per bracket and round.
+
+    Returns
+    -------
+    numpy.ndarray
+        The upper ends of the closed brackets, shape (n,).
+    """
+    lo, hi = np.array(lo, dtype=float), np.array(hi, dtype=float)
+    live = np.isfinite(hi) & np.isfinite(lo)
+    frac = np.arange(1, n_grid + 1) / n_grid
+    while True:
+        live &= hi - lo > rtol * np.maximum(np.abs(hi), 1.0)
+        if not live.any():
+            return hi
+        i = np.flatnonzero(live)
+        x = lo[i, None] + (hi[i] - lo[i])[:, None] * frac[None, :]
+        x[:, -1] = hi[i]
+        ok = np.asarray(reached(x, i), dtype=bool)
+        ok[:, -1] = True
+        first = np.argmax(ok, axis=1)
+        rows = np.arange(i.size)
+        lo[i] = np.where(first > 0, x[rows, np.maximum(first - 1, 0)], lo[i])
+        hi[i] = x[rows, first]
 
 
 def rayleigh_mpm(*, level: float, std: float, n_cycles: float) -> float:

@@ -73,6 +73,7 @@ from ..waves.contours import (  # noqa: F401 (re-exported: the joint model and t
     iform_contour,
     table_samples,
 )
+from .distributions import narrow_to_crossing
 from .short_term import MPM_QUANTILE, STORM_DURATION, ShortTermExtremes, StormMaximum  # noqa: F401 (STORM_DURATION re-exported)
 
 logger = logging.getLogger(__name__)
@@ -212,12 +213,52 @@ def long_term_log_cdf(tension, *, storms: Sequence[StormMaximum], exposure, year
     return years * out
 
 
+def _largest_quantile(cells: Sequence, q: np.ndarray, form: str) -> float:
+    """``max_i cells[i].quantile(q[i])`` [N] (NaN quantiles left out), solving only the cells whose
+    upper bound (``quantile_bounds``) reaches the largest lower bound: the same maximum."""
+    bounds = [s.quantile_bounds(float(qi), form=form) for s, qi in zip(cells, q)]
+    floor = max((lo for lo, _ in bounds if not math.isnan(lo)), default=-math.inf)
+    values = [float(s.quantile(float(qi), form=form)) for (_, hi), s, qi in zip(bounds, cells, q)
+              if not hi < floor]
+    values = [v for v in values if not math.isnan(v)]
+    return max(values) if values else math.nan
+
+
+#: Points per round of :func:`_long_term_roots`' bracket narrowing [-].
+_ROOT_GRID: int = 64
+
+
+def _long_term_roots(cells: Sequence, m: np.ndarray, lo: np.ndarray, hi: np.ndarray, form: str) -> np.ndarray:
+    """``t_N`` of each return period: the smallest ``t`` found with ``g(t) = sum_i m_i ln F_i(t) + 1 >= 0``.
+
+    ``m`` (n_periods, n_cells) storms per cell in N years; ``lo``, ``hi`` (n_periods,) [N] the
+    brackets. Every round evaluates each cell's ``logcdf`` once on :data:`_ROOT_GRID` points of
+    every open bracket (a cell's distribution is one call however many points, where a scalar
+    root search calls every cell per point) and keeps the grid interval where ``g`` turns
+    non-negative (:func:`~moorfat.extremes.distributions.narrow_to_crossing`), until it is
+    narrower than ``1e-9`` of the value (the tolerance of the Brent search this replaces). ``lo`` is returned where ``g(lo) > 0`` (rounding at a one-cell
+    table, where ``lo == hi == t_N``), ``hi`` where ``g(hi) < 0``.
+    """
+    if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
+        raise ValueError("the long-term bracket is not finite (a cell without a quantile)")
+
+    def g(t: np.ndarray, rows: np.ndarray) -> np.ndarray:  # t (len(rows), k) -> (len(rows), k)
+        logs = np.stack([np.broadcast_to(np.asarray(s.logcdf(t, form=form), dtype=float), t.shape) for s in cells])
+        return np.einsum("pc,cpk->pk", m[rows], logs) + 1.0
+
+    ends = g(np.stack([lo, hi], axis=1), np.arange(m.shape[0]))
+    out = np.where(ends[:, 0] > 0, lo, np.where(ends[:, 1] < 0, hi, np.nan))
+    hi = narrow_to_crossing(lambda x, rows: g(x, rows) >= 0.0, np.where(np.isnan(out), lo, hi), hi, rtol=1e-9,
+                            n_grid=_ROOT_GRID)
+    return np.where(np.isnan(out), hi, out)
+
+
 def long_term_return_tension(storms: Sequence[StormMaximum], *, exposure, return_periods=(1.0, 50.0, 100.0),
                              form: str = "exact") -> pd.DataFrame:
     """N-year return tension from the long-term distribution of the storm maxima.
 
     Solves ``N sum_i (E_i / D_i) ln F_i(t_N) = -1`` (module notes) by bracketing between
-    per-cell quantiles and :func:`scipy.optimize.brentq`.
+    per-cell quantiles, narrowed for every return period at once (:func:`_long_term_roots`).
 
     Parameters
     ----------
@@ -238,8 +279,6 @@ def long_term_return_tension(storms: Sequence[StormMaximum], *, exposure, return
         cover [-]), ``governing_cell`` (index of the cell with the largest share of the
         exceedance at ``t_N``).
     """
-    from scipy.optimize import brentq
-
     storms_all = list(storms)
     cells, e = _check_cells(storms_all, exposure)
     index = np.flatnonzero(np.asarray(exposure, dtype=float).ravel() > 0)
@@ -248,24 +287,14 @@ def long_term_return_tension(storms: Sequence[StormMaximum], *, exposure, return
         raise InputError("return periods must be > 0 [year]", key="return_periods", value=list(return_periods))
     if form not in ("exact", "gumbel"):
         raise InputError("allowed: exact, gumbel", key="form", value=form)
+    m = periods[:, None] * e[None, :] / np.array([s.duration for s in cells])[None, :]  # storms in N years
+    # F_N <= F_i^(m_i): t_N >= each cell's exp(-1/m_i) quantile; F_N >= prod of the
+    # exp(-1/(n m_i)) quantiles' probabilities = exp(-1): t_N <= the largest of those
+    lo = np.array([_largest_quantile(cells, np.exp(-1.0 / mp), form) for mp in m])
+    hi = np.array([_largest_quantile(cells, np.exp(-1.0 / (len(cells) * mp)), form) for mp in m])
     rows = []
-    for n_years in periods:
-        m = n_years * e / np.array([s.duration for s in cells])  # storms in N years per cell
-
-        def g(t, m=m):
-            return sum(mi * float(s.logcdf(t, form=form)) for mi, s in zip(m, cells)) + 1.0
-
-        # F_N <= F_i^(m_i): t_N >= each cell's exp(-1/m_i) quantile; F_N >= prod of the
-        # exp(-1/(n m_i)) quantiles' probabilities = exp(-1): t_N <= the largest of those
-        lo = max(float(s.quantile(math.exp(-1.0 / mi), form=form)) for mi, s in zip(m, cells))
-        hi = max(float(s.quantile(math.exp(-1.0 / (len(cells) * mi)), form=form)) for mi, s in zip(m, cells))
-        if g(lo) > 0:  # rounding at a one-cell table, where lo == hi == t_N
-            t_n = lo
-        elif g(hi) < 0:
-            t_n = hi
-        else:
-            t_n = brentq(g, lo, hi, xtol=1e-9 * max(abs(hi), 1.0), rtol=1e-13, maxiter=200)
-        share = [-mi * float(s.logcdf(t_n, form=form)) for mi, s in zip(m, cells)]
+    for n_years, mp, t_n in zip(periods, m, _long_term_roots(cells, m, lo, hi, form)):
+        share = [-mi * float(s.logcdf(t_n, form=form)) for mi, s in zip(mp, cells)]
         rows.append({"return_period_years": float(n_years), "tension_N": float(t_n), "method": "long_term",
                      "form": form, "exposure_covered": float(e.sum() / SECONDS_PER_YEAR),
                      "governing_cell": int(index[int(np.argmax(share))])})

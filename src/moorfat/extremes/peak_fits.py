@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from ..errors import InputError
@@ -204,7 +205,55 @@ def _weibull_profile(z: np.ndarray, a: np.ndarray, k0: np.ndarray | None = None)
     (``y = z - a``; the left side increases with ``k``: one root, found by a safeguarded
     Newton iteration), the scale is ``b = mean(y^k)^(1/k)`` and
     ``ln L = n ln k - n k ln b + (k - 1) sum(ln y) - n``. Returns (ln L, k, b), shape (m,) each.
+    Compiled (:func:`_weibull_profile_compiled`, a loop per location); the NumPy form
+    :func:`_weibull_profile_numpy` is the tests' reference.
     """
+    a = np.ascontiguousarray(a, dtype=float)
+    k = np.full(a.size, 2.0) if k0 is None else np.array(k0, dtype=float)
+    return _weibull_profile_compiled(np.ascontiguousarray(z, dtype=float), a, k)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _weibull_profile_compiled(z, a, k0):  # pragma: no cover - compiled; equal to _weibull_profile_numpy (tests)
+    n, m = z.size, a.size
+    ll, ks, bs, ly = np.empty(m), np.empty(m), np.empty(m), np.empty(n)
+    for j in range(m):
+        lmax, sly = -np.inf, 0.0
+        for i in range(n):
+            v = math.log(z[i] - a[j])
+            ly[i] = v
+            sly += v
+            lmax = max(lmax, v)
+        mly, k, lo, hi = sly / n, k0[j], 1e-3, 1e3
+        for _ in range(60):
+            sw = s1 = s2 = 0.0
+            for i in range(n):
+                w = math.exp(k * (ly[i] - lmax))
+                sw += w
+                s1 += w * ly[i]
+                s2 += w * ly[i] * ly[i]
+            m1, m2 = s1 / sw, s2 / sw
+            g = m1 - 1.0 / k - mly
+            if g > 0:
+                hi = min(hi, k)
+            else:
+                lo = max(lo, k)
+            kn = k - g / (m2 - m1 * m1 + 1.0 / k**2)
+            if not (kn > lo and kn < hi):
+                kn = math.sqrt(lo * hi)
+            step, k = abs(kn - k) / k, kn
+            if step <= 1e-12:
+                break
+        sw = 0.0
+        for i in range(n):
+            sw += math.exp(k * (ly[i] - lmax))
+        lnb = lmax + (math.log(sw) - math.log(n)) / k
+        ll[j], ks[j], bs[j] = n * math.log(k) - n * k * lnb + (k - 1.0) * sly - n, k, math.exp(lnb)
+    return ll, ks, bs
+
+
+def _weibull_profile_numpy(z: np.ndarray, a: np.ndarray, k0: np.ndarray | None = None):
+    """:func:`_weibull_profile` in NumPy, every location's Newton iteration together (the tests' reference)."""
     ly = np.log(z[None, :] - a[:, None])
     n, lmax = z.size, ly.max(axis=1)
     d, mly = ly - lmax[:, None], ly.mean(axis=1)

@@ -59,7 +59,8 @@ import numpy as np
 from ..errors import InputError
 from ..output import plain_json
 from .distributions import (MIN_EXCEEDANCES, MIN_PEAKS, MPM_QUANTILE, Q90_QUANTILE, STORM_DURATION, GPDFit,
-                            StormMaximum, as_finite_series, fit_gpd, fit_weibull, storm_maximum)
+                            StormMaximum, as_finite_series, fit_gpd, fit_weibull, narrow_to_crossing,
+                            storm_maximum)
 from .short_term import BootstrapInterval, PeakSample, SeedMaxima, gumbel_seed_maxima, pool_peaks
 from .event_tail import PooledTail, exponential_event_tail
 
@@ -75,6 +76,8 @@ _KIND = {"upper_stop": 1, "lower_stop": 1, "slack": 2, 1: 1, -1: 1, 2: 2}
 EVENT_WINDOW: float = 2.0
 #: Fewest seeds :func:`seeds_needed` accepts [-] (moorfat's default, the "10-20 seeds" practice).
 MIN_SEEDS: int = 10
+#: Points per round of :meth:`CompetingRiskStorm.quantile`'s bracket narrowing [-].
+_GRID: int = 64
 #: Quantile of the event peaks above which their GPD tail is fitted [-].
 EVENT_TAIL_QUANTILE: float = 0.8
 #: Quantile of all peaks taken as the POT threshold [-], and the stability band about it.
@@ -293,6 +296,7 @@ class CompetingRiskStorm:
     event_rate: float
     duration: float
     notes: tuple[str, ...] = ()
+    _known: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         v = np.sort(_array(self.event_peaks, "event_peaks"))
@@ -341,25 +345,44 @@ class CompetingRiskStorm:
         return max(ordinary, self._event_isf(s) if s < 1.0 else -math.inf)
 
     def quantile(self, q, *, form: str = "gumbel") -> np.ndarray:
-        """Quantile of the storm maximum [N], by bisection of ``logcdf``.
+        """Quantile of the storm maximum [N], by bracketing ``logcdf`` (:meth:`quantile_bounds`).
 
         ``P = A B`` is at most either part, so the quantile lies above the larger of the
-        parts' ``q`` quantiles and below the larger of their ``sqrt(q)`` ones. NaN when no
-        part reaches ``q`` (no ordinary peaks, under one event expected).
+        parts' ``q`` quantiles and below the larger of their ``sqrt(q)`` ones. That bracket
+        is narrowed by :data:`_GRID` points at a time (every ``q`` at once, one ``logcdf``
+        call per round, :func:`~moorfat.extremes.distributions.narrow_to_crossing`: a
+        bisection's answer, the smallest point found with ``P >= q``, in a sixth of its
+        calls) to ``1e-12`` of the value. NaN when no part reaches ``q`` (no
+        ordinary peaks, under one event expected). Each answer is kept: a cell's MPM and q90
+        are asked for by several tables.
         """
         q = np.asarray(q, dtype=float)
         if np.any((q <= 0) | (q >= 1)):
             raise InputError("quantiles lie strictly between 0 and 1", key="quantile", value=q.tolist())
         if not self.event_peaks.size:
             return self.ordinary.quantile(q, form=form)
-        out = []
-        for qi in q.ravel():
-            lo, hi = self._bound(qi, form), self._bound(math.sqrt(qi), form)
-            while math.isfinite(hi) and hi - lo > 1e-12 * max(abs(hi), 1.0):
-                mid = 0.5 * (lo + hi)
-                lo, hi = (lo, mid) if float(self.logcdf(mid, form=form)) >= math.log(qi) else (mid, hi)
-            out.append(hi if math.isfinite(hi) else math.nan)
-        return np.asarray(out).reshape(q.shape)
+        flat, known = q.ravel(), self._known
+        todo = sorted({float(v) for v in flat if (float(v), form) not in known})
+        if todo:
+            for qi, x in zip(todo, self._solve(np.asarray(todo), form)):
+                known[(qi, form)] = float(x)
+        return np.asarray([known[(float(v), form)] for v in flat]).reshape(q.shape)
+
+    def quantile_bounds(self, q: float, *, form: str = "gumbel") -> tuple[float, float]:
+        """Bounds ``lo <= quantile(q) <= hi`` [N] from the parts' closed forms (``hi`` infinite
+        when no part reaches ``sqrt(q)``), ``q`` in (0, 1); without events the ordinary part's closed form twice."""
+        if not self.event_peaks.size:
+            v = float(self.ordinary.quantile(q, form=form))
+            return v, v
+        return self._bound(q, form), self._bound(math.sqrt(q), form)
+
+    def _solve(self, q: np.ndarray, form: str) -> np.ndarray:
+        lo = np.array([self._bound(v, form) for v in q])
+        hi = np.array([self._bound(math.sqrt(v), form) for v in q])
+        logq = np.log(q)
+        hi = narrow_to_crossing(lambda x, rows: self.logcdf(x, form=form) >= logq[rows, None], lo, hi,
+                                rtol=1e-12, n_grid=_GRID)
+        return np.where(np.isfinite(hi), hi, np.nan)
 
     def over(self, duration: float) -> CompetingRiskStorm:
         """The same populations over another duration [s]."""

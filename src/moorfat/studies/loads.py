@@ -121,24 +121,38 @@ def _fit_job(job):
     return ext, None, assessment
 
 
-def _fit_all(jobs: list) -> list:
-    """The cells' fits, on all cores when there are many (each is independent)."""
+def _fit_group(job) -> list:
+    """The fits of one group's cells (one configuration and tide case: :func:`_fit_job` each), their
+    events' tails pooled among them first (:func:`moorfat.extremes.cells.pooled_cell_tails`)."""
+    from ..extremes.cells import pooled_cell_tails  # cells with too few events: a tail from their neighbours
+
+    cells, opts = job
+    pooled = pooled_cell_tails({key: samples for key, samples in cells})
+    return [_fit_job((samples, opts, pooled.get(key))) for key, samples in cells]
+
+
+def _fit_all(cells: list, opts: dict) -> list:
+    """The cells' fits, ``cells`` a list of (key, samples), in their order; a group of cells
+    sharing configuration and tide case (``key[0]``, ``key[-1]``: their events' tails are pooled
+    among them) is one job, on all cores when there are many cells (each group is independent)."""
     from .pool import default_workers
 
+    groups: dict = {}
+    for key, samples in cells:
+        groups.setdefault((key[0], key[-1]), []).append((key, samples))
+    jobs = [(members, opts) for members in groups.values()]
     n = default_workers()
-    # an upper-tail fit takes about 0.4 ms (profiled likelihood): a pool only pays for
-    # bootstrap resamples or the general 3-parameter search
-    opts = jobs[0][1] if jobs else None  # every cell of a study shares the options
-    heavy = opts is not None and (opts["n_bootstrap"] > 0 or opts["tail_quantile"] is None)
-    # the verdict's estimates (a Weibull, a GPD band, a seed bootstrap) make every cell heavy enough
-    if len(jobs) < 50 or n < 2:
-        return [_fit_job(j) for j in jobs]
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
+    if len(cells) < 50 or n < 2 or len(jobs) < 2:
+        done = [_fit_group(j) for j in jobs]
+    else:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
 
-    ctx = multiprocessing.get_context("fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn")
-    with ProcessPoolExecutor(n, mp_context=ctx) as pool:
-        return list(pool.map(_fit_job, jobs, chunksize=max(1, len(jobs) // (8 * n))))
+        ctx = multiprocessing.get_context("fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn")
+        with ProcessPoolExecutor(n, mp_context=ctx) as pool:
+            done = list(pool.map(_fit_group, jobs, chunksize=max(1, len(jobs) // (8 * n))))
+    by_key = {key: r for (members, _), rows in zip(jobs, done) for (key, _), r in zip(members, rows)}
+    return [by_key[key] for key, _ in cells]
 
 
 def cell_extremes(frame: pd.DataFrame, peaks: list, opts: dict, *, exposure=None,
@@ -181,10 +195,7 @@ def cell_extremes(frame: pd.DataFrame, peaks: list, opts: dict, *, exposure=None
     idx = frame.groupby(list(group), sort=True).indices
     jobs = [(key, where, [peaks[i] for i in where if peaks[i] is not None]) for key, where in idx.items()]
     jobs = [j for j in jobs if j[2]]
-    from ..extremes.cells import pooled_cell_tails  # cells with too few events: a tail from their neighbours
-
-    pooled = pooled_cell_tails({key: samples for key, _, samples in jobs})
-    results = _fit_all([(samples, opts, pooled.get(key)) for key, _, samples in jobs])
+    results = _fit_all([(key, samples) for key, _, samples in jobs], opts)
     seconds = {} if exposure is None else {
         (int(ss), int(t)): float(v) for ss, row in zip(exposure["sea_state"].values, exposure.transpose(
             "sea_state", "tide").values) for t, v in zip(exposure["tide"].values, row)}
