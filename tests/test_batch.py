@@ -243,6 +243,11 @@ def test_campaign_lines_split_the_wall_time():
     (line,) = campaign_lines({"campaign1_seconds": d})
     assert "70.0 s end to end = BEM 35.0 s (50 %;" in line and "remaining records 28.0 s (40 %" in line
     assert "22.9 per second" in line and "the rest 7.0 s" in line
+    d2 = {**d, "study": "case-study-2.toml", "overrides": ("sizing.resimulate=false",),
+          "phase_seconds": {"expand": 0.9, "records": 91.0, "fold": 4.3, "extremes": 18.2, "sizing": 0.5}}
+    (line,) = campaign_lines({"campaign2_seconds": d2})
+    assert "(`case-study-2.toml --set sizing.resimulate=false`)" in line
+    assert "of it expand 0.9 s, fold 4.3 s, extremes 18.2 s, sizing 0.5 s)" in line
 
 
 def test_deferred_geometries_are_solved_while_the_records_run(base, monkeypatch):

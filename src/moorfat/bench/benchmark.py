@@ -103,7 +103,9 @@ FIGURES: dict[str, tuple[str, str]] = {
     "exponent_n_records": ("-", "d log(wall) / d log(number of records) of a batch"),
     "campaign1_seconds": ("s", "case-study-1.toml end to end, cold BEM cache (6 geometries, 1440 x 30 min), all cores"),
     "campaign2_seconds": ("s", "case-study-2.toml end to end, cold BEM cache (47 x 30 x 3 tides of 15 min, 100 mm "
-                               "chain line, progressive stops, steps 0-2), all cores"),
+                               "chain line, progressive stops, steps 0-2, extremes, verdict), all cores; the line "
+                               "sized by the scaling of its loads (--set sizing.resimulate=false: the sizing "
+                               "iteration's re-simulations are not in the campaign)"),
     "study_rerun_seconds": ("s", "moorfat demo again on its finished output (every record stored, nothing changed), "
                                  "fresh process, report included"),
     "optimise_40_trials_seconds": ("s", "moorfat optimise demo-optimise.toml: 40 trials of the demo's variables "

@@ -21,11 +21,16 @@ import tempfile
 import time
 from pathlib import Path
 
-__all__ = ["CAMPAIGNS", "QUICK_DEMO", "OPTIMISE_STUDY", "campaign_lines", "measure_campaign", "measure_campaigns",
+__all__ = ["CAMPAIGNS", "CAMPAIGN_OVERRIDES", "QUICK_DEMO", "OPTIMISE_STUDY", "campaign_lines", "measure_campaign", "measure_campaigns",
            "measure_rerun", "rerun_lines", "measure_optimise", "optimise_lines"]
 
 #: Figure name -> bundled study file.
 CAMPAIGNS = {"campaign1_seconds": "case-study-1.toml", "campaign2_seconds": "case-study-2.toml"}
+#: ``--set`` overrides of a campaign's run: campaign 2 is its records, fatigue, extremes and verdict,
+#: the line sized by the scaling of those loads; its compliant line's sizing iteration (every
+#: configuration re-simulated with its sized line, :func:`moorfat.studies.sizing.iterate_compliant`,
+#: the study's default) is a design answer after the campaign and is not in the figure.
+CAMPAIGN_OVERRIDES = {"campaign2_seconds": ("sizing.resimulate=false",)}
 #: ``--set`` overrides of the demo in the ``--quick`` run, beside the quick run's coarse BEM mesh
 #: and frequencies (``moorfat.bench.benchmark.QUICK_HYDRODYNAMICS``): 2-minute records.
 QUICK_DEMO = ("simulation.duration=120",)
@@ -35,8 +40,8 @@ OPTIMISE_STUDY = "demo-optimise.toml"
 RERUN_IMPORTS = "import moorfat.cli, moorfat.studies.study, moorfat.studies.cache, moorfat.report.build, moorfat.inputs.config"
 
 
-def measure_campaign(study: str, *, workers: int | None = None) -> dict:
-    """Run one bundled study from a cold cache in a fresh process.
+def measure_campaign(study: str, *, workers: int | None = None, overrides: tuple[str, ...] = ()) -> dict:
+    """Run one bundled study from a cold cache in a fresh process (``overrides``: its ``--set`` items).
 
     Returns
     -------
@@ -44,7 +49,8 @@ def measure_campaign(study: str, *, workers: int | None = None) -> dict:
         ``wall_seconds`` [s] of the whole command, ``bem_seconds`` [s] (hydrodynamic
         models, cold), ``n_records``, ``records_per_second`` [1/s] of the simulation part,
         ``peak_rss_MB`` of the command and its workers (``ru_maxrss`` of children, an
-        upper bound per process).
+        upper bound per process), ``phase_seconds`` (the study's stages [s], ``study.json``),
+        ``overrides``.
     """
     from ..datafiles import examples_folder
 
@@ -55,6 +61,8 @@ def measure_campaign(study: str, *, workers: int | None = None) -> dict:
                "--no-report"]
         if workers:
             cmd += ["--workers", str(workers)]
+        for item in overrides:
+            cmd += ["--set", item]
         t0 = time.perf_counter()
         proc = subprocess.run(cmd, env=env, capture_output=True, text=True)
         wall = time.perf_counter() - t0
@@ -69,22 +77,25 @@ def measure_campaign(study: str, *, workers: int | None = None) -> dict:
     return {"study": study, "wall_seconds": wall, "bem_seconds": meta["bem_seconds"],
             "study_seconds": meta["wall_seconds"], "records_seconds": sim, "n_records": meta["n_records"],
             "records_per_second": meta["n_records"] / phase, "rest_seconds": max(wall - phase, 0.0),
-            "peak_rss_MB": rss}
+            "peak_rss_MB": rss, "phase_seconds": meta.get("phase_seconds", {}), "overrides": tuple(overrides)}
 
 
 def campaign_lines(details: dict) -> list[str]:
     """The report's lines on the campaigns: wall time split into BEM, records and the rest."""
     out = []
     for name, d in details.items():
+        ph = d.get("phase_seconds") or {}
+        split = ", ".join(f"{k} {ph[k]:.1f} s" for k in ("expand", "fold", "extremes", "sizing") if k in ph)
+        sets = "".join(f" --set {o}" for o in d.get("overrides", ()))
         out.append(
-            f"- `{name}` (`{d['study']}`): {d['wall_seconds']:.1f} s end to end = BEM {d['bem_seconds']:.1f} s "
+            f"- `{name}` (`{d['study']}{sets}`): {d['wall_seconds']:.1f} s end to end = BEM {d['bem_seconds']:.1f} s "
             f"({d['bem_seconds'] / d['wall_seconds'] * 100:.0f} %; all workers but one run the solved geometries' "
             f"records beside the solves, which get the cores left) + the remaining records {d['records_seconds']:.1f} s "
             f"({d['records_seconds'] / d['wall_seconds'] * 100:.0f} %; {d['n_records']} records in all, "
             f"{d['records_per_second']:.1f} per second over the BEM and records, fatigue and peaks reduced in the "
             f"workers) + the rest {d['rest_seconds']:.1f} s (start-up, expansion and record keys, the fold into the "
-            f"tables, the extreme loads and their contour records, writing); peak memory {d['peak_rss_MB']:.0f} MB "
-            "(largest process).")
+            f"tables, the extreme loads and their contour records, writing{'; of it ' + split if split else ''}); "
+            f"peak memory {d['peak_rss_MB']:.0f} MB (largest process).")
     return out
 
 
@@ -94,7 +105,7 @@ def measure_campaigns(*, say=None) -> tuple[dict, dict]:
     for name, study in CAMPAIGNS.items():
         if say:
             say(f"{study} end to end from a cold BEM cache")
-        d = measure_campaign(study)
+        d = measure_campaign(study, overrides=CAMPAIGN_OVERRIDES.get(name, ()))
         fig[name] = d["wall_seconds"]
         details[name] = d
     return fig, details

@@ -226,12 +226,14 @@ class Study:
                 if reused is not None:
                     return reused
             records, cases, _ = self.expand()
+            phases = {"expand": time.perf_counter() - t0}
             # one executor (one dask cluster) for the records and the contour's, started if a record needs it
             ex = stack.enter_context(OnDemand(executor_for(executor, n_workers=n_workers, scheduler=scheduler))
                                      if isinstance(executor, str) else OnDemand(executor, borrowed=True))
             run = run_records(records, out=out if store is None else store, executor=ex, progress=progress)
+            phases["records"] = run.wall_seconds
             result = self._fold(run, cases, records, ex, out=out, progress=progress, evidence=evidence, t0=t0,
-                                store=store)
+                                store=store, phases=phases)
             if out is not None:
                 _bring_report(out, report)
             return result
@@ -247,8 +249,10 @@ class Study:
             _bring_report(out, report)
         return result
 
-    def _fold(self, run, cases, records, ex, *, out, progress, evidence, t0, store=None) -> StudyResult:
-        """The tables of a run (and the contour's records on the same executor ``ex``)."""
+    def _fold(self, run, cases, records, ex, *, out, progress, evidence, t0, store=None,
+              phases: dict | None = None) -> StudyResult:
+        """The tables of a run (and the contour's records on the same executor ``ex``); ``phases``
+        collects the wall time of each stage [s] (``study.json`` ``phase_seconds``)."""
         from .exposure import exposure_table
         from .fold import fold_records
         from .loads import study_loads
@@ -258,6 +262,7 @@ class Study:
         from .tradeoffs import control_steps
 
         spec, specs = self.spec, self.records_by_configuration
+        phases, tic = {} if phases is None else phases, time.perf_counter()
         results = run.results()
         ds = fold_records(cases, results, components=[comp.name for comp, _ in specs[0].fatigue],
                           swept_keys=spec.swept_keys)
@@ -279,14 +284,17 @@ class Study:
         configurations = configuration_table(ds, exposure, numbers, specs, spec, self.table.period_type)
         steps, optimal = control_steps(configurations, frame, spec, numbers, exposure)
         _mark_pareto(configurations, steps)
+        phases["fold"], tic = time.perf_counter() - tic, time.perf_counter()
         loads = study_loads(self, frame, [None if r is None else r.peaks for r in results], configurations, ds,
                             exposure, executor=ex, out=out if store is None else store, progress=progress,
                             records=records)
         configurations, frame = loads.pop("configurations"), loads.pop("cases")
+        phases["extremes"], tic = time.perf_counter() - tic, time.perf_counter()
         # the smallest catalogue line that passes, per configuration and control step (studies/sizing.py);
         # a compliant line re-simulated with its size until the size holds ([sizing] resimulate)
         configurations, steps, sizing_meta = self._size(configurations, steps, loads.get("uls"), ex,
                                                         store=out if store is None else store)
+        phases["sizing"] = time.perf_counter() - tic
         if "mpm_N" in frame:  # each cell's MPM on its records (study.nc)
             ds["mpm_N"] = (ds["probability"].dims, np.full(ds["probability"].shape, np.nan), {"units": "N"})
             from .fold import record_index
@@ -295,6 +303,7 @@ class Study:
         meta = study_meta(self, run, numbers, ds, configurations, steps, time.perf_counter() - t0)
         meta["uls"] = loads.pop("uls_meta")
         meta["sizing"] = sizing_meta
+        meta["phase_seconds"] = dict(phases)  # expand, records, fold, extremes (contour records included), sizing
         complete = not loads.pop("n_failed_contour") and not meta["n_failed"]  # (a rerun retries failed records)
         meta["extremes"] = spec.extremes
         result = StudyResult(configurations=configurations, cases=frame, tides=numbers.tides, annual=annual,
