@@ -6,6 +6,11 @@ is run again with seeds of storm length (:func:`governing_records`: ordinary rec
 the cell's sea state and tide case with seeds the study has not used) through the study's
 runner, and more are added until the MPM's bootstrap interval is within the stated width
 (:func:`refine_governing_cells`); the cell's verdict is then that of those seeds alone.
+
+The cells that govern a verdict number are also the ones whose competing-risk MPM is
+checked for stability (:func:`check_governing_stability`,
+:mod:`moorfat.extremes.stability`): an unstable one is not assessable, with the remedy
+these seeds of storm length are.
 """
 
 from __future__ import annotations
@@ -20,8 +25,9 @@ MAX_GOVERNING_SEEDS: int = 200
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["MAX_GOVERNING_SEEDS", "assess_cell_samples", "governing_cells", "governing_records",
-           "refine_governing_cells"]
+__all__ = ["MAX_GOVERNING_SEEDS", "GOVERNING_COVERAGE", "MAX_STABILITY_ROUNDS", "assess_cell_samples",
+           "governing_cells", "governing_records", "refine_governing_cells", "verdict_governing_keys",
+           "check_governing_stability", "log_not_assessable"]
 
 
 def assess_cell_samples(samples: list, opts: dict, *, max_relative_width: float | None = None, pooled_tail=None):
@@ -165,3 +171,123 @@ def refine_governing_cells(table: pd.DataFrame, assessments: dict, returns: pd.D
         for k, v in assessment.columns().items():
             table.loc[at, k] = v
     return table, assessments, failed
+
+
+def log_not_assessable(assessments: dict) -> None:
+    """The one log line that counts the cells not assessable, with the two most frequent reasons."""
+    n_out = sum(1 for a in assessments.values() if not a.assessable)
+    if n_out:
+        from ..extremes.cells import reason_counts
+
+        top = "; ".join(f"{n} x {text}" for text, n in reason_counts(
+            [a.verdict.reason for a in assessments.values() if not a.assessable])[:2])
+        logger.warning("%d of %d cells not assessable (reasons and remedies in the extremes table): %s", n_out,
+                       len(assessments), top)
+
+
+#: Share of a verdict long-term value's exceedance rate whose cells are checked for stability [-].
+GOVERNING_COVERAGE: float = 0.9
+#: Most rounds of :func:`check_governing_stability` (each refusal can hand the value to other cells).
+MAX_STABILITY_ROUNDS: int = 8
+
+
+def verdict_governing_keys(table: pd.DataFrame, assessments: dict, returns: pd.DataFrame, *,
+                           coverage: float = GOVERNING_COVERAGE) -> set:
+    """The cells that govern the verdict's numbers of each configuration.
+
+    For each finite ``verdict_long_term`` tension ``t`` the assessable weighted cells whose
+    share ``(E_i / D_i) (-ln F_i(t))`` of its exceedance rate
+    (:mod:`moorfat.extremes.long_term`), largest first, make up ``coverage`` of it; and the
+    assessable weighted cell of the largest verdict MPM (the ULS's ``T_mean``).
+
+    Returns
+    -------
+    set of (configuration, sea_state, tide)
+    """
+    keys: set = set()
+    if not len(table):
+        return keys
+    weighted = table[(table["exposure_s"] > 0) & table["assessable"].astype(bool)]
+    lt = returns[returns["method"] == "verdict_long_term"] if len(returns) else returns
+    for c, g in weighted.groupby("configuration"):
+        cells = [(int(c), int(r["sea_state"]), int(r["tide"])) for _, r in g.iterrows()]
+        keys.add(cells[int(np.argmax(g["verdict_mpm_N"].to_numpy()))])
+        storms = [assessments[k].storm for k in cells]
+        exposure = g["exposure_s"].to_numpy(dtype=float)
+        for t in (lt[lt["configuration"] == c]["tension_N"].astype(float) if len(lt) else ()):
+            if not np.isfinite(t):
+                continue
+            share = np.array([e / s.duration * -float(s.logcdf(t)) for e, s in zip(exposure, storms)])
+            share = np.where(np.isfinite(share), share, np.inf)
+            order = np.argsort(-share, kind="stable")
+            total = share.sum()
+            cum = np.cumsum(share[order])
+            n = int(np.searchsorted(cum, coverage * total)) + 1 if np.isfinite(total) and total > 0 else 1
+            keys.update(cells[i] for i in order[:n])
+    return keys
+
+
+def check_governing_stability(table: pd.DataFrame, assessments: dict, inputs: dict, opts: dict, returns_of,
+                              *, checked: set | None = None) -> tuple[pd.DataFrame, dict, int]:
+    """Refuse the governing cells whose competing-risk MPM is not stable, until those that govern are.
+
+    Each round finds the cells governing the verdict's numbers
+    (:func:`verdict_governing_keys` on ``returns_of(table, assessments)``), checks those not
+    checked before (:func:`moorfat.extremes.stability.stability_check`, competing risks
+    governing only) and makes the unstable ones not assessable
+    (:func:`~moorfat.extremes.stability.refuse_unstable`); the verdict's values are then
+    recomputed without them, and other cells may govern.
+
+    Parameters
+    ----------
+    inputs : dict
+        Cell key -> (its records' labelled peaks, its pooled event tail or None).
+    returns_of : callable
+        ``(table, assessments) -> verdict return-tension table``.
+    checked : set, optional
+        Cell keys already checked (updated).
+
+    Returns
+    -------
+    (table, assessments, n_refused)
+    """
+    from ..extremes.stability import refuse_unstable, stability_check
+
+    import time
+
+    t0 = time.perf_counter()
+    table, assessments = table.copy(), dict(assessments)
+    checked = set() if checked is None else checked
+    storm = float(opts["storm_duration"])
+    refused = 0
+    for _ in range(MAX_STABILITY_ROUNDS):
+        todo = sorted(k for k in verdict_governing_keys(table, assessments, returns_of(table, assessments))
+                      if k not in checked)
+        if not todo:
+            break
+        hit = False
+        for key in todo:
+            checked.add(key)
+            a = assessments[key]
+            if (a.verdict.method != "competing_risk" or key not in inputs or a.estimates is None
+                    or a.estimates.competing_risk is None or a.estimates.competing_risk.ordinary is None):
+                continue
+            samples, pooled_tail = inputs[key]
+            check = stability_check(samples, mpm=a.verdict.mpm, level=a.estimates.mean_tension, storm_duration=storm,
+                                    n_parameters=int(opts["n_parameters"]), method=opts["method"],
+                                    pooled_tail=pooled_tail)
+            if check.stable:
+                continue
+            logger.info("cell %s not assessable: %s", key, check.reason())
+            assessments[key] = refuse_unstable(a, check, storm_duration=storm)
+            at = table.index[(table["configuration"] == key[0]) & (table["sea_state"] == key[1])
+                             & (table["tide"] == key[2])]
+            for k, v in assessments[key].columns().items():
+                table.loc[at, k] = v
+            refused += 1
+            hit = True
+        if not hit:
+            break
+    logger.info("stability of the governing cells: %d checked, %d refused (%.2f s)", len(checked), refused,
+                time.perf_counter() - t0)
+    return table, assessments, refused

@@ -48,7 +48,7 @@ import pandas as pd
 
 from ..constants import SECONDS_PER_HOUR, SECONDS_PER_YEAR
 from .contours import contour_points, contour_records  # noqa: F401  (their home before)
-from .governing import MAX_GOVERNING_SEEDS, assess_cell_samples
+from .governing import MAX_GOVERNING_SEEDS, assess_cell_samples, check_governing_stability, log_not_assessable
 from ..errors import InputError
 
 if TYPE_CHECKING:
@@ -143,8 +143,8 @@ def _fit_all(jobs: list) -> list:
 
 def cell_extremes(frame: pd.DataFrame, peaks: list, opts: dict, *, exposure=None,
                   group: tuple = ("configuration", "sea_state", "tide"),
-                  unfitted_note: str = "each listed with its reason in the extremes table"
-                  ) -> tuple[pd.DataFrame, dict, dict]:
+                  unfitted_note: str = "each listed with its reason in the extremes table",
+                  inputs: dict | None = None) -> tuple[pd.DataFrame, dict, dict]:
     """Short-term extremes of every cell from the records' peaks, and each cell's verdict.
 
     Parameters
@@ -161,6 +161,10 @@ def cell_extremes(frame: pd.DataFrame, peaks: list, opts: dict, *, exposure=None
         contour's design points, not cells of the site) ``exposure_s`` is 0.
     unfitted_note : str
         What becomes of the cells no Weibull fits, for the one log line that counts them.
+    inputs : dict, optional
+        Filled with cell key -> (its records' peaks, its pooled event tail or None), for
+        the stability check (:func:`moorfat.studies.governing.check_governing_stability`);
+        given, the not-assessable cells are counted in the log by the caller, after it.
 
     Returns
     -------
@@ -185,6 +189,8 @@ def cell_extremes(frame: pd.DataFrame, peaks: list, opts: dict, *, exposure=None
 
     pooled = pooled_cell_tails({key: samples for key, _, samples in jobs})
     results = _fit_all([(samples, opts, pooled.get(key)) for key, _, samples in jobs])
+    if inputs is not None:
+        inputs.update({key: (samples, pooled.get(key)) for key, _, samples in jobs})
     seconds = {} if exposure is None else {
         (int(ss), int(t)): float(v) for ss, row in zip(exposure["sea_state"].values, exposure.transpose(
             "sea_state", "tide").values) for t, v in zip(exposure["tide"].values, row)}
@@ -212,14 +218,8 @@ def cell_extremes(frame: pd.DataFrame, peaks: list, opts: dict, *, exposure=None
         more = f"; {len(unfitted) - 3} other reason(s)" if len(unfitted) > 3 else ""
         logger.warning("extremes of %d of %d cells not fitted (%s): %s%s", sum(unfitted.values()), len(jobs),
                        unfitted_note, reasons, more)
-    n_out = sum(1 for a in assessments.values() if not a.assessable)
-    if n_out:
-        from ..extremes.cells import reason_counts
-
-        top = "; ".join(f"{n} x {text}" for text, n in reason_counts(
-            [a.verdict.reason for a in assessments.values() if not a.assessable])[:2])
-        logger.warning("%d of %d cells not assessable (reasons and remedies in the extremes table): %s", n_out,
-                       len(assessments), top)
+    if inputs is None:
+        log_not_assessable(assessments)
     table = pd.DataFrame(out)
     if len(table):  # the old columns as they were, the verdict's after them
         table = pd.concat([table, pd.DataFrame(verdicts, columns=list(VERDICT_COLUMNS))], axis=1)
@@ -475,8 +475,13 @@ def study_loads(study, frame: pd.DataFrame, peaks: list, configurations: pd.Data
     opts = spec.extremes
     from .runner import run_records
 
-    table, fits, assessments = cell_extremes(frame, peaks, opts, exposure=exposure["seconds"])
+    inputs: dict = {}
+    table, fits, assessments = cell_extremes(frame, peaks, opts, exposure=exposure["seconds"], inputs=inputs)
     returns = return_tensions(table, fits, opts)
+    # the cells that govern a verdict number must be stable (extremes/stability.py): refused until they are
+    table, assessments, _ = check_governing_stability(table, assessments, inputs, opts,
+                                                      lambda t, a: verdict_return_tensions(t, a, opts))
+    log_not_assessable(assessments)
     verdict_returns = verdict_return_tensions(table, assessments, opts)
     if (opts["governing_seeds"] or opts["mpm_interval"]) and len(table):
         from .governing import refine_governing_cells
