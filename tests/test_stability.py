@@ -1,0 +1,112 @@
+"""The split-sample stability check of a cell's competing-risk MPM (extremes/stability.py).
+
+Known answers from synthetic cells drawn from known laws: a stable single population
+(the Rayleigh peaks of a Gaussian response) passes; a two-population mixture whose
+fitted Weibull shape falls to about 0.5 (wave peaks and unlabelled snatch-like peaks, the
+demo's signature in issue 22) is flagged; and on the reduced demo (its golden tables,
+held bit for bit by tests/test_golden.py) the cells behind configuration 7's swing are
+refused with the reason and the remedy, so no verdict number rests on them.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from moorfat.extremes.snatch import PopulationSample, competing_risk_storm
+from moorfat.extremes.stability import (MIN_DROP_PEAKS, STABILITY_FACTOR, refuse_unstable, split_halves,
+                                        stability_check)
+
+LEVEL, SIGMA = 1.0e6, 1.0e5
+GOLDEN = Path(__file__).parent / "data" / "golden"
+
+
+def _cell(x, *, labels=None, events=()):
+    n = x.size
+    ev = np.asarray(events, dtype=float)
+    return PopulationSample(x, np.zeros(n, np.int8) if labels is None else labels, LEVEL, SIGMA, 8.0 * n, ev,
+                            np.full(ev.size, 2, np.int8), np.array([LEVEL + max(x.max(), ev.max(initial=0))]),
+                            np.array([8.0 * n]))
+
+
+def _check(s):
+    mpm = float(competing_risk_storm(s).quantile(0.37))
+    return stability_check([s], mpm=mpm, level=LEVEL), competing_risk_storm(s)
+
+
+def test_a_stable_rayleigh_cell_passes_in_at_least_95_percent_of_200_seeds():
+    """100 Rayleigh peaks per cell (halves of 50, the smallest split): the check passes >= 95 %."""
+    rng = np.random.default_rng(3)
+    passed = [_check(_cell(SIGMA * rng.rayleigh(1.0, 100)))[0].stable for _ in range(200)]
+    assert np.mean(passed) >= 0.95, np.mean(passed)
+
+
+def test_a_heavy_two_population_mixture_is_flagged():
+    """200 peaks, a fifth of them from a heavy second law: the fitted shape falls to about 0.5
+    and the halves disagree by more than the factor in most cells."""
+    rng = np.random.default_rng(5)
+    shapes, flagged = [], []
+    for _ in range(30):
+        x = SIGMA * rng.rayleigh(1.0, 200)
+        k = rng.binomial(200, 0.2)
+        x[rng.choice(200, k, replace=False)] = SIGMA * (1 + 10 * rng.weibull(0.35, k))
+        chk, crs = _check(_cell(x))
+        shapes.append(crs.ordinary.weibull.shape)
+        flagged.append(not chk.stable)
+        if not chk.stable:
+            assert chk.method == "split" and any(not (1 / STABILITY_FACTOR <= r <= STABILITY_FACTOR)
+                                                 for r in chk.ratios)
+    assert np.median(shapes) < 0.55
+    assert np.mean(flagged) >= 0.6, np.mean(flagged)
+
+
+def test_small_cells_are_refitted_without_their_largest_peak_or_refused():
+    rng = np.random.default_rng(7)
+    chk, _ = _check(_cell(SIGMA * rng.rayleigh(1.0, 60)))
+    assert chk.method == "drop_largest" and chk.stable
+    few = _cell(SIGMA * rng.rayleigh(1.0, MIN_DROP_PEAKS - 1))
+    chk, _ = _check(few)
+    assert chk.method == "too_few" and not chk.stable and "too few" in chk.reason()
+
+
+def test_split_halves_of_one_record_and_of_seeds():
+    x = SIGMA * np.linspace(0.1, 3.0, 40)
+    labels = np.zeros(40, np.int8)
+    labels[[5, 30, 31]] = 2
+    one = _cell(x, labels=labels, events=[2e5, 3e5, 4e5])
+    a, b = split_halves([one])
+    assert a.excess.size + b.excess.size == 40 and a.duration == b.duration == one.duration / 2
+    assert (a.event_excess.size, b.event_excess.size) == (1, 2)  # in proportion to the labelled peaks
+    a, b = split_halves([one, one, one])
+    assert a.n_records == 1 and b.n_records == 2
+
+
+def test_refusal_carries_reason_and_remedy():
+    from moorfat.extremes.cells import assess_samples
+
+    rng = np.random.default_rng(9)
+    s = _cell(SIGMA * rng.rayleigh(1.0, 20))
+    a = assess_samples([s])
+    chk = stability_check([s], mpm=a.verdict.mpm, level=LEVEL)
+    out = refuse_unstable(a, chk, storm_duration=10800.0)
+    cols = out.columns()
+    assert not out.assessable and out.storm is None and np.isnan(cols["verdict_mpm_N"])
+    assert "too few to show" in cols["not_assessable_reason"] and "governing_seeds" in cols["remedy"]
+
+
+def test_the_demo_swing_cannot_reach_the_verdict():
+    """Configuration 7 of the reduced demo (its cell of sea state 3, 10 ordinary peaks, Weibull
+    shape 0.55, MPM 2.05 MN against a largest peak of 1.09 MN) carried the 0.41 -> 1.89 ULS
+    swing: the cell is refused as too small to show stable, and the configuration has no
+    verdict ULS number."""
+    e = pd.read_csv(GOLDEN / "demo" / "extremes.csv")
+    cell = e[(e["configuration"] == 7) & (e["sea_state"] == 3)].iloc[0]
+    assert not cell["assessable"] and "too few to show" in cell["not_assessable_reason"]
+    assert "governing_seeds" in cell["remedy"]
+    c = pd.read_csv(GOLDEN / "demo" / "configurations.csv").set_index("configuration")
+    assert np.isnan(c.loc[7, "verdict_uls_utilisation"]) and np.isnan(c.loc[7, "verdict_return_tension_50y_N"])
+    # every verdict number left rests on cells the check passed: none of its governing cells is refused
+    assert c["verdict_uls_utilisation"].dropna().le(1.0).all()
