@@ -46,7 +46,7 @@ from ..errors import InputError
 from .distributions import MPM_QUANTILE, STORM_DURATION
 from .snatch import MIN_SEEDS, PopulationSample, competing_risk_storm, pool_populations
 
-__all__ = ["STABILITY_FACTOR", "MIN_HALF_PEAKS", "MIN_DROP_PEAKS", "StabilityCheck", "split_halves", "stability_check",
+__all__ = ["STABILITY_FACTOR", "MIN_HALF_PEAKS", "MIN_DROP_PEAKS", "STABILITY_REASON_WORDS", "is_stability_reason", "StabilityCheck", "split_halves", "stability_check",
            "refuse_unstable"]
 
 #: Largest accepted ratio (either way) of a half's storm-MPM excess over the mean tension to
@@ -70,6 +70,15 @@ MIN_HALF_PEAKS: int = 50
 #: of 0.6-0.8 moves by more than 1.5 in 63-78 % of cells of 20-40 peaks. Fewer than this:
 #: no check can show the MPM stable, and a cell that governs a verdict number is refused.
 MIN_DROP_PEAKS: int = 30
+
+#: Words every reason of this check holds, and no other not-assessable reason does.
+STABILITY_REASON_WORDS: tuple[str, ...] = ("is not stable:", "too few to show the competing_risk MPM")
+
+
+def is_stability_reason(reason) -> bool:
+    """Whether a not-assessable reason (``extremes.csv``) is this check's."""
+    text = str(reason or "")
+    return any(w in text for w in STABILITY_REASON_WORDS)
 
 
 @dataclass(frozen=True)

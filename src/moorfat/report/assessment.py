@@ -30,11 +30,14 @@ def cell_assessment(ext, config: str) -> dict[str, Any]:
     -------
     dict
         ``n_cells``, ``n_assessable``, ``n_config``, ``n_config_assessable``, ``methods``
-        (method -> cells), ``reasons`` (a context table, numbers as ``#``) and ``remedies``.
+        (method -> cells), ``reasons`` (a context table, numbers as ``#``), ``remedies``,
+        ``n_unstable`` (cells refused by the stability check of the cells that govern,
+        :mod:`moorfat.extremes.stability`) and its ``stability_factor`` [-].
     """
     import pandas as pd
 
     from ..extremes.cells import reason_counts
+    from ..extremes.stability import STABILITY_FACTOR, is_stability_reason
 
     ok = ext["assessable"].astype(str).str.lower() == "true"
     mine = ext["configuration"].astype(str) == config
@@ -47,7 +50,8 @@ def cell_assessment(ext, config: str) -> dict[str, Any]:
             "reasons": table_of([column("reason", "why not assessable (numbers as #)", kind="text"),
                                  column("cells", "cells", kind="int")], pd.DataFrame(rows))
             if rows else None,
-            "remedies": remedies}
+            "remedies": remedies, "stability_factor": STABILITY_FACTOR,
+            "n_unstable": int(ext.loc[~ok, "not_assessable_reason"].map(is_stability_reason).sum())}
 
 
 def study_warnings(study: dict, design_life: float | None) -> list[str]:
