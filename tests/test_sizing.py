@@ -323,3 +323,25 @@ def test_a_compliant_line_converges_and_the_final_size_passes_with_its_own_loads
     # and the unchanged finished study rerun in its directory keeps its fold: nothing computed at all
     kept = Study.from_toml(path).run(out=tmp_path / "a")
     assert kept.reused and kept.meta["sizing"]["n_computed"] == 0
+
+
+def test_design_tension_comes_from_the_verdict_rows_with_a_fallback_note():
+    """The sizing's T_d is the verdict's ULS row (the one the pass/fail uses); where the
+    verdict has no number the Weibull route's stands in, and the note says so; a verdict
+    over part of the cells is a lower bound, and the note says that too."""
+    from types import SimpleNamespace
+
+    import pandas as pd
+
+    from moorfat.studies.sizing import _design_tensions
+
+    comp = [SimpleNamespace(name="tether")]
+    uls = pd.DataFrame({"configuration": [0, 0, 1, 1, 2, 2], "component": "tether",
+                        "T_design_N": [9.0e6, 2.0e6, 7.0e6, np.nan, 5.0e6, 3.0e6],
+                        "basis": ["weibull", "verdict"] * 3, "complete": [None, True, None, None, None, False]})
+    assert _design_tensions(uls, 0, comp) == ([2.0e6], "")
+    td, note = _design_tensions(uls, 1, comp)
+    assert td == [7.0e6] and "no ULS design tension of tether (not assessable)" in note
+    td, note = _design_tensions(uls, 2, comp)
+    assert td == [3.0e6] and "lower bound" in note
+    assert _design_tensions(uls.drop(columns=["basis", "complete"]).iloc[:1], 0, comp) == ([9.0e6], "")

@@ -7,7 +7,9 @@ line that passes both checks:
 
 * **Fatigue**: ``life x DFF >= design life``, i.e. ``D(line) DFF L_design <= 1``.
 * **ULS**: ``T_d / S_C(line) <= 1`` with ``S_C = 0.95 MBS``
-  (:func:`moorfat.extremes.uls.characteristic_strength`).
+  (:func:`moorfat.extremes.uls.characteristic_strength`), ``T_d`` from the extremes
+  verdict's ULS rows (``uls.csv`` ``basis`` ``verdict``, the ones its pass/fail uses); a
+  configuration the verdict cannot assess is sized on the Weibull route's row, with a note.
 
 Rigid line (the closed form)
 ----------------------------
@@ -234,15 +236,43 @@ def compliant_line(device):
     return device.tether_line
 
 
-def _design_tensions(uls: pd.DataFrame | None, conf, components) -> list[float] | None:
-    """``T_d`` per component of one configuration's own ULS rows (not the verdict's), or None."""
+def _design_tensions(uls: pd.DataFrame | None, conf, components) -> tuple[list[float] | None, str]:
+    """``T_d`` per component of one configuration from the verdict's ULS rows, and a note.
+
+    The verdict's rows (``basis`` ``verdict``) are the ones its pass/fail uses; where the
+    verdict has no finite ``T_design`` for a component (a configuration not assessable)
+    the Weibull route's row stands in, and the note says so; a verdict over part of the
+    weighted cells (``complete`` false) is a lower bound, and the note says that too.
+    """
     if uls is None or not len(uls) or not isinstance(conf, (int, np.integer)):
-        return None
-    # the ULS rows of the configuration table's own check (the extremes verdict's rows,
-    # basis = "verdict", are a second estimate beside them)
-    rows = uls[uls["basis"] != "verdict"] if "basis" in uls.columns else uls
-    sel = rows[rows["configuration"] == int(conf)].set_index("component")["T_design_N"]
-    return [float(sel.get(c.name, math.nan)) for c in components]
+        return None, ""
+    mine = uls[uls["configuration"] == int(conf)]
+    if "basis" not in mine.columns:
+        sel = mine.set_index("component")["T_design_N"]
+        return [float(sel.get(c.name, math.nan)) for c in components], ""
+    verdict = mine[mine["basis"] == "verdict"].set_index("component")
+    other = mine[mine["basis"] != "verdict"].set_index("component")["T_design_N"]
+    out, fallback, partial = [], [], []
+    for c in components:
+        t = float(verdict["T_design_N"].get(c.name, math.nan)) if len(verdict) else math.nan
+        if math.isfinite(t):
+            complete = verdict["complete"].get(c.name, True) if "complete" in verdict else True
+            if complete is not None and not (isinstance(complete, float) and math.isnan(complete)) and not bool(
+                    complete):
+                partial.append(c.name)
+        else:
+            t = float(other.get(c.name, math.nan))
+            if math.isfinite(t):
+                fallback.append(c.name)
+        out.append(t)
+    notes = []
+    if fallback:
+        notes.append(f"the extremes verdict has no ULS design tension of {', '.join(fallback)} (not assessable): "
+                     "sized on the Weibull route's, which the verdict does not vouch for")
+    if partial:
+        notes.append(f"the verdict's ULS design tension of {', '.join(partial)} is over its assessable cells only "
+                     "(a lower bound)")
+    return out, "; ".join(notes)
 
 
 @dataclass
@@ -282,10 +312,12 @@ def _size_row(row: pd.Series, conf, rs, uls: pd.DataFrame | None, spec, dff: flo
         return _Sizing(values)
     if material not in cache:
         cache[material] = catalogue(material)
-    td = _design_tensions(uls, conf, same)
+    td, td_note = _design_tensions(uls, conf, same)
     sized = size_line(damages, same, cache[material], dff=dff, design_life=spec.design_life_years,
                       design_tension=td)
     notes = [sized.note] if sized.note else []
+    if td_note:
+        notes.append(td_note)
     if any(len(c.curve.slopes) > 1 for c in same):
         notes.append("bilinear curve: damage scaled with its first slope m1 (conservative for larger lines)")
     if any(c.curve.mean_load_slope for c in same):
