@@ -110,3 +110,37 @@ def test_the_demo_swing_cannot_reach_the_verdict():
     assert np.isnan(c.loc[7, "verdict_uls_utilisation"]) and np.isnan(c.loc[7, "verdict_return_tension_50y_N"])
     # every verdict number left rests on cells the check passed: none of its governing cells is refused
     assert c["verdict_uls_utilisation"].dropna().le(1.0).all()
+
+
+def test_governing_cells_are_checked_until_the_ones_that_govern_are_stable():
+    """Two cells of one configuration: a stable Rayleigh cell of 300 peaks and a governing one
+    of 20 peaks (too few to show stable). The check refuses the second, the long-term value is
+    then taken over the first (its governing cell), which passes; the table and the
+    assessments say so, with the reason and the remedy."""
+    import xarray as xr
+
+    from moorfat.constants import SECONDS_PER_YEAR
+    from moorfat.studies.governing import check_governing_stability, long_term_governing, verdict_governing_keys
+    from moorfat.studies.loads import EXTREMES_DEFAULTS, cell_extremes, verdict_return_tensions
+
+    rng = np.random.default_rng(4)
+    cells = [_cell(SIGMA * rng.rayleigh(1.0, 300)), _cell(3 * SIGMA * rng.rayleigh(1.0, 20))]
+    frame = pd.DataFrame([{"configuration": 0, "sea_state": s, "tide": 0, "seed": 1, "hm0": 1.0 + s, "tp": 8.0,
+                           "probability": 0.5, "tide_fraction": 1.0} for s in range(2)])
+    exposure = xr.DataArray(np.full((2, 1), 0.5 * SECONDS_PER_YEAR), dims=("sea_state", "tide"),
+                            coords={"sea_state": [0, 1], "tide": [0]})
+    opts = dict(EXTREMES_DEFAULTS)
+    inputs: dict = {}
+    table, _, assessments = cell_extremes(frame, cells, opts, exposure=exposure, inputs=inputs)
+    assert table["assessable"].all()
+    returns_of = lambda t, a: verdict_return_tensions(t, a, opts)  # noqa: E731
+    assert (0, 1, 0) in verdict_governing_keys(table, assessments, returns_of(table, assessments))
+    checked: set = set()
+    out, after, refused = check_governing_stability(
+        table, assessments, inputs, opts, long_term_governing(returns_of(table, assessments), opts,
+                                                              verdict_return_tensions), checked=checked)
+    assert refused == [(0, 1, 0)] and checked == {(0, 0, 0), (0, 1, 0)}
+    bad = out[out["sea_state"] == 1].iloc[0]
+    assert not bad["assessable"] and "20 ordinary peaks, too few to show" in bad["not_assessable_reason"]
+    assert "governing_seeds" in bad["remedy"] and after[(0, 1, 0)].storm is None
+    assert out[out["sea_state"] == 0].iloc[0]["assessable"] and table["assessable"].all()  # the input untouched

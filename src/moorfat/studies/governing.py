@@ -27,7 +27,8 @@ logger = logging.getLogger(__name__)
 
 __all__ = ["MAX_GOVERNING_SEEDS", "GOVERNING_COVERAGE", "MAX_STABILITY_ROUNDS", "assess_cell_samples",
            "governing_cells", "governing_records", "refine_governing_cells", "verdict_governing_keys",
-           "check_governing_stability", "log_not_assessable"]
+           "largest_mpm_keys", "long_term_governing", "check_governing_stability",
+           "returns_after_refusals", "log_not_assessable"]
 
 
 def assess_cell_samples(samples: list, opts: dict, *, max_relative_width: float | None = None, pooled_tail=None):
@@ -227,13 +228,49 @@ def verdict_governing_keys(table: pd.DataFrame, assessments: dict, returns: pd.D
     return keys
 
 
-def check_governing_stability(table: pd.DataFrame, assessments: dict, inputs: dict, opts: dict, returns_of,
-                              *, checked: set | None = None) -> tuple[pd.DataFrame, dict, int]:
+def largest_mpm_keys(table: pd.DataFrame, group: tuple = ("configuration", "point", "tide")) -> set:
+    """Each configuration's assessable cell of the largest verdict MPM (the contour's value).
+
+    Returns
+    -------
+    set of cell keys (the ``group`` columns' values)
+    """
+    ok = table[table["assessable"].astype(bool)] if len(table) else table
+    if not len(ok):
+        return set()
+    best = ok.loc[ok.groupby("configuration")["verdict_mpm_N"].idxmax()]
+    return {tuple(int(v) for v in r) for r in best[list(group)].itertuples(index=False, name=None)}
+
+
+def long_term_governing(returns: pd.DataFrame, opts: dict, returns_of):
+    """The ``governing`` of :func:`check_governing_stability` for the verdict's long-term values.
+
+    The first round of a configuration takes its cells from ``returns`` (every return
+    period, as computed); a later round, after a refusal, recomputes the configuration's
+    value of the design return period alone (``returns_of(rows, assessments, opts)``,
+    :func:`moorfat.studies.loads.verdict_return_tensions`): the number the verdict signs,
+    at a third of the cost.
+    """
+    design = {**opts, "return_periods": [float(opts["design_return_period"])]}
+
+    def governing(rows: pd.DataFrame, assessments: dict, first: bool) -> set:
+        if first:
+            ret = returns[returns["configuration"].isin(set(rows["configuration"]))] if len(returns) else returns
+        else:
+            ret = returns_of(rows, assessments, design)
+        return verdict_governing_keys(rows, assessments, ret)
+
+    return governing
+
+
+def check_governing_stability(table: pd.DataFrame, assessments: dict, inputs: dict, opts: dict, governing,
+                              *, group: tuple = ("configuration", "sea_state", "tide"),
+                              checked: set | None = None) -> tuple[pd.DataFrame, dict, int]:
     """Refuse the governing cells whose competing-risk MPM is not stable, until those that govern are.
 
-    Each round finds the cells governing the verdict's numbers
-    (:func:`verdict_governing_keys` on ``returns_of(table, assessments)``), checks those not
-    checked before (:func:`moorfat.extremes.stability.stability_check`, competing risks
+    Per configuration, each round finds the cells governing its verdict numbers
+    (``governing(its rows, assessments)``: :func:`verdict_governing_keys` of the long-term values, or
+    :func:`largest_mpm_keys` of the contour's), checks those not checked before (:func:`moorfat.extremes.stability.stability_check`, competing risks
     governing only) and makes the unstable ones not assessable
     (:func:`~moorfat.extremes.stability.refuse_unstable`); the verdict's values are then
     recomputed without them, and other cells may govern.
@@ -242,14 +279,18 @@ def check_governing_stability(table: pd.DataFrame, assessments: dict, inputs: di
     ----------
     inputs : dict
         Cell key -> (its records' labelled peaks, its pooled event tail or None).
-    returns_of : callable
-        ``(table, assessments) -> verdict return-tension table``.
+    governing : callable
+        ``(rows, assessments, first) -> set of cell keys`` that govern a verdict number of
+        the configuration whose ``rows`` these are (``first``: its first round, nothing refused yet).
+    group : tuple of str
+        The table's key columns.
     checked : set, optional
         Cell keys already checked (updated).
 
     Returns
     -------
-    (table, assessments, n_refused)
+    (table, assessments, refused)
+        Copies with the refused cells not assessable; the refused cells' keys (a list).
     """
     from ..extremes.stability import refuse_unstable, stability_check
 
@@ -259,35 +300,43 @@ def check_governing_stability(table: pd.DataFrame, assessments: dict, inputs: di
     table, assessments = table.copy(), dict(assessments)
     checked = set() if checked is None else checked
     storm = float(opts["storm_duration"])
-    refused = 0
-    for _ in range(MAX_STABILITY_ROUNDS):
-        todo = sorted(k for k in verdict_governing_keys(table, assessments, returns_of(table, assessments))
-                      if k not in checked)
-        if not todo:
-            break
-        hit = False
-        for key in todo:
-            checked.add(key)
-            a = assessments[key]
-            if (a.verdict.method != "competing_risk" or key not in inputs or a.estimates is None
-                    or a.estimates.competing_risk is None or a.estimates.competing_risk.ordinary is None):
-                continue
-            samples, pooled_tail = inputs[key]
-            check = stability_check(samples, mpm=a.verdict.mpm, level=a.estimates.mean_tension, storm_duration=storm,
-                                    n_parameters=int(opts["n_parameters"]), method=opts["method"],
-                                    pooled_tail=pooled_tail)
-            if check.stable:
-                continue
-            logger.info("cell %s not assessable: %s", key, check.reason())
-            assessments[key] = refuse_unstable(a, check, storm_duration=storm)
-            at = table.index[(table["configuration"] == key[0]) & (table["sea_state"] == key[1])
-                             & (table["tide"] == key[2])]
-            for k, v in assessments[key].columns().items():
-                table.loc[at, k] = v
-            refused += 1
-            hit = True
-        if not hit:
-            break
-    logger.info("stability of the governing cells: %d checked, %d refused (%.2f s)", len(checked), refused,
+    refused: list = []
+    for rows in (table.groupby("configuration").groups.values() if len(table) else ()):  # one at a time: cheap rounds
+        for round_ in range(MAX_STABILITY_ROUNDS):
+            todo = sorted(k for k in governing(table.loc[rows], assessments, round_ == 0) if k not in checked)
+            hit = False
+            for key in todo:
+                checked.add(key)
+                a = assessments[key]
+                if (a.verdict.method != "competing_risk" or key not in inputs or a.estimates is None
+                        or a.estimates.competing_risk is None or a.estimates.competing_risk.ordinary is None):
+                    continue
+                samples, pooled_tail = inputs[key]
+                check = stability_check(samples, mpm=a.verdict.mpm, level=a.estimates.mean_tension,
+                                        storm_duration=storm, n_parameters=int(opts["n_parameters"]),
+                                        method=opts["method"], pooled_tail=pooled_tail)
+                if check.stable:
+                    continue
+                logger.info("cell %s not assessable: %s", key, check.reason())
+                assessments[key] = refuse_unstable(a, check, storm_duration=storm)
+                at = table.index[np.logical_and.reduce([table[g] == v for g, v in zip(group, key)])]
+                for k, v in assessments[key].columns().items():
+                    table.loc[at, k] = v
+                refused.append(key)
+                hit = True
+            if not hit:
+                break
+    logger.info("stability of the governing cells: %d checked, %d refused (%.2f s)", len(checked), len(refused),
                 time.perf_counter() - t0)
     return table, assessments, refused
+
+
+def returns_after_refusals(returns: pd.DataFrame, table: pd.DataFrame, assessments: dict, refused: list,
+                           returns_of, opts: dict) -> pd.DataFrame:
+    """``returns`` with the configurations of the ``refused`` cells computed again (``returns_of``), the others kept."""
+    if not refused or not len(returns):
+        return returns
+    again = {k[0] for k in refused}
+    new = returns_of(table[table["configuration"].isin(again)], assessments, opts)
+    out = pd.concat([returns[~returns["configuration"].isin(again)], new], ignore_index=True)
+    return out.sort_values("configuration", kind="stable").reset_index(drop=True)

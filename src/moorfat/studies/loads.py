@@ -48,7 +48,8 @@ import pandas as pd
 
 from ..constants import SECONDS_PER_HOUR, SECONDS_PER_YEAR
 from .contours import contour_points, contour_records  # noqa: F401  (their home before)
-from .governing import MAX_GOVERNING_SEEDS, assess_cell_samples, check_governing_stability, log_not_assessable
+from .governing import (MAX_GOVERNING_SEEDS, assess_cell_samples, check_governing_stability, largest_mpm_keys,
+                        log_not_assessable, long_term_governing, returns_after_refusals)
 from ..errors import InputError
 
 if TYPE_CHECKING:
@@ -162,9 +163,8 @@ def cell_extremes(frame: pd.DataFrame, peaks: list, opts: dict, *, exposure=None
     unfitted_note : str
         What becomes of the cells no Weibull fits, for the one log line that counts them.
     inputs : dict, optional
-        Filled with cell key -> (its records' peaks, its pooled event tail or None), for
-        the stability check (:func:`moorfat.studies.governing.check_governing_stability`);
-        given, the not-assessable cells are counted in the log by the caller, after it.
+        Filled with cell key -> (records' peaks, pooled event tail or None) for the stability check
+        (:func:`moorfat.studies.governing.check_governing_stability`); the caller then logs the count.
 
     Returns
     -------
@@ -266,9 +266,14 @@ def contour_tensions(cases: pd.DataFrame, peaks: list, opts: dict, contour, *, g
 
     from ..extremes.long_term import contour_return_tension
 
-    table, fits, assessments = cell_extremes(cases, peaks, opts, group=("configuration", "point", "tide"),
+    inputs: dict = {}
+    group = ("configuration", "point", "tide")
+    table, fits, assessments = cell_extremes(cases, peaks, opts, group=group, inputs=inputs,
                                              unfitted_note="cells of the contour's design points; left out of its "
                                                            "largest MPM")
+    table, assessments, _ = check_governing_stability(table, assessments, inputs, opts,  # its largest MPM: stable
+                                                      lambda t, a, _: largest_mpm_keys(t, group), group=group)
+    log_not_assessable(assessments)
     out = []
     for c, g in table.groupby("configuration"):
         per_point = []
@@ -478,11 +483,12 @@ def study_loads(study, frame: pd.DataFrame, peaks: list, configurations: pd.Data
     inputs: dict = {}
     table, fits, assessments = cell_extremes(frame, peaks, opts, exposure=exposure["seconds"], inputs=inputs)
     returns = return_tensions(table, fits, opts)
-    # the cells that govern a verdict number must be stable (extremes/stability.py): refused until they are
-    table, assessments, _ = check_governing_stability(table, assessments, inputs, opts,
-                                                      lambda t, a: verdict_return_tensions(t, a, opts))
-    log_not_assessable(assessments)
     verdict_returns = verdict_return_tensions(table, assessments, opts)
+    # the cells that govern a verdict number must be stable (extremes/stability.py): refused until they are
+    table, assessments, refused = check_governing_stability(
+        table, assessments, inputs, opts, long_term_governing(verdict_returns, opts, verdict_return_tensions))
+    log_not_assessable(assessments)
+    verdict_returns = returns_after_refusals(verdict_returns, table, assessments, refused, verdict_return_tensions, opts)
     if (opts["governing_seeds"] or opts["mpm_interval"]) and len(table):
         from .governing import refine_governing_cells
 
