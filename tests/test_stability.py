@@ -108,8 +108,8 @@ def test_the_demo_swing_cannot_reach_the_verdict():
     assert "governing_seeds" in cell["remedy"]
     c = pd.read_csv(GOLDEN / "demo" / "configurations.csv").set_index("configuration")
     assert np.isnan(c.loc[7, "verdict_uls_utilisation"]) and np.isnan(c.loc[7, "verdict_return_tension_50y_N"])
-    # every verdict number left rests on cells the check passed: none of its governing cells is refused
-    assert c["verdict_uls_utilisation"].dropna().le(1.0).all()
+    # the verdict ULS numbers left are those of configurations whose governing cells passed (0.33-0.41)
+    assert c["verdict_uls_utilisation"].dropna().between(0.3, 0.45).all()
 
 
 def test_governing_cells_are_checked_until_the_ones_that_govern_are_stable():
@@ -144,3 +144,18 @@ def test_governing_cells_are_checked_until_the_ones_that_govern_are_stable():
     assert not bad["assessable"] and "20 ordinary peaks, too few to show" in bad["not_assessable_reason"]
     assert "governing_seeds" in bad["remedy"] and after[(0, 1, 0)].storm is None
     assert out[out["sea_state"] == 0].iloc[0]["assessable"] and table["assessable"].all()  # the input untouched
+
+
+def test_the_report_counts_the_cells_the_check_refused():
+    from moorfat.extremes.stability import is_stability_reason
+    from moorfat.report.assessment import cell_assessment
+
+    reasons = ["24 ordinary peaks, too few to show the competing_risk MPM 1.075e+06 N stable (its check needs 30)",
+               "the competing_risk MPM 2e+06 N is not stable: refitted on each half ...",
+               "the competing_risk MPM 5e+06 N is 2.5 x the largest simulated peak 2e+06 N (more than 2 x)", ""]
+    ext = pd.DataFrame({"configuration": [0, 0, 1, 1], "assessable": [False, False, False, True],
+                        "verdict_method": "competing_risk", "not_assessable_reason": reasons,
+                        "remedy": ["run 10 or more seeds"] * 3 + [""]})
+    a = cell_assessment(ext, "0")
+    assert a["n_unstable"] == 2 and a["stability_factor"] == STABILITY_FACTOR and a["n_assessable"] == 1
+    assert [is_stability_reason(r) for r in reasons] == [True, True, False, False]
