@@ -17,10 +17,10 @@ The check (:func:`stability_check`)
     :data:`STABILITY_FACTOR` of it. A half with fewer than :data:`MIN_HALF_PEAKS` ordinary
     peaks is not fitted and does not fail the cell by itself (too few to say anything:
     see the constant); a cell neither of whose halves can be fitted is "not checked",
-    not failed by the halves. Such a cell (under ``2 MIN_HALF_PEAKS`` ordinary peaks) is refitted once without its largest ordinary peak instead, the peak a
-    runaway tail rests on, and the MPM excess must stay within the same factor; with
-    fewer than :data:`MIN_DROP_PEAKS` ordinary peaks no check can show it stable, and it
-    is refused. Seed maxima are not split: their own bootstrap interval
+    not failed by the halves. Such a cell (under ``2 MIN_HALF_PEAKS`` ordinary peaks) is
+    refitted once without its largest ordinary peak instead, the peak a runaway tail rests
+    on, and the MPM excess must stay within the same factor; with fewer than
+    :data:`MIN_DROP_PEAKS` ordinary peaks no check can show it stable, and it is refused. Seed maxima are not split: their own bootstrap interval
     (``[extremes] mpm_interval``) says how well their seeds pin the MPM.
 Why excess over the mean
     The Weibull is fitted to the peaks' excess over the mean tension; the mean (the
@@ -46,8 +46,8 @@ from ..errors import InputError
 from .distributions import MPM_QUANTILE, STORM_DURATION
 from .snatch import MIN_SEEDS, PopulationSample, competing_risk_storm, pool_populations
 
-__all__ = ["STABILITY_FACTOR", "MIN_HALF_PEAKS", "MIN_DROP_PEAKS", "STABILITY_REASON_WORDS", "is_stability_reason", "StabilityCheck", "split_halves", "stability_check",
-           "refuse_unstable"]
+__all__ = ["STABILITY_FACTOR", "MIN_HALF_PEAKS", "MIN_DROP_PEAKS", "STABILITY_REASON_WORDS", "is_stability_reason",
+           "StabilityCheck", "split_halves", "stability_check", "refuse_unstable"]
 
 #: Largest accepted ratio (either way) of a half's storm-MPM excess over the mean tension to
 #: the whole cell's [-]. Measured (200 synthetic cells per size, ordinary peaks the Rayleigh
@@ -55,19 +55,21 @@ __all__ = ["STABILITY_FACTOR", "MIN_HALF_PEAKS", "MIN_DROP_PEAKS", "STABILITY_RE
 #: 3-parameter MLE the study uses): the larger of the two halves' ratios is below 1.27 /
 #: 1.39 / 1.49 in 95 / 98 / 99 % of cells of 100 peaks (halves of 50), below 1.10 / 1.13 /
 #: 1.15 of 400. 1.5 passes a stable cell of 100 or more peaks in 99 % of cases, so a failure
-#: is evidence, while a mixture whose Weibull shape falls to 0.4-0.5 swings its halves by
-#: factors of 2-10 (tests/test_stability.py draws both).
+#: is evidence, while a mixture of 200 peaks, a fifth of them from a heavy second law
+#: (fitted shape about 0.5), fails in about three quarters of cells (tests/test_stability.py
+#: draws both).
 STABILITY_FACTOR: float = 1.5
 #: Fewest ordinary peaks a half needs to be refitted [-]: with halves of 20 peaks a stable
 #: Rayleigh cell's halves scatter by 4.3 x at the 95 % quantile (same measurement), so a
-#: half that small would fail stable cells, not unstable ones; from 50 on, :data:`STABILITY_FACTOR` holds.
+#: half that small would fail stable cells, not unstable ones; from 50 on,
+#: :data:`STABILITY_FACTOR` holds.
 MIN_HALF_PEAKS: int = 50
 #: Fewest ordinary peaks for the check of a cell too small to split, which refits it without
 #: its largest ordinary peak [-]. Measured as :data:`STABILITY_FACTOR` (200 stable Rayleigh
 #: cells each): the MPM excess with over without that peak is below 1.58 / 1.70 at the 95 /
-#: 98 % quantile for 20 peaks, 1.23 / 1.28 for 40 and 1.10 / 1.11 for 99; so from 30 peaks
-#: :data:`STABILITY_FACTOR` passes 95 % of stable cells or more. A mixture with a fitted shape
-#: of 0.6-0.8 moves by more than 1.5 in 63-78 % of cells of 20-40 peaks. Fewer than this:
+#: 98 % quantile for 20 peaks (1.5 passes 92.5 %), 1.23 / 1.28 for 40 (all pass) and 1.10 /
+#: 1.11 for 99; 30 lies between the measured 20 and 40 (not measured itself). A mixture
+#: with a fitted shape of 0.6-0.8 moves by more than 1.5 in 63-78 % of cells of 20-40 peaks. Fewer than this:
 #: no check can show the MPM stable, and a cell that governs a verdict number is refused.
 MIN_DROP_PEAKS: int = 30
 

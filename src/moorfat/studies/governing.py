@@ -265,14 +265,14 @@ def long_term_governing(returns: pd.DataFrame, opts: dict, returns_of):
 
 def check_governing_stability(table: pd.DataFrame, assessments: dict, inputs: dict, opts: dict, governing,
                               *, group: tuple = ("configuration", "sea_state", "tide"),
-                              checked: set | None = None) -> tuple[pd.DataFrame, dict, int]:
+                              checked: set | None = None) -> tuple[pd.DataFrame, dict, list]:
     """Refuse the governing cells whose competing-risk MPM is not stable, until those that govern are.
 
     Per configuration, each round finds the cells governing its verdict numbers
-    (``governing(its rows, assessments)``: :func:`verdict_governing_keys` of the long-term values, or
-    :func:`largest_mpm_keys` of the contour's), checks those not checked before (:func:`moorfat.extremes.stability.stability_check`, competing risks
-    governing only) and makes the unstable ones not assessable
-    (:func:`~moorfat.extremes.stability.refuse_unstable`); the verdict's values are then
+    (``governing``: :func:`verdict_governing_keys` of the long-term values, or
+    :func:`largest_mpm_keys` of the contour's), checks those not checked before
+    (:func:`moorfat.extremes.stability.stability_check`, competing risks governing only) and
+    makes the unstable ones not assessable (:func:`~moorfat.extremes.stability.refuse_unstable`); the verdict's values are then
     recomputed without them, and other cells may govern.
 
     Parameters
@@ -332,8 +332,10 @@ def check_governing_stability(table: pd.DataFrame, assessments: dict, inputs: di
 
 
 def returns_after_refusals(returns: pd.DataFrame, table: pd.DataFrame, assessments: dict, refused: list,
-                           returns_of, opts: dict) -> pd.DataFrame:
-    """``returns`` with the configurations of the ``refused`` cells computed again (``returns_of``), the others kept."""
+                           opts: dict, returns_of) -> pd.DataFrame:
+    """``returns`` with the configurations of the ``refused`` cells computed again by
+    ``returns_of(rows, assessments, opts)`` (:func:`moorfat.studies.loads.verdict_return_tensions`),
+    the others kept."""
     if not refused or not len(returns):
         return returns
     again = {k[0] for k in refused}

@@ -266,8 +266,7 @@ def contour_tensions(cases: pd.DataFrame, peaks: list, opts: dict, contour, *, g
 
     from ..extremes.long_term import contour_return_tension
 
-    inputs: dict = {}
-    group = ("configuration", "point", "tide")
+    inputs, group = {}, ("configuration", "point", "tide")
     table, fits, assessments = cell_extremes(cases, peaks, opts, group=group, inputs=inputs,
                                              unfitted_note="cells of the contour's design points; left out of its "
                                                            "largest MPM")
@@ -488,7 +487,8 @@ def study_loads(study, frame: pd.DataFrame, peaks: list, configurations: pd.Data
     table, assessments, refused = check_governing_stability(
         table, assessments, inputs, opts, long_term_governing(verdict_returns, opts, verdict_return_tensions))
     log_not_assessable(assessments)
-    verdict_returns = returns_after_refusals(verdict_returns, table, assessments, refused, verdict_return_tensions, opts)
+    verdict_returns = returns_after_refusals(verdict_returns, table, assessments, refused, opts,
+                                             verdict_return_tensions)
     if (opts["governing_seeds"] or opts["mpm_interval"]) and len(table):
         from .governing import refine_governing_cells
 
