@@ -70,6 +70,19 @@ def test_small_cells_are_refitted_without_their_largest_peak_or_refused():
     few = _cell(SIGMA * rng.rayleigh(1.0, MIN_DROP_PEAKS - 1))
     chk, _ = _check(few)
     assert chk.method == "too_few" and not chk.stable and "too few" in chk.reason()
+    # 15 ordinary peaks beside 60 larger events: the events set the MPM (the ordinary share
+    # is small), so the cell is refitted without its largest ordinary peak, not refused
+    x = SIGMA * rng.rayleigh(1.0, 15)
+    events = SIGMA * (3.0 + rng.rayleigh(1.0, 60))
+    s = _cell(np.concatenate([x, events]), labels=np.r_[np.zeros(15, np.int8), np.full(60, 2, np.int8)],
+              events=events)
+    crs = competing_risk_storm(s)
+    mpm = float(crs.quantile(0.37))
+    share = float(crs.ordinary.logcdf(mpm)) / float(crs.logcdf(mpm))
+    assert share < 0.5
+    chk = stability_check([s], mpm=mpm, level=LEVEL, ordinary_share=share)
+    assert chk.method == "drop_largest" and chk.stable
+    assert stability_check([s], mpm=mpm, level=LEVEL).method == "too_few"  # were they to set it: refused
 
 
 def test_split_halves_of_one_record_and_of_seeds():

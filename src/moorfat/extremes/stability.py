@@ -19,8 +19,11 @@ The check (:func:`stability_check`)
     see the constant); a cell neither of whose halves can be fitted is "not checked",
     not failed by the halves. Such a cell (under ``2 MIN_HALF_PEAKS`` ordinary peaks) is
     refitted once without its largest ordinary peak instead, the peak a runaway tail rests
-    on, and the MPM excess must stay within the same factor; with fewer than
-    :data:`MIN_DROP_PEAKS` ordinary peaks no check can show it stable, and it is refused. Seed maxima are not split: their own bootstrap interval
+    on, and the MPM excess must stay within the same factor. With fewer than
+    :data:`MIN_DROP_PEAKS` ordinary peaks no check can show their fit stable: a cell whose
+    MPM they set (at least :data:`ORDINARY_SHARE` of ``-ln P(M <= MPM)`` from the
+    ordinary part) is refused; one whose events set it is refitted without the largest
+    ordinary peak as above when a fit remains, the events damping what that moves. Seed maxima are not split: their own bootstrap interval
     (``[extremes] mpm_interval``) says how well their seeds pin the MPM.
 Why excess over the mean
     The Weibull is fitted to the peaks' excess over the mean tension; the mean (the
@@ -43,10 +46,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import InputError
-from .distributions import MPM_QUANTILE, STORM_DURATION
+from .distributions import MIN_PEAKS, MPM_QUANTILE, STORM_DURATION
 from .snatch import MIN_SEEDS, PopulationSample, competing_risk_storm, pool_populations
 
-__all__ = ["STABILITY_FACTOR", "MIN_HALF_PEAKS", "MIN_DROP_PEAKS", "STABILITY_REASON_WORDS", "is_stability_reason",
+__all__ = ["STABILITY_FACTOR", "MIN_HALF_PEAKS", "MIN_DROP_PEAKS", "ORDINARY_SHARE", "STABILITY_REASON_WORDS", "is_stability_reason",
            "StabilityCheck", "split_halves", "stability_check", "refuse_unstable"]
 
 #: Largest accepted ratio (either way) of a half's storm-MPM excess over the mean tension to
@@ -72,6 +75,9 @@ MIN_HALF_PEAKS: int = 50
 #: with a fitted shape of 0.6-0.8 moves by more than 1.5 in 63-78 % of cells of 20-40 peaks. Fewer than this:
 #: no check can show the MPM stable, and a cell that governs a verdict number is refused.
 MIN_DROP_PEAKS: int = 30
+#: Share of ``-ln P(M <= MPM)`` from the ordinary peaks above which they set a cell's MPM [-]:
+#: at half or more the MPM moves with their fit as much as with the events'.
+ORDINARY_SHARE: float = 0.5
 
 #: Words every reason of this check holds, and no other not-assessable reason does.
 STABILITY_REASON_WORDS: tuple[str, ...] = ("is not stable:", "too few to show the competing_risk MPM")
@@ -179,7 +185,8 @@ def split_halves(samples: Sequence) -> tuple[PopulationSample, PopulationSample]
 
 def stability_check(samples: Sequence, *, mpm: float, level: float, storm_duration: float = STORM_DURATION,
                     n_parameters: int = 3, method: str = "mle", pooled_tail=None,
-                    factor: float = STABILITY_FACTOR, min_half_peaks: int = MIN_HALF_PEAKS) -> StabilityCheck:
+                    factor: float = STABILITY_FACTOR, min_half_peaks: int = MIN_HALF_PEAKS,
+                    ordinary_share: float = 1.0) -> StabilityCheck:
     """Refit the competing risks on each half of a cell and compare the MPMs (module notes).
 
     Parameters
@@ -196,6 +203,8 @@ def stability_check(samples: Sequence, *, mpm: float, level: float, storm_durati
         Accepted ratio either way [-].
     min_half_peaks : int
         Fewest ordinary peaks a half needs to be refitted.
+    ordinary_share : float
+        The ordinary part's share of ``-ln P(M <= mpm)`` in the whole cell's fit [-].
 
     Returns
     -------
@@ -208,7 +217,9 @@ def stability_check(samples: Sequence, *, mpm: float, level: float, storm_durati
     pooled = pool_populations([_as_population(s) for s in samples])
     n_all = int(np.count_nonzero(pooled.population == 0))
     if n_all < 2 * min_half_peaks:  # too few to split: without its largest peak
-        if n_all < MIN_DROP_PEAKS:
+        if n_all < MIN_DROP_PEAKS and (ordinary_share >= ORDINARY_SHARE or n_all <= MIN_PEAKS):
+            if ordinary_share < ORDINARY_SHARE:  # the events set the MPM and no refit remains: not checked
+                return StabilityCheck(False, True, (), float(factor), float(mpm), (), (), "drop_largest", n_all)
             return StabilityCheck(True, False, (), float(factor), float(mpm), (), (), "too_few", n_all)
         drop = int(np.flatnonzero(pooled.population == 0)[np.argmax(pooled.excess[pooled.population == 0])])
         keep = np.arange(pooled.excess.size) != drop

@@ -312,9 +312,12 @@ def check_governing_stability(table: pd.DataFrame, assessments: dict, inputs: di
                         or a.estimates.competing_risk is None or a.estimates.competing_risk.ordinary is None):
                     continue
                 samples, pooled_tail = inputs[key]
+                crs = a.estimates.competing_risk
+                total = float(crs.logcdf(a.verdict.mpm))
+                share = float(crs.ordinary.logcdf(a.verdict.mpm)) / total if total < 0 else 1.0
                 check = stability_check(samples, mpm=a.verdict.mpm, level=a.estimates.mean_tension,
                                         storm_duration=storm, n_parameters=int(opts["n_parameters"]),
-                                        method=opts["method"], pooled_tail=pooled_tail)
+                                        method=opts["method"], pooled_tail=pooled_tail, ordinary_share=share)
                 if check.stable:
                     continue
                 logger.info("cell %s not assessable: %s", key, check.reason())
