@@ -7,7 +7,7 @@ a study's worker reduces a record (:func:`moorfat.sim.reducers.record_peak_sampl
 between mean up-crossings of the history with the integrator's turning points). Several
 records are seeds of one sea state: their peaks are pooled
 (:func:`moorfat.extremes.pool_peaks`) and fitted as one study cell
-(:func:`moorfat.studies.loads.fit_cell`): a Weibull of the peaks, the Gumbel of the
+(:func:`moorfat.studies.cell_fits.fit_cell`): a Weibull of the peaks, the Gumbel of the
 storm maximum, the MPM (its 37 % quantile) and q90, and with two or more records the
 Gumbel of the seed maxima. The conventions and what the fit assumes are in
 :mod:`moorfat.extremes`.
@@ -110,7 +110,7 @@ def _fit(sample, args: argparse.Namespace, source: str):
     """The study cell's fit of the pooled peaks; a failed or unbounded fit is an InputError."""
     import warnings
 
-    from ..studies.loads import fit_cell
+    from ..studies.cell_fits import fit_cell
 
     opts = {"storm_duration": float(args.duration), "n_parameters": args.n_parameters, "method": args.method,
             "tail_quantile": args.tail_quantile, "n_bootstrap": int(args.bootstrap)}

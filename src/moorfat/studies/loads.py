@@ -41,18 +41,17 @@ from __future__ import annotations
 import logging
 import math
 import re
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
 from ..constants import SECONDS_PER_HOUR, SECONDS_PER_YEAR
+from .cell_fits import fit_cell, fit_cells  # noqa: F401  (fit_cell's home before)
 from .contours import contour_points, contour_records  # noqa: F401  (their home before)
-from .governing import MAX_GOVERNING_SEEDS, assess_cell_samples
-from ..errors import InputError
+from .governing import (MAX_GOVERNING_SEEDS, assess_cell_samples, check_governing_stability, largest_mpm_keys,
+                        log_not_assessable, long_term_governing, returns_after_refusals)
 
-if TYPE_CHECKING:
-    from ..extremes.short_term import PeakSample, ShortTermExtremes
 
 logger = logging.getLogger(__name__)
 
@@ -70,95 +69,10 @@ EXTREMES_DEFAULTS: dict[str, Any] = {
 
 
 
-def fit_cell(sample: PeakSample, opts: dict) -> ShortTermExtremes:
-    """Short-term extremes of one cell's pooled peaks with the ``[extremes]`` choices.
-
-    Parameters
-    ----------
-    sample : moorfat.extremes.PeakSample
-        The seeds' peaks pooled (:func:`moorfat.extremes.pool_peaks`).
-    opts : dict
-        The ``[extremes]`` options (:attr:`moorfat.studies.spec.StudySpec.extremes`): ``storm_duration`` [s],
-        ``n_parameters``, ``method``, ``tail_quantile`` (an upper-tail fit, 2-parameter
-        MLE, above this quantile of the cell's peaks) and ``n_bootstrap``.
-
-    Returns
-    -------
-    moorfat.extremes.ShortTermExtremes
-    """
-    from ..extremes.short_term import short_term_extremes
-
-    threshold = None
-    if opts["tail_quantile"] is not None and sample.n_peaks:
-        threshold = float(np.quantile(sample.peaks, opts["tail_quantile"]))
-    kw = {"n_parameters": 2, "method": "mle"} if threshold is not None else {
-        "n_parameters": int(opts["n_parameters"]), "method": opts["method"]}
-    return short_term_extremes(sample, storm_duration=float(opts["storm_duration"]), threshold=threshold,
-                               n_bootstrap=int(opts["n_bootstrap"]), **kw)
-
-
-def _fit(samples: list, opts: dict):
-    from ..extremes.short_term import pool_peaks
-
-    return fit_cell(pool_peaks(samples), opts)
-
-
-def _fit_job(job):
-    """(Weibull extremes or None, why not, the cell's verdict) of one cell."""
-    import warnings
-
-    samples, opts, pooled_tail = job
-    assessment = assess_cell_samples(samples, opts, pooled_tail=pooled_tail)
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)  # overflow of a runaway fit: judged below
-            ext = _fit(samples, opts)
-    except (InputError, ValueError, ArithmeticError) as exc:  # a cell whose peaks no Weibull fits
-        return None, f"{type(exc).__name__}: {exc}", assessment
-    if not (math.isfinite(ext.mpm) and math.isfinite(ext.q90)):
-        return None, (f"the fitted Weibull (shape {ext.weibull.shape:.3g}) extrapolates to an unbounded storm "
-                      "maximum (a snatch mixture: fit the upper tail, extremes.tail_quantile)"), assessment
-    return ext, None, assessment
-
-
-def _fit_group(job) -> list:
-    """The fits of one group's cells (one configuration and tide case: :func:`_fit_job` each), their
-    events' tails pooled among them first (:func:`moorfat.extremes.cells.pooled_cell_tails`)."""
-    from ..extremes.cells import pooled_cell_tails  # cells with too few events: a tail from their neighbours
-
-    cells, opts = job
-    pooled = pooled_cell_tails({key: samples for key, samples in cells})
-    return [_fit_job((samples, opts, pooled.get(key))) for key, samples in cells]
-
-
-def _fit_all(cells: list, opts: dict) -> list:
-    """The cells' fits, ``cells`` a list of (key, samples), in their order; a group of cells
-    sharing configuration and tide case (``key[0]``, ``key[-1]``: their events' tails are pooled
-    among them) is one job, on all cores when there are many cells (each group is independent)."""
-    from .pool import default_workers
-
-    groups: dict = {}
-    for key, samples in cells:
-        groups.setdefault((key[0], key[-1]), []).append((key, samples))
-    jobs = [(members, opts) for members in groups.values()]
-    n = default_workers()
-    if len(cells) < 50 or n < 2 or len(jobs) < 2:
-        done = [_fit_group(j) for j in jobs]
-    else:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
-
-        ctx = multiprocessing.get_context("fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn")
-        with ProcessPoolExecutor(n, mp_context=ctx) as pool:
-            done = list(pool.map(_fit_group, jobs, chunksize=max(1, len(jobs) // (8 * n))))
-    by_key = {key: r for (members, _), rows in zip(jobs, done) for (key, _), r in zip(members, rows)}
-    return [by_key[key] for key, _ in cells]
-
-
 def cell_extremes(frame: pd.DataFrame, peaks: list, opts: dict, *, exposure=None,
                   group: tuple = ("configuration", "sea_state", "tide"),
-                  unfitted_note: str = "each listed with its reason in the extremes table"
-                  ) -> tuple[pd.DataFrame, dict, dict]:
+                  unfitted_note: str = "each listed with its reason in the extremes table",
+                  inputs: dict | None = None) -> tuple[pd.DataFrame, dict, dict]:
     """Short-term extremes of every cell from the records' peaks, and each cell's verdict.
 
     Parameters
@@ -175,6 +89,9 @@ def cell_extremes(frame: pd.DataFrame, peaks: list, opts: dict, *, exposure=None
         contour's design points, not cells of the site) ``exposure_s`` is 0.
     unfitted_note : str
         What becomes of the cells no Weibull fits, for the one log line that counts them.
+    inputs : dict, optional
+        Filled with cell key -> (records' peaks, pooled event tail or None) for the stability check
+        (:func:`moorfat.studies.governing.check_governing_stability`); the caller then logs the count.
 
     Returns
     -------
@@ -195,7 +112,9 @@ def cell_extremes(frame: pd.DataFrame, peaks: list, opts: dict, *, exposure=None
     idx = frame.groupby(list(group), sort=True).indices
     jobs = [(key, where, [peaks[i] for i in where if peaks[i] is not None]) for key, where in idx.items()]
     jobs = [j for j in jobs if j[2]]
-    results = _fit_all([(key, samples) for key, _, samples in jobs], opts)
+    results, pooled = fit_cells([(key, samples) for key, _, samples in jobs], opts)
+    if inputs is not None:
+        inputs.update({key: (samples, pooled.get(key)) for key, _, samples in jobs})
     seconds = {} if exposure is None else {
         (int(ss), int(t)): float(v) for ss, row in zip(exposure["sea_state"].values, exposure.transpose(
             "sea_state", "tide").values) for t, v in zip(exposure["tide"].values, row)}
@@ -223,14 +142,8 @@ def cell_extremes(frame: pd.DataFrame, peaks: list, opts: dict, *, exposure=None
         more = f"; {len(unfitted) - 3} other reason(s)" if len(unfitted) > 3 else ""
         logger.warning("extremes of %d of %d cells not fitted (%s): %s%s", sum(unfitted.values()), len(jobs),
                        unfitted_note, reasons, more)
-    n_out = sum(1 for a in assessments.values() if not a.assessable)
-    if n_out:
-        from ..extremes.cells import reason_counts
-
-        top = "; ".join(f"{n} x {text}" for text, n in reason_counts(
-            [a.verdict.reason for a in assessments.values() if not a.assessable])[:2])
-        logger.warning("%d of %d cells not assessable (reasons and remedies in the extremes table): %s", n_out,
-                       len(assessments), top)
+    if inputs is None:
+        log_not_assessable(assessments)
     table = pd.DataFrame(out)
     if len(table):  # the old columns as they were, the verdict's after them
         table = pd.concat([table, pd.DataFrame(verdicts, columns=list(VERDICT_COLUMNS))], axis=1)
@@ -277,9 +190,13 @@ def contour_tensions(cases: pd.DataFrame, peaks: list, opts: dict, contour, *, g
 
     from ..extremes.long_term import contour_return_tension
 
-    table, fits, assessments = cell_extremes(cases, peaks, opts, group=("configuration", "point", "tide"),
+    inputs, group = {}, ("configuration", "point", "tide")
+    table, fits, assessments = cell_extremes(cases, peaks, opts, group=group, inputs=inputs,
                                              unfitted_note="cells of the contour's design points; left out of its "
                                                            "largest MPM")
+    table, assessments, _ = check_governing_stability(table, assessments, inputs, opts,  # its largest MPM: stable
+                                                      lambda t, a, _: largest_mpm_keys(t, group), group=group)
+    log_not_assessable(assessments)
     out = []
     for c, g in table.groupby("configuration"):
         per_point = []
@@ -486,9 +403,16 @@ def study_loads(study, frame: pd.DataFrame, peaks: list, configurations: pd.Data
     opts = spec.extremes
     from .runner import run_records
 
-    table, fits, assessments = cell_extremes(frame, peaks, opts, exposure=exposure["seconds"])
+    inputs: dict = {}
+    table, fits, assessments = cell_extremes(frame, peaks, opts, exposure=exposure["seconds"], inputs=inputs)
     returns = return_tensions(table, fits, opts)
     verdict_returns = verdict_return_tensions(table, assessments, opts)
+    # the cells that govern a verdict number must be stable (extremes/stability.py): refused until they are
+    table, assessments, refused = check_governing_stability(
+        table, assessments, inputs, opts, long_term_governing(verdict_returns, opts, verdict_return_tensions))
+    log_not_assessable(assessments)
+    verdict_returns = returns_after_refusals(verdict_returns, table, assessments, refused, opts,
+                                             verdict_return_tensions)
     if (opts["governing_seeds"] or opts["mpm_interval"]) and len(table):
         from .governing import refine_governing_cells
 
