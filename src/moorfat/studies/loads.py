@@ -57,7 +57,7 @@ logger = logging.getLogger(__name__)
 
 __all__ = ["EXTREMES_DEFAULTS", "MAX_GOVERNING_SEEDS", "fit_cell", "cell_extremes", "assess_cell_samples",
            "return_tensions", "verdict_return_tensions", "contour_records", "contour_tensions", "uls_table",
-           "verdict_uls_table", "verdict_columns", "study_loads"]
+           "verdict_uls_table", "verdict_columns", "held_against_design_storms", "study_loads"]
 
 #: Defaults of a study's ``[extremes]`` table (the options dict this stage reads; the keys'
 #: types and ranges are :func:`moorfat.inputs.schema.extremes_fields`).
@@ -131,6 +131,8 @@ def cell_extremes(frame: pd.DataFrame, peaks: list, opts: dict, *, exposure=None
             reason = re.sub(r" = [^:]*:", ":", str(error), count=1)  # the rule, without the cell's value
             unfitted[reason] = unfitted.get(reason, 0) + 1
             row.update({"mpm_N": np.nan, "warnings": f"not fitted: {error}"})
+            # the records' largest tension is a fact of the cell, not of a fit (the checks against it need it)
+            row["largest_peak_N"] = float(assessment.verdict.largest_peak)
         row["exposure_s"] = 0.0 if exposure is None else seconds[(int(first["sea_state"]), int(first["tide"]))]
         if ext is not None:
             fits[key] = ext
@@ -182,7 +184,8 @@ def contour_tensions(cases: pd.DataFrame, peaks: list, opts: dict, contour, *, g
     pandas.DataFrame
         ``configuration``, ``return_period_years``, ``method`` (``contour``), ``tension_N``,
         ``point``, ``hs``, ``tp``; then the verdict's rows (``verdict_contour``: the largest
-        assessable MPM, ``cells_not_assessable``, and the governing storm's IEC TS 62600-2
+        assessable MPM, ``cells_not_assessable``, ``largest_peak_N`` (the largest tension
+        simulated in the design points' records [N]), and the governing storm's IEC TS 62600-2
         survival peak-period band ``survival_tp_low_s``, ``survival_tp_high_s`` for its
         Hs, :func:`moorfat.waves.load_cases.survival_tp_band`, with ``gravity`` [m/s^2]).
     """
@@ -217,6 +220,8 @@ def contour_tensions(cases: pd.DataFrame, peaks: list, opts: dict, contour, *, g
         row = {"configuration": c, "return_period_years": float(opts["design_return_period"]),
                "method": "verdict_contour", "tension_N": np.nan, "point": np.nan, "hs": np.nan, "tp": np.nan,
                "cells_not_assessable": int((~g["assessable"]).sum())}
+        if "largest_peak_N" in g and g["largest_peak_N"].notna().any():  # what the design storms reached
+            row["largest_peak_N"] = float(g["largest_peak_N"].max())
         if len(ok):
             best = ok.loc[ok["verdict_mpm_N"].idxmax()]
             lo, hi, _ = survival_tp_band(float(best["hm0"]), g=gravity)
@@ -286,6 +291,53 @@ def _held_against_peaks(rt: pd.DataFrame, cells: pd.DataFrame) -> pd.DataFrame:
                    "more seeds or longer records for them, [extremes] governing_seeds, would settle it)"
                    if rt.loc[i, "cells_not_assessable"] else ""))
         rt.loc[below, "tension_N"] = np.nan
+    return rt
+
+
+def held_against_design_storms(rt: pd.DataFrame, contour_rows: pd.DataFrame) -> pd.DataFrame:
+    """A verdict long-term return tension more than :data:`~moorfat.extremes.verdict.MAX_PEAK_RATIO`
+    times the largest peak simulated in the configuration's design storms is not assessable.
+
+    The design storms are the site's sea states of the design return period (the IFORM
+    contour's points, simulated in their records: ``largest_peak_N`` of the
+    ``verdict_contour`` rows); a long-term value of that period or less that lies more than
+    twice above everything they reached extrapolates farther than the cell rule lets any
+    storm maximum go beyond its records (a heavy event tail far out), so it is refused with
+    the reason like the cell rule, never kept as a number. Longer periods are left as they are.
+
+    Parameters
+    ----------
+    rt : pandas.DataFrame
+        The verdict's long-term rows (:func:`verdict_return_tensions`).
+    contour_rows : pandas.DataFrame
+        :func:`contour_tensions` rows.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``rt`` with the values refused set to NaN and their ``not_assessable_reason``.
+    """
+    from ..extremes.verdict import MAX_PEAK_RATIO
+
+    if not len(rt) or not len(contour_rows) or "largest_peak_N" not in contour_rows:
+        return rt
+    rows = contour_rows[contour_rows["method"] == "verdict_contour"].dropna(subset=["largest_peak_N"])
+    storms = dict(zip(rows["configuration"], zip(rows["largest_peak_N"].astype(float),
+                                                 rows["return_period_years"].astype(float))))
+    rt = rt.copy()
+    for i in rt.index:
+        c = rt.loc[i, "configuration"]
+        if c not in storms or not np.isfinite(rt.loc[i, "tension_N"]):
+            continue
+        peak, period = storms[c]
+        t, n = float(rt.loc[i, "tension_N"]), float(rt.loc[i, "return_period_years"])
+        if n <= period * (1 + 1e-9) and t > MAX_PEAK_RATIO * peak:
+            rt.loc[i, "not_assessable_reason"] = (
+                f"{t / 1e6:.3g} MN is {t / peak:.3g} x the largest peak simulated in the {period:g}-year design "
+                f"storms, {peak / 1e6:.3g} MN (more than {MAX_PEAK_RATIO:g} x): the long-term distribution "
+                "extrapolates beyond what those storms reach (a heavy event tail far out); seeds of storm length "
+                "for its governing cells ([extremes] governing_seeds) or longer records would settle it")
+            rt.loc[i, "tension_N"] = np.nan
     return rt
 
 
@@ -434,8 +486,9 @@ def study_loads(study, frame: pd.DataFrame, peaks: list, configurations: pd.Data
         crun = run_records(records, out=out, executor=executor, progress=progress)
         res["n_failed_contour"] += sum(1 for r in crun.rows if r.get("error"))
         cpeaks = [None if r is None else r.peaks for r in crun.results()]
-        returns = pd.concat([returns, contour_tensions(ccases, cpeaks, opts, contour,
-                                                                  gravity=rs0.environment.g)], ignore_index=True)
+        crows = contour_tensions(ccases, cpeaks, opts, contour, gravity=rs0.environment.g)
+        returns = pd.concat([returns, crows], ignore_index=True)
+        verdict_returns = held_against_design_storms(verdict_returns, crows)
     conf = configurations.copy()
     mpm = table.groupby("configuration")["mpm_N"].max() if len(table) else pd.Series(dtype=float)
     # the governing cell's MPM, and the design return period's tension both ways, named by the period
