@@ -236,8 +236,9 @@ def _long_term_roots(cells: Sequence, m: np.ndarray, lo: np.ndarray, hi: np.ndar
     every open bracket (a cell's distribution is one call however many points, where a scalar
     root search calls every cell per point) and keeps the grid interval where ``g`` turns
     non-negative (:func:`~moorfat.extremes.distributions.narrow_to_crossing`), until it is
-    narrower than ``1e-9`` of the value (the tolerance of the Brent search this replaces). ``lo`` is returned where ``g(lo) > 0`` (rounding at a one-cell
-    table, where ``lo == hi == t_N``), ``hi`` where ``g(hi) < 0``.
+    narrower than ``1e-9`` of the value (the tolerance of the Brent search this replaces).
+    ``lo`` is returned where ``g(lo) > 0`` (rounding at a one-cell table, where
+    ``lo == hi == t_N``), ``hi`` where ``g(hi) < 0``.
     """
     if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
         raise ValueError("the long-term bracket is not finite (a cell without a quantile)")

@@ -377,8 +377,7 @@ class CompetingRiskStorm:
         return self._bound(q, form), self._bound(math.sqrt(q), form)
 
     def _solve(self, q: np.ndarray, form: str) -> np.ndarray:
-        lo = np.array([self._bound(v, form) for v in q])
-        hi = np.array([self._bound(math.sqrt(v), form) for v in q])
+        lo, hi = np.array([self.quantile_bounds(float(v), form=form) for v in q]).reshape(-1, 2).T
         logq = np.log(q)
         hi = narrow_to_crossing(lambda x, rows: self.logcdf(x, form=form) >= logq[rows, None], lo, hi,
                                 rtol=1e-12, n_grid=_GRID)
