@@ -43,14 +43,14 @@ tether's spring), not by RK4's stability; near contacts, slack and locks the sub
 ``P_DT_FINE`` stay RK4. Rigid lines never take this path (their records are unchanged).
 
 Every evaluated tension (each step and sub-step start, and the value just before a
-located switch) is one point of the record's history (:func:`_record_point`, the one
+located switch) is one point of the record's history (:func:`record_point`, the one
 place the extremes, turning points and event peaks are kept); its turning points (local
 maxima and minima, with their times), the first and the last point and the point at the
 summary start go into ``tp`` whatever the output step, so that the counts and extremes of
 the record see the contact and slack peaks. The loop's parts are compiled helpers of this
 module (the sub-step plan :func:`_n_substeps` / :func:`_next_fraction`, the stop events
-:func:`_stop_event`, the switch search :func:`_locate_switch`, the line-state switch
-:func:`_line_switch`, the interval's sums :func:`_accumulate`).
+:func:`stop_event`, the switch search :func:`_locate_switch`, the line-state switch
+:func:`_line_switch`, the interval's sums :func:`accumulate`).
 
 The parameter vector ``p`` is assembled by :func:`moorfat.sim.simulation._parameters`; its
 slots are the ``P_*`` constants below.
@@ -76,16 +76,14 @@ from .dynamics import (  # noqa: F401  (re-exported: P_* slots and forces are us
     slack_rate, stage_quadrature, stop_force, stop_spring, stroke_state,
 )
 from .tracking import first_crossing, hermite, push_point, track_turning_point  # noqa: F401
+from .history import (  # noqa: F401  (re-exported: the S_* slots are read by simulation, moordyn and reducers)
+    N_DENSE, N_EVENT_COLS, N_STATS, S_E_RAD, S_E_STOP, S_EFFECTIVE, S_ENERGY, S_ENGAGED_STEPS, S_FAIL, S_HITS_LO,
+    S_HITS_UP, S_INTERVALS, S_MAX, S_MAX_ENTRY, S_MIN, S_N, S_N_EVENTS, S_SLACK_EVENTS, S_SLACK_STEPS, S_SPAN, S_SUM,
+    S_SUM2, S_T_MAX, S_T_MIN, S_W_EXC,
+    accumulate, close_event, close_open_events, dense_point, interior_extremum, open_event, open_slack, record_point,
+    reset_stats, stop_event, update_peaks,
+)
 
-# stats vector slots
-S_N, S_SUM, S_SUM2, S_MAX, S_MIN, S_ENERGY, S_SLACK_STEPS, S_T_MAX, S_T_MIN = range(9)
-S_FAIL = 9  # 4 slots: failed state
-S_EFFECTIVE, S_W_EXC, S_E_RAD, S_E_STOP = 13, 14, 15, 16
-S_HITS_UP, S_HITS_LO, S_SLACK_EVENTS, S_N_EVENTS, S_MAX_ENTRY, S_ENGAGED_STEPS, S_SPAN = 17, 18, 19, 20, 21, 22, 23
-S_INTERVALS = 24  # integration intervals taken (RK4 steps, sub-steps and located pieces): the kernel's work
-N_STATS = 25
-#: event table columns: kind (1 upper stop, -1 lower stop, 2 slack), t_start, t_end, peak T, t_peak, entry T
-N_EVENT_COLS = 6
 #: output columns: surge, heave, stroke, tension, power, effective power, stop force, state
 N_OUT = 8
 
@@ -100,92 +98,6 @@ def _quad(f0, f1, f2, u):
 def _excitation(fex, j, u):
     """Excitation ``(F_x, F_z)`` [N] at fraction ``u`` of the step whose half-step samples start at row ``j``."""
     return (_quad(fex[j, 0], fex[j + 1, 0], fex[j + 2, 0], u), _quad(fex[j, 1], fex[j + 1, 1], fex[j + 2, 1], u))
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _open_event(events, stats, kind, t, entry):
-    """Open an event of ``kind`` at ``t`` [s] with entry tension ``entry`` [N]; returns its row."""
-    k = int(stats[S_N_EVENTS])
-    stats[S_N_EVENTS] += 1.0
-    if k < events.shape[0]:
-        events[k, 0] = kind
-        events[k, 1] = t
-        events[k, 2] = -1.0
-        events[k, 3] = 0.0
-        events[k, 4] = t
-        events[k, 5] = entry
-    return k
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _close_event(events, k, t):
-    """Close the open event in row ``k`` (-1: none) at ``t`` [s]; returns -1 (no event open)."""
-    if k >= 0 and k < events.shape[0]:
-        events[k, 2] = t
-    return -1
-
-
-@numba.njit(cache=True, error_model="numpy", inline="always")
-def _update_peaks(events, stats, first_active, t, tension, after):
-    """Raise the peaks of the open events and of those closed less than ``after`` [s] before ``t``.
-
-    Returns the first row still active (the rows before it closed more than ``after`` ago).
-    """
-    last = min(int(stats[S_N_EVENTS]), events.shape[0])
-    while first_active < last and events[first_active, 2] >= 0.0 and events[first_active, 2] + after < t:
-        first_active += 1
-    for e in range(first_active, last):
-        if events[e, 2] < 0.0 or t <= events[e, 2] + after:
-            if tension > events[e, 3]:
-                events[e, 3] = tension
-                events[e, 4] = t
-    return first_active
-
-
-@numba.njit(cache=True, error_model="numpy", inline="always")
-def _record_point(stats, tp, n_tp, tp_state, events, first_active, t, tension, counted, force, peaks, after):
-    """One point ``(t, tension)`` of the evaluated tension history (the statistics, written once).
-
-    The extremes with their times (if ``counted``, i.e. past the summary start), the
-    turning-point tracker (``force`` stores the point whatever it is) and, if ``peaks``,
-    the peaks of the active events (:func:`_update_peaks`). Returns ``(tp, n_tp,
-    first_active)``.
-    """
-    if counted:
-        if tension > stats[S_MAX]:
-            stats[S_MAX] = tension
-            stats[S_T_MAX] = t
-        if tension < stats[S_MIN]:
-            stats[S_MIN] = tension
-            stats[S_T_MIN] = t
-    tp, n_tp = track_turning_point(tp, n_tp, tp_state, t, tension, force)
-    if peaks:
-        first_active = _update_peaks(events, stats, first_active, t, tension, after)
-    return tp, n_tp, first_active
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _stop_event(events, stats, p, extra, engaged, ev_stop, t, t_from):
-    """The engaged stop changed to ``engaged`` at ``t`` [s]: close the open stop event, open a new one.
-
-    A new contact past the summary start ``t_from`` [s] counts as a hit and records its
-    entry tension (the tension jump of a damper stop entered at rate q', a model property).
-    Returns the open stop event's row (-1: none).
-    """
-    ev_stop = _close_event(events, ev_stop, t)
-    if engaged != 0 and t >= t_from:
-        if engaged > 0:
-            stats[S_HITS_UP] += 1.0
-        else:
-            stats[S_HITS_LO] += 1.0
-        entry = p[P_FP] + p[P_K] * extra[0] + pto_force(p, extra[1]) + (
-            p[P_C_STOP] * extra[1] if p[P_STOP_LAW] == 1.0 else 0.0)
-        if entry < 0.0:
-            entry = 0.0
-        if entry > stats[S_MAX_ENTRY] and engaged > 0:
-            stats[S_MAX_ENTRY] = entry
-        ev_stop = _open_event(events, stats, float(engaged), t, entry)
-    return ev_stop
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -322,34 +234,6 @@ def _locate_switch(y, ysave, k1, k2, pre, q0, qd0, hh, f1x, f1z, slack, lock, co
     return theta, new_contact, tighten, loosen
 
 
-@numba.njit(cache=True, error_model="numpy", inline="always")
-def _accumulate(stats, acc, w, slack0, engaged):
-    """Add an interval of ``w`` [s] to the summary: its energies and tension moments (``acc``,
-    RK4's quadrature), the time slack and engaged (rectangle rule on the interval start)."""
-    stats[S_N] += w
-    stats[S_ENERGY] += acc[0]
-    stats[S_EFFECTIVE] += acc[1]
-    stats[S_W_EXC] += acc[2]
-    stats[S_E_RAD] += acc[3]
-    stats[S_E_STOP] += acc[4]
-    stats[S_SUM] += acc[5]
-    stats[S_SUM2] += acc[6]
-    if slack0 == 1:
-        stats[S_SLACK_STEPS] += w
-    if engaged != 0:
-        stats[S_ENGAGED_STEPS] += w
-    stats[S_SPAN] += w
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _open_slack(events, stats, t, t_from):
-    """The line goes slack at ``t`` [s]: count and open a slack event past ``t_from``; returns its row (-1: none)."""
-    if t >= t_from:
-        stats[S_SLACK_EVENTS] += 1.0
-        return _open_event(events, stats, 2.0, t, 0.0)
-    return -1
-
-
 @numba.njit(cache=True, error_model="numpy")
 def _line_switch(y, p, slack, lock, contact, loosen, tighten, t_end, t_from, stats, events, ev_slack):
     """The line state (taut / slack) at the end of a (sub-)step at ``t_end`` [s], applied to ``y``.
@@ -374,14 +258,14 @@ def _line_switch(y, p, slack, lock, contact, loosen, tighten, t_end, t_from, sta
     if p[P_KT] > 0.0:
         now_slack = 1 if p[P_KT] * (ell - y[4]) + fp <= 0.0 else 0
         if now_slack == 1 and slack == 0:
-            ev_slack = _open_slack(events, stats, t_end, t_from)
+            ev_slack = open_slack(events, stats, t_end, t_from)
         elif now_slack == 0 and slack == 1:
-            ev_slack = _close_event(events, ev_slack, t_end)
+            ev_slack = close_event(events, ev_slack, t_end)
         return now_slack, ev_slack
     if slack == 0:
         if lock == 2:
             if ell < y[4] - 1e-6:  # the locked line goes slack as the floater moves in
-                return 1, _open_slack(events, stats, t_end, t_from)
+                return 1, open_slack(events, stats, t_end, t_from)
             if p[P_TETHER] == 0.0:
                 # held on the circle: remove the integration drift off the constraint
                 dzl = y[1] + p[P_L]
@@ -399,7 +283,7 @@ def _line_switch(y, p, slack, lock, contact, loosen, tighten, t_end, t_from, sta
         f, fs, e = line_resistance(p, ell, elld, lock, contact)
         if fp + f < 0.0 or loosen:
             slack = 1
-            ev_slack = _open_slack(events, stats, t_end, t_from)
+            ev_slack = open_slack(events, stats, t_end, t_from)
         y[4] = ell
         return slack, ev_slack
     if ell >= y[4] or tighten:
@@ -409,7 +293,7 @@ def _line_switch(y, p, slack, lock, contact, loosen, tighten, t_end, t_from, sta
             lost = plastic_stop(y, p)
             if t_end >= t_from:
                 stats[S_E_STOP] += lost
-        return 0, _close_event(events, ev_slack, t_end)
+        return 0, close_event(events, ev_slack, t_end)
     return slack, ev_slack
 
 
@@ -451,29 +335,13 @@ def _step(y, h, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, n
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _reset_stats(stats):
-    """Zero the running statistics (extremes at -/+1e300, so the first point sets them)."""
-    stats[:] = 0.0
-    stats[S_MAX] = -1e300
-    stats[S_MIN] = 1e300
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _close_open_events(events, stats, t):
-    """Close the events still open at the record's end ``t`` [s]."""
-    for e in range(min(int(stats[S_N_EVENTS]), events.shape[0])):
-        if events[e, 2] < 0.0:
-            events[e, 2] = t
-
-
-@numba.njit(cache=True, error_model="numpy")
 def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_every, stats, lock_schedule, events, tp):
     """Classic RK4 with the state-space radiation model, end stops, slack line and locks.
 
     Steps of ``dt`` [s], sub-stepped where stiff (:func:`_n_substeps`); with the damper law
     each interval's first switch is located (:func:`_locate_switch`), the interval redone up
     to it and the rest re-planned (:func:`_next_fraction`); every evaluated tension is a
-    history point (:func:`_record_point`); the line state switches at interval ends
+    history point (:func:`record_point`); the line state switches at interval ends
     (:func:`_line_switch`). See the module's description.
 
     Parameters
@@ -521,7 +389,7 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
     n_tp = 0
     start = int(p[P_SUM_FROM])
     t_from = start * dt
-    _reset_stats(stats)
+    reset_stats(stats)
     dt_fine = p[P_DT_FINE]
     after = p[P_EVENT_AFTER]
     lock_mode = int(p[P_LOCK_MODE])
@@ -546,7 +414,7 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
         if step % out_every == 0:
             _write_output(out, step // out_every, y, extra, p, slack)
         if step == n_steps:
-            tp, n_tp, first_active = _record_point(stats, tp, n_tp, tp_state, events, first_active, step * dt,
+            tp, n_tp, first_active = record_point(stats, tp, n_tp, tp_state, events, first_active, step * dt,
                                                    extra[2], step >= start, True, False, after)
             break
         lock_switch = lock_mode == 1 and lock_schedule[step + 1] != lock_schedule[step]
@@ -571,9 +439,9 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
             engaged = int(extra[5])
             slack0 = slack
             if engaged != prev_engaged:
-                ev_stop = _stop_event(events, stats, p, extra, engaged, ev_stop, t, t_from)
+                ev_stop = stop_event(events, stats, p, extra, engaged, ev_stop, t, t_from)
                 prev_engaged = engaged
-            tp, n_tp, first_active = _record_point(stats, tp, n_tp, tp_state, events, first_active, t, extra[2],
+            tp, n_tp, first_active = record_point(stats, tp, n_tp, tp_state, events, first_active, t, extra[2],
                                                    step >= start, step == start and u0 == 0.0, True, after)
             if locate:
                 ysave[:] = y
@@ -598,7 +466,7 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                         t_sw = step * dt + u_end * dt
                         fx, fz = _excitation(fex, j, u_end)
                         derivative(y, fx, fz, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k2, pre)
-                        tp, n_tp, first_active = _record_point(stats, tp, n_tp, tp_state, events, first_active,
+                        tp, n_tp, first_active = record_point(stats, tp, n_tp, tp_state, events, first_active,
                                                                t_sw, pre[2], step >= start, False, True, after)
                         contact = new_contact
                         n_switch += 1
@@ -606,7 +474,7 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
             stats[S_INTERVALS] += 1.0
             if step >= start:
                 # the interval actually taken (a located switch shortens it: acc then holds the redone step's)
-                _accumulate(stats, acc, hh if u_end == u1 else (u_end - u0) * dt, slack0, engaged)
+                accumulate(stats, acc, hh if u_end == u1 else (u_end - u0) * dt, slack0, engaged)
             if bad or abs(y[0]) > p[P_ZMAX] or abs(y[1]) > p[P_ZMAX]:
                 stats[S_FAIL:S_FAIL + 4] = y[:4]
                 return step + 1, tp, n_tp
@@ -621,5 +489,5 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                 u = u_end
                 if u >= 1.0:
                     break
-    _close_open_events(events, stats, n_steps * dt)
+    close_open_events(events, stats, n_steps * dt)
     return -1, tp, n_tp

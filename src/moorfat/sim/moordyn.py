@@ -57,7 +57,7 @@ from .dynamics import P_TETHER, P_KT, derivative, effective_power, line_resistan
 from ..errors import InputError, SimulationError
 from .integrator import (N_EVENT_COLS, N_STATS, S_E_RAD, S_E_STOP, S_EFFECTIVE, S_ENERGY, S_ENGAGED_STEPS,
                          S_FAIL, S_HITS_LO, S_HITS_UP, S_MAX, S_MAX_ENTRY, S_MIN, S_N, S_N_EVENTS, S_SLACK_EVENTS,
-                         S_SLACK_STEPS, S_SPAN, S_SUM, S_SUM2, S_T_MAX, S_T_MIN, S_W_EXC, _open_event, _quad)
+                         S_SLACK_STEPS, S_SPAN, S_SUM, S_SUM2, S_T_MAX, S_T_MIN, S_W_EXC, _quad, open_event)
 from ..lines.moordyn import LineModel, MoorDynLine, line_statics, travel_time
 
 logger = logging.getLogger(__name__)
@@ -216,12 +216,12 @@ def _coupled_step(k, k_from, h, y, f, fex, j, u0, u1, p, p_free, geo, ss_a, ss_b
             entry = entry if entry > 0.0 else 0.0
             if engaged > 0 and entry > stats[S_MAX_ENTRY]:
                 stats[S_MAX_ENTRY] = entry
-            ev_open[0] = _open_event(events, stats, float(engaged), t, entry)
+            ev_open[0] = open_event(events, stats, float(engaged), t, entry)
         ev_open[2] = engaged
     if slack != ev_open[3]:
         if slack == 1 and inside:
             stats[S_SLACK_EVENTS] += 1.0
-            ev_open[1] = _open_event(events, stats, 2.0, t, 0.0)
+            ev_open[1] = open_event(events, stats, 2.0, t, 0.0)
         elif slack == 0:
             if ev_open[1] >= 0 and ev_open[1] < events.shape[0]:
                 events[int(ev_open[1]), 2] = t
