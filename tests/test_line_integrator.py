@@ -2,11 +2,12 @@
 
 An elastic tether in series with the massless translator makes the stroke a stiff mode,
 ``s' = (EA/L (ell - s) - K s) / C``, rate ``lam = (EA/L + K) / C`` (76 1/s for the 100 mm
-chain at C = 2e5 N s/m). :func:`moorfat.sim.dynamics.etd_step` takes its linear part
-exactly (Cox & Matthews 2002) and RK4's stages for the rest; the tests check the scheme's
-coefficients against the exact solution for a constant and a linear forcing and the
-records against RK4 with sub-steps 8 times finer than the ETD steps (an independent
-reference: the other scheme, converged).
+chain at C = 2e5 N s/m). :func:`moorfat.sim.dynamics.etd_step` takes the linear part of the
+tether's stretch ``w = ell - s`` exactly (Cox & Matthews 2002) and RK4's stages for the
+rest; the tests check the scheme's coefficients against the exact solution for a constant
+and a linear forcing and the records (their extremes, spread, power and rainflow damage)
+against RK4 with sub-steps 8 times finer than the ETD steps (an independent reference:
+the other scheme, converged), up to one step of ``lam h = 7.7``.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import math
 import numpy as np
 import pytest
 
+from moorfat.fatigue.counting import rainflow_arrays, tension_history
 from moorfat.sim import dynamics, integrator
 from moorfat.sim.simulation import SimulationSettings, simulate, summarize
 from moorfat.waves import irregular_wave
@@ -85,7 +87,11 @@ def _run(point, hydro, waves, monkeypatch, *, reference):
         ds = simulate(point, hydro, waves, SimulationSettings(duration=300.0, dt=0.1, output_step=0.1))
     finally:
         monkeypatch.setattr(integrator, "integrate", compiled)
-    return summarize(ds), seen
+    summary = summarize(ds)
+    history = tension_history(ds, start=float(summary["summary_start_s"] - ds.time[0]))
+    ranges, _, counts = rainflow_arrays(history.value)
+    summary["damage_m3"] = float(np.sum(ranges ** 3 * counts))  # Miner's sum of a slope-3 curve, to a factor
+    return summary, seen
 
 
 def test_compliant_record_matches_rk4_with_8x_finer_substeps(chain_point, cylinder_hydro, monkeypatch):
@@ -96,5 +102,33 @@ def test_compliant_record_matches_rk4_with_8x_finer_substeps(chain_point, cylind
     assert seen["exact"] == 1.0 and seen_ref["exact"] == 0.0
     assert seen["intervals"] * 6 < seen_ref["intervals"]
     assert etd["end_stop_hits_upper"] + etd["end_stop_hits_lower"] > 0  # contacts are in the record
-    for key in ("max_tension_N", "std_tension_N", "mean_power_W"):
+    for key in ("max_tension_N", "std_tension_N", "mean_power_W", "damage_m3"):
         assert etd[key] == pytest.approx(ref[key], rel=5e-3), key
+
+
+@pytest.mark.parametrize("damping, lam_h", [(2.0e5, 3.0), (6.0e5, 3.0), (6.0e6, 3.0), (2.0e5, 100.0)])
+def test_one_step_per_dt_holds_against_rk4_with_8x_finer_substeps(chain_point, cylinder_hydro, monkeypatch, damping,
+                                                                  lam_h):
+    """The stretch's ETD step at the bundled bound (lam h <= 3: 3 steps of 0.1 s at C = 2e5,
+    one above 5.2e5 N s/m) against RK4 8x finer: the largest tension to 2e-4, the rainflow
+    damage to 1e-3, the mean power to 2e-3. These need the dense output: at one step per
+    0.1 s without it the largest tension is up to 3.5e-4 low and the damage up to 1.9e-3
+    (C = 6e5, 6e6). One step of lam h = 7.7 (C = 2e5) stays stable, its power 1e-2 off."""
+    from moorfat.sim import assembly
+
+    monkeypatch.setattr(assembly, "ETD_LAMBDA_H", lam_h)
+    point = chain_point.with_device(pto_damping=damping)
+    waves = irregular_wave(lambda w: spectral_density(w, kind="torsethaugen", hm0=2.75, te=9.0), duration=300.0,
+                           seed=5)
+    etd, seen = _run(point, cylinder_hydro, waves, monkeypatch, reference=False)
+    ref, _ = _run(point, cylinder_hydro, waves, monkeypatch, reference=True)
+    lam = (point.device.tether_ea / point.tether_length + point.device.spring_stiffness) / damping
+    assert seen["exact"] == 1.0
+    # the former bound: lam h <= 0.75 and 30 tension samples per period of the floater on the chain (2 per step)
+    assert seen["intervals"] < 0.6 * 3000 * max(math.ceil(0.1 * lam / 0.75), 2)
+    at_bound = lam_h <= 3.0
+    tolerance = {"max_tension_N": 2e-4, "min_tension_N": 2e-4, "std_tension_N": 2e-4, "damage_m3": 1e-3,
+                 "mean_power_W": 2e-3} if at_bound else {"max_tension_N": 1e-3, "std_tension_N": 1e-3,
+                                                        "damage_m3": 3e-3, "mean_power_W": 1.5e-2}
+    for key, rel in tolerance.items():
+        assert etd[key] == pytest.approx(ref[key], rel=rel), key

@@ -34,11 +34,17 @@ RADIATION_METHODS = ("state_space", "convolution")
 #: in energy; at ``lambda h = 1`` the damage changes by up to 13 %.
 DAMPER_STOP_RATE = 2.0
 #: Sub-step of an elastic tether's translator mode away from contacts, as ``lambda h`` with
-#: ``lambda = (EA/L + K) / C``: the mode itself is integrated exactly (ETD-RK4), the bound is
-#: for the accuracy of its coupling to the floater's RK4 stages. Against RK4 with sub-steps 8
-#: times finer, 8 case-study-2 records (C 2e5-6e6 N s/m, Hm0 2.75 and 5.25 m): mean PTO power
-#: within 7e-3 at lambda h = 1 and 7e-2 at 2 (C = 2e5); at 0.75 see the commit of this value.
-ETD_LAMBDA_H = 0.75
+#: ``lambda = (EA/L + K) / C``: the mode itself is integrated exactly (ETD-RK4 on the tether's
+#: stretch, :func:`moorfat.sim.dynamics.etd_step`), the bound is for the accuracy of its
+#: coupling to the floater's RK4 stages. Against RK4 with sub-steps 8 times finer (lambda h
+#: <= 0.094), case-study-2 records (C 2e5-1e6 N s/m, Hm0 2.75 m, 300 s): mean PTO power
+#: within 6e-4 at lambda h = 3, 2e-3 at 3.9 and 1e-2 at 7.7 (C = 2e5, one step of 0.1 s);
+#: the largest tension within 4e-4 and the rainflow damage (m = 3) within 1.4e-3 in all.
+ETD_LAMBDA_H = 3.0
+#: Intervals per period of the floater on an elastic tether's spring (``sqrt(EA/L / m_eff)``) away
+#: from contacts, for RK4's accuracy on that mode; the tension peaks between the intervals come
+#: from the dense output (:func:`moorfat.sim.history.dense_point`), not from the sampling.
+LINE_SAMPLES = 16.0
 
 #: Output variables of a record: name -> (units, long name).
 OUTPUT_VARIABLES = {
@@ -260,8 +266,8 @@ def _contact_parameters(p: np.ndarray, point: OperatingPoint, settings: Simulati
         if device.pto_exponent == 1.0 and law != 1.0:
             # away from contacts the integrator takes that mode exactly (ETD-RK4 on the stroke,
             # moorfat.sim.dynamics.etd_step): sub-steps only for accuracy, lam h <= ETD_LAMBDA_H,
-            # and the tension sampled 30 times per period of the floater on the tether's spring
-            line_rate = max(lam / ETD_LAMBDA_H, 30.0 * math.sqrt(k_t / m_eff) / (2 * math.pi))
+            # and LINE_SAMPLES intervals per period of the floater on the tether's spring
+            line_rate = max(lam / ETD_LAMBDA_H, LINE_SAMPLES * math.sqrt(k_t / m_eff) / (2 * math.pi))
             p[integrator.P_LINE_EXACT] = 1.0
         p[integrator.P_DT_LINE] = 1.0 / max(settings.dt ** -1, line_rate)
         if law >= 2.0:

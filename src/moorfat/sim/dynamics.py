@@ -382,6 +382,13 @@ def elongation(y, p):
     return y[1], y[3]
 
 
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def tension_rate(y, p, dy):
+    """Rate of a taut elastic tether's tension ``EA/L (ell' - s')`` [N/s] at state ``y`` (derivative ``dy``)."""
+    ell, elld = elongation(y, p)
+    return p[P_KT] * (elld - dy[4])
+
+
 @numba.njit(cache=True, error_model="numpy")
 def force_rate(p, y, dy, elld, lock, contact):
     """Time derivative of the unit's force ``K ell + f(ell')`` on a taut line [N/s].
@@ -464,49 +471,62 @@ def etd_coefficients(lam, h, co):
 @numba.njit(cache=True, error_model="numpy")
 def etd_step(y, h, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k1, k2, k3, k4, tmp,
              extra, scratch, acc, lam, co):
-    """One step of length ``h`` [s]: ETD-RK4 on the translator stroke ``s``, classic RK4 on the rest.
+    """One step of length ``h`` [s]: ETD-RK4 on the tether's stretch, classic RK4 on the rest.
 
-    An elastic tether in series with the massless translator makes ``s`` a stiff mode:
-    ``s' = (EA/L (ell - s) - K s) / C`` between the stops, rate ``lam = (EA/L + K) / C``.
-    Its linear part ``-lam s`` is integrated exactly (exponential time differencing,
-    Cox & Matthews 2002, J. Comput. Phys. 176: 430-455, scheme ETDRK4) and the rest of its
-    rate ``N = s' + lam s`` (here ``EA/L ell / C``, the floater's slow pull) by the
-    scheme's fourth-order stages; every other state takes RK4's stages unchanged (ETDRK4
-    with a zero linear part). ``co`` holds :func:`etd_coefficients` of ``(lam, h)``; ``k1``
-    (and ``extra``) the derivative at ``y``; ``acc`` the step's integrals as in
-    :func:`rk4_step`. Returns True if the new state is not finite.
+    An elastic tether in series with the massless translator makes the stroke a stiff
+    mode: ``s' = (EA/L (ell - s) - K s) / C`` between the stops, rate ``lam = (EA/L + K) / C``.
+    The step integrates the tether's stretch ``w = ell - s`` (the tension is ``EA/L w +
+    F_p``), whose rate is ``w' = -lam w + g`` with ``g = ell' + K ell / C``: its linear part
+    is taken exactly (exponential time differencing, Cox & Matthews 2002, J. Comput. Phys.
+    176: 430-455, scheme ETDRK4) and ``g`` (the floater's speed along the line, a slow
+    quantity) by the scheme's fourth-order stages; every other state takes RK4's stages
+    unchanged (ETDRK4 with a zero linear part), and the stroke at each stage is
+    ``ell - w`` of that stage's floater position. On the stroke itself the rest of its rate
+    would be ``EA/L ell / C``, which the stages hold at their start: a tension error of
+    ``EA/L ell' h / 2`` at the half step, where on the stretch it is ``C ell'' h / 2``
+    (``lam`` times smaller relative to the floater's frequency). ``co`` holds
+    :func:`etd_coefficients` of ``(lam, h)``; ``k1`` (and ``extra``) the derivative at ``y``;
+    ``acc`` the step's integrals as in :func:`rk4_step`. Returns True if the new state is
+    not finite.
     """
     n = y.shape[0]
     for i in range(7):
         acc[i] = 0.0
-    s0 = y[4]
-    nn = k1[4] + lam * s0
+    ell, elld = elongation(y, p)
+    w0 = ell - y[4]
+    gn = elld - k1[4] + lam * w0
     stage_quadrature(acc, extra, p, h / 6.0)
     for i in range(n):
         tmp[i] = y[i] + 0.5 * h * k1[i]
-    tmp[4] = co[1] * s0 + co[2] * nn
-    sa = tmp[4]
+    wa = co[1] * w0 + co[2] * gn
+    ell, elld = elongation(tmp, p)
+    tmp[4] = ell - wa
     derivative(tmp, fmx, fmz, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k2, scratch)
-    na = k2[4] + lam * tmp[4]
+    ga = elld - k2[4] + lam * wa
     stage_quadrature(acc, scratch, p, h / 3.0)
     for i in range(n):
         tmp[i] = y[i] + 0.5 * h * k2[i]
-    tmp[4] = co[1] * s0 + co[2] * na
+    wb = co[1] * w0 + co[2] * ga
+    ell, elld = elongation(tmp, p)
+    tmp[4] = ell - wb
     derivative(tmp, fmx, fmz, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k3, scratch)
-    nb = k3[4] + lam * tmp[4]
+    gb = elld - k3[4] + lam * wb
     stage_quadrature(acc, scratch, p, h / 3.0)
     for i in range(n):
         tmp[i] = y[i] + h * k3[i]
-    tmp[4] = co[1] * sa + co[2] * (2.0 * nb - nn)
+    wc = co[1] * wa + co[2] * (2.0 * gb - gn)
+    ell, elld = elongation(tmp, p)
+    tmp[4] = ell - wc
     derivative(tmp, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k4, scratch)
-    nc = k4[4] + lam * tmp[4]
+    gc = elld - k4[4] + lam * wc
     stage_quadrature(acc, scratch, p, h / 6.0)
     bad = False
     for i in range(n):
-        if i == 4:
-            y[4] = co[0] * s0 + co[3] * nn + co[4] * (na + nb) + co[5] * nc
-        else:
+        if i != 4:
             y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+    ell, elld = elongation(y, p)
+    y[4] = ell - (co[0] * w0 + co[3] * gn + co[4] * (ga + gb) + co[5] * gc)
+    for i in range(n):
         if not math.isfinite(y[i]):
             bad = True
     return bad

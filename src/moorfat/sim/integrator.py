@@ -36,11 +36,16 @@ peak tension).
 An elastic tether makes the massless translator's stroke a stiff mode (rate ``lam =
 (EA/L + K) / C``, up to 76 1/s for a 100 mm chain at C = 2e5 N s/m). Away from contacts
 (and with a linear PTO and no damper stop, ``P_LINE_EXACT``) that mode is integrated
-exactly: each sub-step is one ETD-RK4 step (:func:`moorfat.sim.dynamics.etd_step`, Cox &
-Matthews 2002), RK4 for every other state, so the sub-steps (``P_DT_LINE``) are set by
-accuracy (``lam h <= 0.75`` and 30 tension points per period of the floater on the
-tether's spring), not by RK4's stability; near contacts, slack and locks the sub-steps of
-``P_DT_FINE`` stay RK4. Rigid lines never take this path (their records are unchanged).
+exactly: each sub-step is one ETD-RK4 step on the tether's stretch
+(:func:`moorfat.sim.dynamics.etd_step`, Cox & Matthews 2002), RK4 for every other state,
+so the sub-steps (``P_DT_LINE``) are set by accuracy (``lam h <= 3`` and 16 intervals per
+period of the floater on the tether's spring), not by RK4's stability; near contacts,
+slack and locks the sub-steps of ``P_DT_FINE`` stay RK4. Rigid lines never take this path
+(their records are unchanged). An elastic tether's tension is smooth while taut, so its
+history has a dense output (:func:`moorfat.sim.history.dense_point`): where the tension
+rate changes sign between two points, the extremum of their cubic Hermite interpolant
+(values and rates) is a point too, and a peak between the steps is found to the step's
+own order, not to the sampling.
 
 Every evaluated tension (each step and sub-step start, and the value just before a
 located switch) is one point of the record's history (:func:`record_point`, the one
@@ -73,7 +78,7 @@ from .dynamics import (  # noqa: F401  (re-exported: P_* slots and forces are us
     STOP_TABLE_ROWS,
     _phi123, derivative, effective_power, elongation, etd_coefficients, etd_step, force_rate, forces, line_resistance,
     plastic_stop, pto_force, rk4_step,
-    slack_rate, stage_quadrature, stop_force, stop_spring, stroke_state,
+    slack_rate, stage_quadrature, stop_force, stop_spring, stroke_state, tension_rate,
 )
 from .tracking import first_crossing, hermite, push_point, track_turning_point  # noqa: F401
 from .history import (  # noqa: F401  (re-exported: the S_* slots are read by simulation, moordyn and reducers)
@@ -145,8 +150,9 @@ def _n_substeps(extra, p, dt, dt_fine, lock, lock_switch, slack, locate, exact_l
         near = True
     if near:
         return int(math.ceil(dt / dt_fine)), False
-    if p[P_KT] > 0.0 and p[P_DT_LINE] < dt:
-        return int(math.ceil(dt / p[P_DT_LINE])), exact_line and lock == 0 and slack == 0
+    if p[P_KT] > 0.0:
+        n_line = int(math.ceil(dt / p[P_DT_LINE])) if p[P_DT_LINE] < dt else 1
+        return n_line, exact_line and lock == 0 and slack == 0
     return 1, False
 
 
@@ -399,6 +405,8 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
     q0, qd0 = 0.0, 0.0
     etd_co = np.zeros(6)
     lam = _line_mode(p, dt, locate, etd_co)
+    elastic = p[P_KT] > 0.0
+    dense = np.zeros(N_DENSE)  # the last history point, for the dense output of an elastic tether
     if not (lock_mode == 1 or p[P_STOP_LAW] != 0.0 or p[P_KT] > 0.0):
         dt_fine = dt
     for step in range(n_steps + 1):
@@ -414,6 +422,10 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
         if step % out_every == 0:
             _write_output(out, step // out_every, y, extra, p, slack)
         if step == n_steps:
+            if elastic:
+                tp, n_tp, first_active = dense_point(stats, tp, n_tp, tp_state, events, first_active, dense, step * dt,
+                                                     extra[2], tension_rate(y, p, k1), slack == 0 and extra[2] > 0.0,
+                                                     step >= start, extra[5], lock, after)
             tp, n_tp, first_active = record_point(stats, tp, n_tp, tp_state, events, first_active, step * dt,
                                                    extra[2], step >= start, True, False, after)
             break
@@ -441,6 +453,10 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
             if engaged != prev_engaged:
                 ev_stop = stop_event(events, stats, p, extra, engaged, ev_stop, t, t_from)
                 prev_engaged = engaged
+            if elastic:
+                tp, n_tp, first_active = dense_point(stats, tp, n_tp, tp_state, events, first_active, dense, t,
+                                                     extra[2], tension_rate(y, p, k1), slack == 0 and extra[2] > 0.0,
+                                                     step >= start, extra[5], lock, after)
             tp, n_tp, first_active = record_point(stats, tp, n_tp, tp_state, events, first_active, t, extra[2],
                                                    step >= start, step == start and u0 == 0.0, True, after)
             if locate:
@@ -468,6 +484,7 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                         derivative(y, fx, fz, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol, k2, pre)
                         tp, n_tp, first_active = record_point(stats, tp, n_tp, tp_state, events, first_active,
                                                                t_sw, pre[2], step >= start, False, True, after)
+                        dense[3] = 0.0  # the contact switches here: no interpolant across it
                         contact = new_contact
                         n_switch += 1
                         regular = False
