@@ -93,24 +93,31 @@ def test_the_contours_design_storms_run_in_survival_mode():
 
 @pytest.mark.slow
 def test_the_demos_recommended_design_meets_its_contour_storms_in_survival_mode(tmp_path):
-    """demo.toml's latching design (immersion 0, 3.75e5 N s/m), 300 s records: its 50-year
-    contour tension (on the demo's 76 mm chain) falls from 113.7 MN, latching through the 9 m
-    design storms, to 32.3 MN with survival mode above 5 m (control off, the same damping); no
-    operating cell of the demo is above 5 m, so the energy is unchanged. (These Weibull contour
-    values are ill-conditioned fits of mixed wave and snatch peaks: with the line integrator's
-    ETD-RK4 step, records within 1e-3 of before, they moved from 45.6 and 8.5 MN.)"""
+    """demo.toml's latching design (immersion 0, 3.75e5 N s/m), 300 s records: the largest
+    tension simulated in its 9 m design storms (the contour's records, on the demo's 76 mm
+    chain) falls from 21.8 MN, latching through them, to 5.3 MN with survival mode above 5 m
+    (control off, the same damping), and the contour's 50-year value with it; no operating
+    cell of the demo is above 5 m, so the energy is unchanged. The Weibull contour values
+    themselves are not pinned: they are ill-conditioned fits of mixed wave and snatch peaks
+    (the latching one moved 45.6 -> 113.7 -> 46.9 MN with records that moved by 1e-3; the
+    verdict refuses both), while the simulated peaks moved by 9e-4."""
+    import pandas as pd
+
     from moorfat.studies import Study
 
     base = ["sweep.device.immersion=[0.0]", "sweep.device.pto_damping=[3.75e5]", 'sweep.device.control=["latching"]',
             "simulation.duration=300"]
     surv = ["device.survival_hm0=5.0", 'device.survival_setting="damping"', "device.survival_damping=3.75e5"]
-    out = {}
+    out, storms = {}, {}
     for name, extra in (("operating", []), ("survival", surv)):
         out[name] = Study.from_toml(examples_folder() / "demo.toml", base + extra).run(
             out=tmp_path / name, n_workers=2).configurations.iloc[0]
+        rows = pd.read_csv(tmp_path / name / "return_tension.csv")
+        storms[name] = float(rows.loc[rows["method"] == "verdict_contour", "largest_peak_N"].iloc[0])
     op, sv = out["operating"], out["survival"]
-    assert op["contour_tension_50y_N"] == pytest.approx(1.137e8, rel=1e-3)
-    assert sv["contour_tension_50y_N"] == pytest.approx(3.230e7, rel=1e-3)
+    assert storms["operating"] == pytest.approx(2.178e7, rel=5e-3)
+    assert storms["survival"] == pytest.approx(5.282e6, rel=5e-3)
+    assert sv["contour_tension_50y_N"] < op["contour_tension_50y_N"]
     assert sv["aep_MWh"] == op["aep_MWh"]
 
 
