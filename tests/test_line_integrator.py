@@ -100,10 +100,13 @@ def test_compliant_record_matches_rk4_with_8x_finer_substeps(chain_point, cylind
     etd, seen = _run(chain_point, cylinder_hydro, waves, monkeypatch, reference=False)
     ref, seen_ref = _run(chain_point, cylinder_hydro, waves, monkeypatch, reference=True)
     assert seen["exact"] == 1.0 and seen_ref["exact"] == 0.0
-    assert seen["intervals"] * 6 < seen_ref["intervals"]
-    assert etd["end_stop_hits_upper"] + etd["end_stop_hits_lower"] > 0  # contacts are in the record
-    for key in ("max_tension_N", "std_tension_N", "mean_power_W", "damage_m3"):
-        assert etd[key] == pytest.approx(ref[key], rel=5e-3), key
+    # ETD-RK4 at the progressive stops too (lam h <= 3 with the stop's slope): 4 intervals per
+    # 0.1 s step here, where RK4 at the stops needed 11 (lam h <= 1/4: 47 sub-steps a step there)
+    assert seen["intervals"] < 5 * 3000 and seen["intervals"] * 20 < seen_ref["intervals"]
+    assert etd["end_stop_hits_upper"] + etd["end_stop_hits_lower"] > 5  # contacts are in the record
+    assert etd["end_stop_engaged_fraction"] > 0.02
+    for key in ("max_tension_N", "std_tension_N", "mean_power_W", "damage_m3", "max_snatch_tension_N"):
+        assert etd[key] == pytest.approx(ref[key], rel=2e-3), key
 
 
 @pytest.mark.parametrize("damping, lam_h", [(2.0e5, 3.0), (6.0e5, 3.0), (6.0e6, 3.0), (2.0e5, 100.0)])

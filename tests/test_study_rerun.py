@@ -341,3 +341,23 @@ def test_report_command_keeps_a_current_report_and_rebuilds_on_force_or_change(f
     assert main(["report", str(out), "--no-pdf"]) == 0
     assert "report: wrote" in capsys.readouterr().out
     assert _mtimes(out, ["report.html"]) != html and not (out / "report.pdf").exists()
+
+
+def test_the_fold_stamp_hashes_the_code_when_the_run_starts(tmp_path, monkeypatch):
+    """The code fingerprint in the fold's key is taken before the first record is computed:
+    a file edited while a first run goes on makes the rerun fold again (the stamp vouches
+    for the code the run loaded), instead of reusing a fold of the old code."""
+    from moorfat.studies import cache, runner
+
+    seen = {}
+    real = runner.run_records
+
+    def spy(*args, **kwargs):
+        seen["hashed"] = cache.code_fingerprint.cache_info().currsize
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(runner, "run_records", spy)
+    cache.code_fingerprint.cache_clear()
+    path = write_study(tmp_path, dampings="[2.5e5]")
+    Study.from_toml(path).run(out=tmp_path / "out", n_workers=1)
+    assert seen == {"hashed": 1}

@@ -269,6 +269,14 @@ def _contact_parameters(p: np.ndarray, point: OperatingPoint, settings: Simulati
             # and LINE_SAMPLES intervals per period of the floater on the tether's spring
             line_rate = max(lam / ETD_LAMBDA_H, LINE_SAMPLES * math.sqrt(k_t / m_eff) / (2 * math.pi))
             p[integrator.P_LINE_EXACT] = 1.0
+            if law >= 2.0:
+                # at a spring or progressive stop too (taut): ETD-RK4 sub-steps with the mode's rate
+                # there, (EA/L + K + k_stop) / (C + c_stop), lam h <= ETD_LAMBDA_H at the stiffest
+                # slope, 40 per period of the contact and the contact damping's rate as RK4's
+                stop_rates = [line_rate, 40.0 * math.sqrt(k_c / m_eff) / (2 * math.pi),
+                              4.0 * (c_c + device.pto_damping) / m_eff,
+                              (k_t + device.spring_stiffness + k_c) / (device.pto_damping + c_c) / ETD_LAMBDA_H]
+                p[integrator.P_DT_STOP] = 1.0 / max(settings.dt ** -1, *stop_rates)
         p[integrator.P_DT_LINE] = 1.0 / max(settings.dt ** -1, line_rate)
         if law >= 2.0:
             rates.append(4.0 * (k_t + device.spring_stiffness + k_c) / (device.pto_damping + c_c))

@@ -46,7 +46,11 @@ STOP_TABLE_ROWS = 8
 # 1: an elastic tether's translator mode is integrated exactly away from contacts (ETD-RK4,
 # :func:`etd_step`; a linear PTO and no damper stop); 0: RK4 sub-steps of P_DT_LINE
 P_LINE_EXACT = P_STOP_TABLE + 2 * STOP_TABLE_ROWS
-N_PARAMS = P_LINE_EXACT + 1
+# with P_LINE_EXACT and a spring or progressive stop: the sub-step of the taut line near and
+# at a stop, each one ETD-RK4 step with the translator's rate there (:func:`stop_lambda`);
+# 0: RK4 sub-steps of P_DT_FINE there
+P_DT_STOP = P_LINE_EXACT + 1
+N_PARAMS = P_DT_STOP + 1
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -74,6 +78,37 @@ def stop_spring(p, d):
             w = (d - p[c0 + i - 1]) / (p[c0 + i] - p[c0 + i - 1])
             return p[f0 + i - 1] + w * (p[f0 + i] - p[f0 + i - 1])
     return 0.0
+
+
+@numba.njit(cache=True, error_model="numpy")
+def stop_slope(p, d):
+    """Stiffness of a compressed stop [N/m] at compression ``d > 0`` [m] (laws 2 and 3: the
+    slope of :func:`stop_spring` there, the last one beyond the table)."""
+    if p[P_STOP_LAW] != 3.0:
+        return p[P_K_CONTACT]
+    n = int(p[P_STOP_N])
+    c0 = P_STOP_TABLE
+    f0 = P_STOP_TABLE + STOP_TABLE_ROWS
+    for i in range(1, n):
+        if d <= p[c0 + i] or i == n - 1:
+            return (p[f0 + i] - p[f0 + i - 1]) / (p[c0 + i] - p[c0 + i - 1])
+    return 0.0
+
+
+@numba.njit(cache=True, error_model="numpy")
+def stop_lambda(p, q, fstop):
+    """Rate [1/s] of an elastic tether's translator mode at stroke ``q`` [m] with the stop force ``fstop`` [N].
+
+    Free: ``(EA/L + K) / C``; pressed on a spring or progressive stop (``fstop`` not 0):
+    ``(EA/L + K + k_stop) / (C + c_stop)``, ``k_stop`` the stop's slope at its compression
+    (:func:`stop_slope`). The linear part of the stretch's rate there
+    (:func:`etd_step`); the stop force is linear in the stroke within a table row.
+    """
+    kt = p[P_KT] + p[P_K]
+    if fstop == 0.0:
+        return kt / p[P_C]
+    d = q - p[P_Q_UP] if fstop > 0.0 else p[P_Q_LO] - q
+    return (kt + stop_slope(p, d)) / (p[P_C] + p[P_C_CONTACT])
 
 
 @numba.njit(cache=True, error_model="numpy")

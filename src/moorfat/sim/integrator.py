@@ -77,6 +77,7 @@ from .dynamics import (  # noqa: F401  (re-exported: P_* slots and forces are us
     P_DT_LINE, P_LINE_EXACT, P_RHOG, P_SLIN, P_STOP_LAW, P_STOP_N, P_STOP_TABLE, P_SUM_FROM, P_TETHER, P_V0, P_ZMAX,
     STOP_TABLE_ROWS,
     _phi123, derivative, effective_power, elongation, etd_coefficients, etd_step, force_rate, forces, line_resistance,
+    stop_lambda, stop_slope, P_DT_STOP,
     plastic_stop, pto_force, rk4_step,
     slack_rate, stage_quadrature, stop_force, stop_spring, stroke_state, tension_rate,
 )
@@ -122,38 +123,41 @@ def _write_output(out, k, y, extra, p, slack):
 def _n_substeps(extra, p, dt, dt_fine, lock, lock_switch, slack, locate, exact_line):
     """Regular sub-steps of a step from its start (``extra`` of the step's first derivative).
 
-    Engaged stops, damper locks, the lock schedule switching (``lock_switch``) and, unless
-    the damper law locates its slack switches (``locate``), a slack or nearly slack line
-    are sub-stepped to ``dt_fine`` [s], as is a spring or progressive stop within reach.
-    An elastic tether away from contacts is stiff only in its translator mode (rate
-    ``lam = (EA/L + K) / C``): with ``exact_line`` (a linear PTO, free translator) the step
-    is one exponential step (:func:`moorfat.sim.dynamics.etd_step`, that mode exact), else
-    it is sub-stepped to ``P_DT_LINE``, not to the stops' contact rates.
+    Damper locks, the lock schedule switching (``lock_switch``) and, unless the damper law
+    locates its slack switches (``locate``), a slack or nearly slack line are sub-stepped
+    to ``dt_fine`` [s] with RK4, as are engaged stops and a spring or progressive stop
+    within reach. An elastic tether is stiff in its translator mode (rate ``lam =
+    (EA/L + K) / C``): with ``exact_line`` (a linear PTO, free translator) a taut line's
+    step is ETD-RK4 sub-steps (:func:`moorfat.sim.dynamics.etd_step`, that mode exact) of
+    ``P_DT_LINE`` away from the stops and of ``P_DT_STOP`` at and near a spring or
+    progressive stop (with the mode's rate there, :func:`moorfat.sim.dynamics.stop_lambda`),
+    set by accuracy, not by the stiff rates.
 
     Returns
     -------
     n_sub : int
-    etd : bool
-        The step is one ETD-RK4 step.
+    mode : int
+        0: RK4 sub-steps; 1: ETD-RK4 sub-steps with the free line's coefficients; 2: ETD-RK4
+        sub-steps at a stop, their coefficients from the rate at each sub-step's start.
     """
     if dt_fine >= dt:
-        return 1, False
+        return 1, 0
     q = extra[0]
     qd = extra[1]
-    near = (extra[5] != 0.0 or lock == 1
-            or (not locate and (slack == 1 or extra[2] < 0.25 * p[P_FP])))
-    if p[P_STOP_LAW] >= 2.0:
-        reach = 2.0 * abs(qd) * dt + 0.02
-        if q + reach > p[P_Q_UP] or q - reach < p[P_Q_LO]:
-            near = True
-    if lock_switch:
-        near = True
-    if near:
-        return int(math.ceil(dt / dt_fine)), False
+    stiff = lock == 1 or lock_switch or (not locate and (slack == 1 or extra[2] < 0.25 * p[P_FP]))
+    at_stop = extra[5] != 0.0
+    reach = 2.0 * abs(qd) * dt + 0.02
+    if p[P_STOP_LAW] >= 2.0 and (q + reach > p[P_Q_UP] or q - reach < p[P_Q_LO]):
+        at_stop = True
+    etd = exact_line and lock == 0 and slack == 0
+    if stiff or (at_stop and not (etd and p[P_DT_STOP] > 0.0 and q - reach > p[P_Q_BOTTOM])):
+        return int(math.ceil(dt / dt_fine)), 0
+    if at_stop:
+        return int(math.ceil(dt / p[P_DT_STOP])) if p[P_DT_STOP] < dt else 1, 2
     if p[P_KT] > 0.0:
         n_line = int(math.ceil(dt / p[P_DT_LINE])) if p[P_DT_LINE] < dt else 1
-        return n_line, exact_line and lock == 0 and slack == 0
-    return 1, False
+        return n_line, 1 if etd else 0
+    return 1, 0
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -405,6 +409,8 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
     q0, qd0 = 0.0, 0.0
     etd_co = np.zeros(6)
     lam = _line_mode(p, dt, locate, etd_co)
+    stop_co = np.zeros(6)  # ETD coefficients at a stop, for the rate stop_lam and the sub-step stop_h
+    stop_lam, stop_h = -1.0, -1.0
     elastic = p[P_KT] > 0.0
     dense = np.zeros(N_DENSE)  # the last history point, for the dense output of an elastic tether
     if not (lock_mode == 1 or p[P_STOP_LAW] != 0.0 or p[P_KT] > 0.0):
@@ -430,7 +436,7 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                                                    extra[2], step >= start, True, False, after)
             break
         lock_switch = lock_mode == 1 and lock_schedule[step + 1] != lock_schedule[step]
-        n_sub, etd = _n_substeps(extra, p, dt, dt_fine, lock, lock_switch, slack, locate, lam > 0.0)
+        n_sub, mode = _n_substeps(extra, p, dt, dt_fine, lock, lock_switch, slack, locate, lam > 0.0)
         h = dt / n_sub
         # the step as a sequence of intervals [u0, u1] (fractions of the step): the regular
         # grid of n_sub sub-steps, or, after a located switch, the rest of the step re-planned
@@ -464,8 +470,15 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                 q0, qd0 = extra[0], extra[1]
             fmx, fmz = _excitation(fex, j, um)
             f1x, f1z = _excitation(fex, j, u1)
+            lam_i, co_i = (lam, etd_co) if mode == 1 else (0.0, etd_co)
+            if mode == 2:
+                lam_i = stop_lambda(p, extra[0], extra[4])
+                if lam_i != stop_lam or hh != stop_h:
+                    etd_coefficients(lam_i, hh, stop_co)
+                    stop_lam, stop_h = lam_i, hh
+                co_i = stop_co
             bad = _step(y, hh, fmx, fmz, f1x, f1z, slack, lock, contact, p, ss_a, ss_b, ss_c, nsx, vol,
-                        k1, k2, k3, k4, tmp, extra, scratch, acc, lam if etd else 0.0, etd_co)
+                        k1, k2, k3, k4, tmp, extra, scratch, acc, lam_i, co_i)
             u_end, tighten, loosen = u1, False, False
             if locate and not bad:
                 theta, new_contact, tighten, loosen = _locate_switch(

@@ -101,7 +101,9 @@ def code_fingerprint() -> str:
     """SHA-256 over every file of the installed ``moorfat`` package (code, templates, data).
 
     Any edit of the code (``MODEL_VERSION`` included), a template or a bundled data file
-    changes it; ``__pycache__`` is left out. Computed once per process (a few ms).
+    changes it; ``__pycache__`` is left out. Computed once per process (about 15 ms), at the
+    start of a study run (:meth:`moorfat.studies.Study.run`), so that it is the code the run
+    loaded, not the files as they are when the fold is stored.
     """
     root = Path(__file__).resolve().parents[1]
     h = hashlib.sha256()

@@ -219,8 +219,12 @@ class Study:
             raise ValueError("give out or store, not both")  # a caller's bug: the store of a study is its out
         with contextlib.ExitStack() as stack:
             if out is not None:
+                from .cache import code_fingerprint
                 from .lock import directory_lock
 
+                # the code this run loaded, hashed now (kept for the process): the fold's stamp,
+                # written at the end, must not vouch for files edited while the run was going
+                code_fingerprint()
                 stack.enter_context(directory_lock(out))
                 reused = self.stored(out, report=report, evidence=evidence)  # an unchanged finished study
                 if reused is not None:
