@@ -120,11 +120,13 @@ def _write_output(out, k, y, extra, p, slack):
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
-def _n_substeps(extra, p, dt, dt_fine, lock, lock_switch, slack, locate, exact_line):
+def _n_substeps(extra, p, dt, dt_fine, lock, lock_switch, slack, locate, exact_line, low):
     """Regular sub-steps of a step from its start (``extra`` of the step's first derivative).
 
     Damper locks, the lock schedule switching (``lock_switch``) and, unless the damper law
-    locates its slack switches (``locate``), a slack or nearly slack line are sub-stepped
+    locates its slack switches (``locate``), a slack line or one whose tension may fall below
+    a quarter of the pretension within the step (``low`` [N], for an elastic tether the
+    start's tension less twice its fall over the step at the start's rate) are sub-stepped
     to ``dt_fine`` [s] with RK4, as are engaged stops and a spring or progressive stop
     within reach. An elastic tether is stiff in its translator mode (rate ``lam =
     (EA/L + K) / C``): with ``exact_line`` (a linear PTO, free translator) a taut line's
@@ -144,7 +146,7 @@ def _n_substeps(extra, p, dt, dt_fine, lock, lock_switch, slack, locate, exact_l
         return 1, 0
     q = extra[0]
     qd = extra[1]
-    stiff = lock == 1 or lock_switch or (not locate and (slack == 1 or extra[2] < 0.25 * p[P_FP]))
+    stiff = lock == 1 or lock_switch or (not locate and (slack == 1 or low < 0.25 * p[P_FP]))
     at_stop = extra[5] != 0.0
     reach = 2.0 * abs(qd) * dt + 0.02
     if p[P_STOP_LAW] >= 2.0 and (q + reach > p[P_Q_UP] or q - reach < p[P_Q_LO]):
@@ -436,7 +438,9 @@ def integrate(n_steps, dt, fex, y0, p, ss_a, ss_b, ss_c, nsx, vol, out, out_ever
                                                    extra[2], step >= start, True, False, after)
             break
         lock_switch = lock_mode == 1 and lock_schedule[step + 1] != lock_schedule[step]
-        n_sub, mode = _n_substeps(extra, p, dt, dt_fine, lock, lock_switch, slack, locate, lam > 0.0)
+        # the lowest tension the step can reach: an elastic tether's falls at its rate
+        low = extra[2] - 2.0 * abs(tension_rate(y, p, k1)) * dt if elastic else extra[2]
+        n_sub, mode = _n_substeps(extra, p, dt, dt_fine, lock, lock_switch, slack, locate, lam > 0.0, low)
         h = dt / n_sub
         # the step as a sequence of intervals [u0, u1] (fractions of the step): the regular
         # grid of n_sub sub-steps, or, after a located switch, the rest of the step re-planned
