@@ -39,9 +39,12 @@ An elastic tether makes the massless translator's stroke a stiff mode (rate ``la
 exactly: each sub-step is one ETD-RK4 step on the tether's stretch
 (:func:`moorfat.sim.dynamics.etd_step`, Cox & Matthews 2002), RK4 for every other state,
 so the sub-steps (``P_DT_LINE``) are set by accuracy (``lam h <= 3`` and 16 intervals per
-period of the floater on the tether's spring), not by RK4's stability; near contacts,
-slack and locks the sub-steps of ``P_DT_FINE`` stay RK4. Rigid lines never take this path
-(their records are unchanged). An elastic tether's tension is smooth while taut, so its
+period of the floater on the tether's spring), not by RK4's stability; at and near a
+spring or progressive stop the taut line takes ETD-RK4 sub-steps too (``P_DT_STOP``, the
+mode's rate there from the stop's slope, :func:`moorfat.sim.dynamics.stop_lambda`); near
+slack (the tension able to fall below a quarter of the pretension within the step), at
+damper stops and locks the sub-steps of ``P_DT_FINE`` stay RK4. Rigid lines never take
+this path (their records are unchanged). An elastic tether's tension is smooth while taut, so its
 history has a dense output (:func:`moorfat.sim.history.dense_point`): where the tension
 rate changes sign between two points, the extremum of their cubic Hermite interpolant
 (values and rates) is a point too, and a peak between the steps is found to the step's
