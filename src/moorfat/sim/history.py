@@ -31,7 +31,7 @@ from .tracking import hermite, track_turning_point
 
 __all__ = [
     "N_STATS", "N_EVENT_COLS", "N_DENSE", "open_event", "close_event", "update_peaks", "record_point",
-    "interior_extremum", "dense_point", "stop_event", "accumulate", "open_slack", "reset_stats",
+    "update_extremes", "interior_extremum", "dense_point", "stop_event", "accumulate", "open_slack", "reset_stats",
     "close_open_events",
 ]
 
@@ -90,6 +90,18 @@ def update_peaks(events, stats, first_active, t, tension, after):
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
+def update_extremes(stats, t, tension):
+    """The record's largest and smallest tension [N] and their times [s] (``S_MAX``/``S_T_MAX``,
+    ``S_MIN``/``S_T_MIN``) with the point ``(t, tension)``."""
+    if tension > stats[S_MAX]:
+        stats[S_MAX] = tension
+        stats[S_T_MAX] = t
+    if tension < stats[S_MIN]:
+        stats[S_MIN] = tension
+        stats[S_T_MIN] = t
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def record_point(stats, tp, n_tp, tp_state, events, first_active, t, tension, counted, force, peaks, after):
     """One point ``(t, tension)`` of the evaluated tension history (the statistics, written once).
 
@@ -99,12 +111,7 @@ def record_point(stats, tp, n_tp, tp_state, events, first_active, t, tension, co
     first_active)``.
     """
     if counted:
-        if tension > stats[S_MAX]:
-            stats[S_MAX] = tension
-            stats[S_T_MAX] = t
-        if tension < stats[S_MIN]:
-            stats[S_MIN] = tension
-            stats[S_T_MIN] = t
+        update_extremes(stats, t, tension)
     tp, n_tp = track_turning_point(tp, n_tp, tp_state, t, tension, force)
     if peaks:
         first_active = update_peaks(events, stats, first_active, t, tension, after)

@@ -90,7 +90,7 @@ from .history import (  # noqa: F401  (re-exported: the S_* slots are read by si
     S_HITS_UP, S_INTERVALS, S_MAX, S_MAX_ENTRY, S_MIN, S_N, S_N_EVENTS, S_SLACK_EVENTS, S_SLACK_STEPS, S_SPAN, S_SUM,
     S_SUM2, S_T_MAX, S_T_MIN, S_W_EXC,
     accumulate, close_event, close_open_events, dense_point, interior_extremum, open_event, open_slack, record_point,
-    reset_stats, stop_event, update_peaks,
+    reset_stats, stop_event, update_extremes, update_peaks,
 )
 
 #: output columns: surge, heave, stroke, tension, power, effective power, stop force, state

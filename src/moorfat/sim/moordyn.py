@@ -57,7 +57,8 @@ from .dynamics import P_TETHER, P_KT, derivative, effective_power, line_resistan
 from ..errors import InputError, SimulationError
 from .integrator import (N_EVENT_COLS, N_STATS, S_E_RAD, S_E_STOP, S_EFFECTIVE, S_ENERGY, S_ENGAGED_STEPS,
                          S_FAIL, S_HITS_LO, S_HITS_UP, S_MAX, S_MAX_ENTRY, S_MIN, S_N, S_N_EVENTS, S_SLACK_EVENTS,
-                         S_SLACK_STEPS, S_SPAN, S_SUM, S_SUM2, S_T_MAX, S_T_MIN, S_W_EXC, _quad, open_event)
+                         S_SLACK_STEPS, S_SPAN, S_SUM, S_SUM2, S_W_EXC, _quad, open_event,
+                         update_extremes)
 from ..lines.moordyn import LineModel, MoorDynLine, line_statics, travel_time
 
 logger = logging.getLogger(__name__)
@@ -196,12 +197,7 @@ def _coupled_step(k, k_from, h, y, f, fex, j, u0, u1, p, p_free, geo, ss_a, ss_b
     tp, n_tp = _track2(tp, n_tp, tp_state, t, t_top, t_bot, k == 0 or k == k_from or last)
     inside = k >= k_from
     if inside:
-        if t_top > stats[S_MAX]:
-            stats[S_MAX] = t_top
-            stats[S_T_MAX] = t
-        if t_top < stats[S_MIN]:
-            stats[S_MIN] = t_top
-            stats[S_T_MIN] = t
+        update_extremes(stats, t, t_top)
     # events: stop engagement and slack episodes (the integrator's table layout)
     if engaged != ev_open[2]:
         if ev_open[0] >= 0 and ev_open[0] < events.shape[0]:
