@@ -55,8 +55,8 @@ MODEL_VERSION = 5
 #: rigid-line and MoorDyn records keep their keys when it changes.
 #: 1: ETD-RK4 on the stroke away from contacts, lambda h <= 0.75 (before: RK4, lambda h <= 1/4).
 #: 2: ETD-RK4 on the tether's stretch, lambda h <= 3, 16 intervals per line period, at spring
-#:    and progressive stops too (their rate there); RK4 where the tension may fall below a
-#:    quarter of the pretension within a step; the dense output of the tension's extrema.
+#: and progressive stops too (their rate there); RK4 where the tension may fall below a
+#: quarter of the pretension within a step; the dense output of the tension's extrema.
 LINE_INTEGRATOR = 2
 
 #: Defaults of a ``[hydrodynamics]`` table (the dataclass defaults of
