@@ -61,23 +61,31 @@ def pto_force(p, qd):
     return p[P_C] * math.copysign(abs(qd) ** p[P_N], qd)
 
 
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def stop_row(p, d):
+    """Row ``i`` (1 .. n - 1) of the progressive stop's table whose segment ``[c_{i-1}, c_i]``
+    holds the compression ``d`` [m] (the last one beyond the table)."""
+    n = int(p[P_STOP_N])
+    for i in range(1, n):
+        if d <= p[P_STOP_TABLE + i]:
+            return i
+    return n - 1
+
+
 @numba.njit(cache=True, error_model="numpy")
 def stop_spring(p, d):
     """Spring force of a compressed stop [N] at compression ``d > 0`` [m] (laws 2 and 3).
 
     Law 2: ``k_c d``. Law 3: the progressive table (piecewise linear, the last slope
-    beyond its last row).
+    beyond its last row, :func:`stop_row`).
     """
     if p[P_STOP_LAW] != 3.0:
         return p[P_K_CONTACT] * d
-    n = int(p[P_STOP_N])
     c0 = P_STOP_TABLE
     f0 = P_STOP_TABLE + STOP_TABLE_ROWS
-    for i in range(1, n):
-        if d <= p[c0 + i] or i == n - 1:
-            w = (d - p[c0 + i - 1]) / (p[c0 + i] - p[c0 + i - 1])
-            return p[f0 + i - 1] + w * (p[f0 + i] - p[f0 + i - 1])
-    return 0.0
+    i = stop_row(p, d)
+    w = (d - p[c0 + i - 1]) / (p[c0 + i] - p[c0 + i - 1])
+    return p[f0 + i - 1] + w * (p[f0 + i] - p[f0 + i - 1])
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -86,13 +94,10 @@ def stop_slope(p, d):
     slope of :func:`stop_spring` there, the last one beyond the table)."""
     if p[P_STOP_LAW] != 3.0:
         return p[P_K_CONTACT]
-    n = int(p[P_STOP_N])
     c0 = P_STOP_TABLE
     f0 = P_STOP_TABLE + STOP_TABLE_ROWS
-    for i in range(1, n):
-        if d <= p[c0 + i] or i == n - 1:
-            return (p[f0 + i] - p[f0 + i - 1]) / (p[c0 + i] - p[c0 + i - 1])
-    return 0.0
+    i = stop_row(p, d)
+    return (p[f0 + i] - p[f0 + i - 1]) / (p[c0 + i] - p[c0 + i - 1])
 
 
 @numba.njit(cache=True, error_model="numpy")

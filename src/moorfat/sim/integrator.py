@@ -80,7 +80,7 @@ from .dynamics import (  # noqa: F401  (re-exported: P_* slots and forces are us
     P_DT_LINE, P_LINE_EXACT, P_RHOG, P_SLIN, P_STOP_LAW, P_STOP_N, P_STOP_TABLE, P_SUM_FROM, P_TETHER, P_V0, P_ZMAX,
     STOP_TABLE_ROWS,
     _phi123, derivative, effective_power, elongation, etd_coefficients, etd_step, force_rate, forces, line_resistance,
-    stop_lambda, stop_slope, P_DT_STOP,
+    stop_lambda, stop_row, stop_slope, P_DT_STOP,
     plastic_stop, pto_force, rk4_step,
     slack_rate, stage_quadrature, stop_force, stop_spring, stroke_state, tension_rate,
 )
